@@ -1,0 +1,26 @@
+<!-- The DiscoTech arena: a floor, four boundary walls, lights and cameras.
+     Sizes here are placeholders; vimaxson_mj.arena resizes them from the layout. -->
+<mujoco model="discotech">
+  <include file="common/visual.xml"/>
+  <include file="common/materials.xml"/>
+  <compiler angle="radian"/>
+  <option timestep="0.005" integrator="implicitfast" gravity="0 0 0">
+    <flag gravity="disable"/>
+  </option>
+  <default>
+    <default class="boundary">
+      <geom type="box" material="boundary" contype="1" conaffinity="1" friction="0.3 0 0"/>
+    </default>
+  </default>
+  <worldbody>
+    <light name="sun" pos="0 0 6" dir="0 0 -1" directional="true" castshadow="false"
+           diffuse="0.4 0.4 0.4"/>
+    <geom name="floor" type="plane" size="2 2 0.1" material="floor" contype="0" conaffinity="0"/>
+    <geom name="wall_north" class="boundary" pos="0 2.05 0.06" size="2.1 0.05 0.06"/>
+    <geom name="wall_south" class="boundary" pos="0 -2.05 0.06" size="2.1 0.05 0.06"/>
+    <geom name="wall_east" class="boundary" pos="2.05 0 0.06" size="0.05 2.1 0.06"/>
+    <geom name="wall_west" class="boundary" pos="-2.05 0 0.06" size="0.05 2.1 0.06"/>
+    <camera name="top_down" pos="0 0 5.5" xyaxes="1 0 0 0 1 0" fovy="45"/>
+    <camera name="perspective" pos="0 -4.5 4.0" xyaxes="1 0 0 0 0.66 0.75" fovy="50"/>
+  </worldbody>
+</mujoco>

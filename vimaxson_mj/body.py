@@ -1,0 +1,45 @@
+"""The agents' bodies: hunger, thirst and pain, each in [0, 1].
+
+Hunger and thirst rise a little every control step and fall when the agent eats or
+drinks; pain rises while the agent touches a sharp object and when it picks one up,
+and fades by itself. The goal nodes Hunger, Thirst and Pain read these values.
+"""
+
+import dataclasses
+
+import numpy as np
+
+HUNGER, THIRST, PAIN = 0, 1, 2
+NAMES = ('hunger', 'thirst', 'pain')
+
+
+@dataclasses.dataclass(frozen=True)
+class BodyParams:
+  """Rates and amounts per control step; all in [0, 1] units of the drive."""
+
+  initial: tuple = (0.2, 0.2, 0.0)
+  hunger_rate: float = 1e-4
+  thirst_rate: float = 1e-4
+  eat_relief: float = 0.5
+  drink_relief: float = 0.5
+  touch_sharp_pain: float = 0.05
+  pick_up_sharp_pain: float = 0.5
+  pain_decay: float = 0.02
+
+  def __post_init__(self):
+    for field in dataclasses.fields(self):
+      value = np.asarray(getattr(self, field.name), dtype=float)
+      if not np.all(np.isfinite(value)) or np.any(value < 0) or np.any(value > 1):
+        raise ValueError(f'body parameter {field.name} must lie in [0, 1], '
+                         f'got {getattr(self, field.name)}')
+    if len(self.initial) != 3:
+      raise ValueError(f'initial body state needs (hunger, thirst, pain), got {self.initial}')
+
+
+def drift(state, params, touching_sharp):
+  """One step of the body's own change: needs grow, pain from sharp touch, pain fades."""
+  state[:, HUNGER] += params.hunger_rate
+  state[:, THIRST] += params.thirst_rate
+  state[:, PAIN] *= 1.0 - params.pain_decay
+  state[:, PAIN] += params.touch_sharp_pain * touching_sharp
+  np.clip(state, 0.0, 1.0, out=state)

@@ -1,0 +1,177 @@
+"""The composer entities of the DiscoTech scene: the arena, agents and discs.
+
+Each loads its MJCF from assets/xml and names its parts as cached properties.
+"""
+
+from dm_control import composer
+
+from vimaxson_mj import assets
+from vimaxson_mj import names
+from vimaxson_mj import vocabulary
+
+_WALL_THICKNESS = 0.05
+_WALL_HALF_HEIGHT = 0.06
+_CAMERA_MARGIN = 1.08  # the top-down camera frames the arena with this slack.
+
+
+class Arena(composer.Arena):
+  """A square floor with four boundary walls, sized from a layout."""
+
+  def _build(self, half_size=2.0, name='discotech', xml_dir=None):
+    """Loads arena.xml and sizes floor, walls and cameras for `half_size` metres."""
+    self._mjcf_root = assets.load(names.ARENA_XML, xml_dir)
+    self._mjcf_root.model = name
+    self._half_size = half_size
+    floor = self._mjcf_root.find('geom', names.FLOOR)
+    floor.size = (half_size, half_size, 0.1)
+    offset = half_size + _WALL_THICKNESS
+    span = half_size + 2 * _WALL_THICKNESS
+    for wall_name, pos, size in (
+        ('wall_north', (0, offset), (span, _WALL_THICKNESS)),
+        ('wall_south', (0, -offset), (span, _WALL_THICKNESS)),
+        ('wall_east', (offset, 0), (_WALL_THICKNESS, span)),
+        ('wall_west', (-offset, 0), (_WALL_THICKNESS, span))):
+      wall = self._mjcf_root.find('geom', wall_name)
+      wall.pos = (pos[0], pos[1], _WALL_HALF_HEIGHT)
+      wall.size = (size[0], size[1], _WALL_HALF_HEIGHT)
+    top = self.top_down_camera
+    # fovy 45 deg: the camera height that frames the arena with a small margin.
+    top.pos = (0, 0, _CAMERA_MARGIN * (half_size + _WALL_THICKNESS) / 0.41421356)
+    self.perspective_camera.pos = (0, -2.1 * half_size, 1.9 * half_size)
+
+  @property
+  def half_size(self):
+    """Half the side of the square floor, in metres."""
+    return self._half_size
+
+  @composer.cached_property
+  def top_down_camera(self):
+    return self._mjcf_root.find('camera', names.TOP_DOWN_CAMERA)
+
+  @composer.cached_property
+  def perspective_camera(self):
+    return self._mjcf_root.find('camera', names.PERSPECTIVE_CAMERA)
+
+  @composer.cached_property
+  def boundary_walls(self):
+    return [self._mjcf_root.find('geom', n) for n in names.BOUNDARY_WALLS]
+
+
+class Agent(composer.Entity):
+  """An agent: a cylinder with planar joints and thrust, grip and yaw velocity servos."""
+
+  def _build(self, name, radius=0.12, marker_rgba=(1, 1, 1, 1), max_speed=2.0,
+             max_yaw_rate=3.0, xml_dir=None):
+    """Loads agent.xml, scales it to `radius` and sets the servo ranges."""
+    self._mjcf_root = assets.load(names.AGENT_XML, xml_dir)
+    self._mjcf_root.model = name
+    scale = radius / 0.12
+    self.collision_geom.size = (radius,)
+    self.collision_geom.margin = self.collision_geom.gap = 0.006 * scale
+    self.collision_geom.mass = 4.5 * scale ** 2
+    self._mjcf_root.find('geom', names.AGENT_SHELL).size = (radius, 0.05)
+    self.marker_geom.size = (0.58 * radius, 0.052)
+    self.marker_geom.rgba = marker_rgba
+    heading = self._mjcf_root.find('geom', names.AGENT_HEADING)
+    heading.pos = (0.71 * radius, 0, 0.055)
+    heading.size = (0.29 * radius, 0.15 * radius, 0.004)
+    self.thrust.ctrlrange = (-max_speed, max_speed)
+    self.thrust.kv = 200.0 * self.collision_geom.mass
+    self.grip.kv = self.thrust.kv
+    self.yaw.ctrlrange = (-max_yaw_rate, max_yaw_rate)
+    self._radius = radius
+
+  @property
+  def mjcf_model(self):
+    return self._mjcf_root
+
+  @property
+  def radius(self):
+    return self._radius
+
+  @composer.cached_property
+  def body(self):
+    return self._mjcf_root.find('body', names.BODY)
+
+  @composer.cached_property
+  def joints(self):
+    return [self._mjcf_root.find('joint', n) for n in names.JOINTS]
+
+  @composer.cached_property
+  def collision_geom(self):
+    return self._mjcf_root.find('geom', names.COLLISION_GEOM)
+
+  @composer.cached_property
+  def marker_geom(self):
+    return self._mjcf_root.find('geom', names.AGENT_MARKER)
+
+  @composer.cached_property
+  def thrust(self):
+    return self._mjcf_root.find('actuator', names.THRUST)
+
+  @composer.cached_property
+  def grip(self):
+    return self._mjcf_root.find('actuator', names.GRIP)
+
+  @composer.cached_property
+  def yaw(self):
+    return self._mjcf_root.find('actuator', names.YAW)
+
+
+class Disc(composer.Entity):
+  """A disc of some kind and colour; fixed discs have no joints."""
+
+  def _build(self, name, kind, colour=None, radius=0.08, fixed=False, damping=1.5,
+             mass=0.5, xml_dir=None):
+    """Loads disc.xml, scales it to `radius` and removes the joints of a fixed disc."""
+    self._mjcf_root = assets.load(names.DISC_XML, xml_dir)
+    self._mjcf_root.model = name
+    self.kind, self.colour, self.fixed = kind, colour, fixed
+    self.collision_geom.size = (radius,)
+    self.visual_geom.size = (radius, 0.04)
+    self.visual_geom.rgba = rgba_of(kind, colour)
+    if fixed:
+      for joint_name in names.JOINTS:
+        self._mjcf_root.find('joint', joint_name).remove()
+      self.collision_geom.mass = None
+    else:
+      self.collision_geom.mass = mass
+      for joint in self.joints[:2]:
+        joint.damping = damping
+    self._radius = radius
+
+  @property
+  def mjcf_model(self):
+    return self._mjcf_root
+
+  @property
+  def radius(self):
+    return self._radius
+
+  @property
+  def sense_type(self):
+    """What vision and touch call this disc: its colour, or its kind."""
+    return self.colour if self.kind in vocabulary.COLOURED_KINDS else self.kind
+
+  @composer.cached_property
+  def body(self):
+    return self._mjcf_root.find('body', names.BODY)
+
+  @composer.cached_property
+  def joints(self):
+    return [j for j in (self._mjcf_root.find('joint', n) for n in names.JOINTS) if j]
+
+  @composer.cached_property
+  def collision_geom(self):
+    return self._mjcf_root.find('geom', names.COLLISION_GEOM)
+
+  @composer.cached_property
+  def visual_geom(self):
+    return self._mjcf_root.find('geom', names.DISC_VISUAL)
+
+
+def rgba_of(kind, colour=None):
+  """Rendered RGBA of a disc of `kind` (and palette `colour`)."""
+  if kind in vocabulary.COLOURED_KINDS:
+    return vocabulary.COLOUR_RGBA[colour]
+  return vocabulary.KIND_RGBA[kind]

@@ -1,0 +1,181 @@
+"""Arena layouts: what discs a DiscoTech world holds, how big, and where they spawn.
+
+A layout is plain data, validated when it is made. Positions of fixed discs may be a
+value or a ``dm_control.composer.variation`` distribution; scattered discs and agents
+are placed at random in their regions, without overlap, from the episode's
+``random_state``.
+"""
+
+import dataclasses
+from typing import Any, Optional, Tuple
+
+import numpy as np
+from dm_control.composer import variation
+
+from vimaxson_mj import vocabulary
+
+Region = Tuple[float, float, float, float]  # x_min, y_min, x_max, y_max
+
+
+def _check_region(region, what):
+  """Raises ValueError unless `region` is a non-empty (x0, y0, x1, y1) box."""
+  if region is None:
+    return
+  if len(region) != 4 or not region[0] < region[2] or not region[1] < region[3]:
+    raise ValueError(f'{what}: region must be (x_min, y_min, x_max, y_max) with '
+                     f'min < max, got {region}')
+
+
+@dataclasses.dataclass(frozen=True)
+class DiscGroup:
+  """`count` discs of one kind (and colour), fixed at `positions` or scattered in `region`.
+
+  `positions`, if given, is a sequence of (x, y) values or distributions, one per disc;
+  such discs are fixed (no joints) when `fixed` is true. Otherwise discs are movable
+  and scattered in `region` (default: the whole arena).
+  """
+
+  kind: str
+  count: int = 1
+  colour: Optional[str] = None
+  region: Optional[Region] = None
+  positions: Optional[Tuple[Any, ...]] = None
+  fixed: bool = False
+  radius: Optional[float] = None
+
+  def check(self, palette):
+    """Raises ValueError naming what is wrong with this group."""
+    if self.kind not in vocabulary.OBJECT_KINDS or self.kind == 'agent':
+      raise ValueError(f'unknown object kind {self.kind!r}: valid kinds are '
+                       f'{[k for k in vocabulary.OBJECT_KINDS if k != "agent"]}')
+    if self.kind in vocabulary.COLOURED_KINDS:
+      if self.colour is None:
+        raise ValueError(f'a {self.kind} group needs a colour from {list(palette)}')
+      vocabulary.check_colour(self.colour, palette)
+    elif self.colour is not None:
+      raise ValueError(f'{self.kind} discs have no palette colour (got {self.colour!r})')
+    if self.count < 0:
+      raise ValueError(f'{self.kind} group: count must be >= 0, got {self.count}')
+    if self.positions is not None and len(self.positions) != self.count:
+      raise ValueError(f'{self.kind} group: {len(self.positions)} positions for '
+                       f'{self.count} discs')
+    if self.fixed and self.positions is None:
+      raise ValueError(f'{self.kind} group: fixed discs need positions')
+    if self.radius is not None and self.radius <= 0:
+      raise ValueError(f'{self.kind} group: radius must be > 0, got {self.radius}')
+    _check_region(self.region, f'{self.kind} group')
+
+
+@dataclasses.dataclass(frozen=True)
+class Layout:
+  """The arena: its size, the agents, and the groups of discs, with spawn rules."""
+
+  groups: Tuple[DiscGroup, ...]
+  palette: Tuple[str, ...] = vocabulary.DEFAULT_PALETTE
+  n_agents: int = 2
+  arena_half_size: float = 2.0
+  agent_radius: float = 0.12
+  disc_radius: float = 0.08
+  agent_region: Optional[Region] = None
+  keep_out: Tuple[Region, ...] = ()
+  sensor_range: Optional[float] = None
+  spawn_clearance: float = 0.04
+
+  def __post_init__(self):
+    object.__setattr__(self, 'palette', vocabulary.check_palette(self.palette))
+    object.__setattr__(self, 'groups', tuple(self.groups))
+    if self.n_agents < 1:
+      raise ValueError(f'n_agents must be >= 1, got {self.n_agents}')
+    for name in ('arena_half_size', 'agent_radius', 'disc_radius', 'spawn_clearance'):
+      if not getattr(self, name) > 0:
+        raise ValueError(f'{name} must be > 0, got {getattr(self, name)}')
+    if self.sensor_range is not None and not self.sensor_range > 0:
+      raise ValueError(f'sensor_range must be > 0, got {self.sensor_range}')
+    for group in self.groups:
+      group.check(self.palette)
+    _check_region(self.agent_region, 'agent_region')
+    for region in self.keep_out:
+      _check_region(region, 'keep_out')
+
+  @property
+  def vocabulary(self):
+    """The shared names for this layout's palette and agent count."""
+    return vocabulary.Vocabulary(self.palette, self.n_agents)
+
+  @property
+  def range(self):
+    """Vision range in metres: the arena's diagonal unless set."""
+    return self.sensor_range or 2 * np.sqrt(2) * self.arena_half_size
+
+  @property
+  def discs(self):
+    """One (group, index-in-group) pair per disc, in disc order."""
+    return [(g, i) for g in self.groups for i in range(g.count)]
+
+  def disc_radius_of(self, group):
+    """Radius of the discs of `group`."""
+    return group.radius or self.disc_radius
+
+
+def wall_layout(n_red=10, brown=(-0.6, 1.1), green=(0.6, 1.1), n_agents=2,
+                palette=vocabulary.DEFAULT_PALETTE, arena_half_size=2.0, **kwargs):
+  """The wall-building scene of section 5: fixed brown and green ends, scattered red discs.
+
+  Red discs and agents keep out of the corridor between the two ends.
+  """
+  margin = 0.3
+  corridor = (min(brown[0], green[0]) - margin, min(brown[1], green[1]) - margin,
+              max(brown[0], green[0]) + margin, max(brown[1], green[1]) + margin)
+  groups = (DiscGroup('marker', colour='brown', positions=(brown,), fixed=True),
+            DiscGroup('marker', colour='green', positions=(green,), fixed=True),
+            DiscGroup('material', count=n_red, colour='red'))
+  return Layout(groups=groups, palette=palette, n_agents=n_agents,
+                arena_half_size=arena_half_size, keep_out=(corridor,), **kwargs)
+
+
+def _inside(point, region):
+  """Whether `point` lies inside `region`."""
+  return region[0] <= point[0] <= region[2] and region[1] <= point[1] <= region[3]
+
+
+class Spawner:
+  """Samples non-overlapping positions inside the arena, avoiding keep-out regions."""
+
+  MAX_TRIES = 2000
+
+  def __init__(self, layout, random_state):
+    self._layout = layout
+    self._random = random_state
+    self._placed = []  # (x, y, radius)
+
+  def add(self, xy, radius):
+    """Records an already-placed disc."""
+    self._placed.append((float(xy[0]), float(xy[1]), radius))
+
+  def fixed(self, value, radius):
+    """Evaluates a fixed position (a value or a distribution) and records it."""
+    xy = np.asarray(variation.evaluate(value, random_state=self._random), dtype=float)
+    if xy.shape != (2,):
+      raise ValueError(f'a disc position must be (x, y), got {xy!r}')
+    self.add(xy, radius)
+    return xy
+
+  def scatter(self, radius, region=None, what='disc'):
+    """A random free position for a disc of `radius` in `region` (default: the arena)."""
+    half = self._layout.arena_half_size - radius - self._layout.spawn_clearance
+    region = region or (-half, -half, half, half)
+    lo = np.maximum(region[:2], -half)
+    hi = np.minimum(region[2:], half)
+    if np.any(lo >= hi):
+      raise ValueError(f'{what}: region {region} leaves no room inside the arena')
+    gap = self._layout.spawn_clearance
+    for _ in range(self.MAX_TRIES):
+      xy = self._random.uniform(lo, hi)
+      if any(_inside(xy, r) for r in self._layout.keep_out):
+        continue
+      if all((xy[0] - x) ** 2 + (xy[1] - y) ** 2 >= (radius + r + gap) ** 2
+             for x, y, r in self._placed):
+        self.add(xy, radius)
+        return xy
+    raise ValueError(f'cannot place {what} without overlap after {self.MAX_TRIES} '
+                     f'tries: the layout is too crowded for its arena')

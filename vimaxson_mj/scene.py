@@ -1,0 +1,69 @@
+"""Builds a DiscoTech scene from a layout: arena, agents, discs, grasp welds, world state."""
+
+import numpy as np
+from dm_control.composer.observation import observable
+
+from vimaxson_mj import body
+from vimaxson_mj import entities
+from vimaxson_mj import motion
+from vimaxson_mj import names
+from vimaxson_mj import world as world_lib
+
+#: Marker colours that tell agents apart in a video (white, black, then others).
+AGENT_MARKERS = ((1, 1, 1, 1), (0.1, 0.1, 0.1, 1), (1, 0.5, 0, 1), (0.6, 0.2, 0.9, 1))
+
+
+class Scene:
+  """The composer entities of one layout and the World that animates them."""
+
+  def __init__(self, layout, control_timestep=0.05, physics_timestep=0.005,
+               body_params=body.BodyParams(), xml_dir=None):
+    """Builds the MJCF: every disc and agent attached to the arena, welds inactive."""
+    self.layout = layout
+    self.arena = entities.Arena(half_size=layout.arena_half_size, xml_dir=xml_dir)
+    self.arena.mjcf_model.option.timestep = physics_timestep
+    max_speed, max_yaw = motion.max_speeds(layout.agent_radius, control_timestep)
+    self.agents = []
+    for a in range(layout.n_agents):
+      agent = entities.Agent(names.agent_name(a), radius=layout.agent_radius,
+                             marker_rgba=AGENT_MARKERS[a % len(AGENT_MARKERS)],
+                             max_speed=1.2 * max_speed, max_yaw_rate=1.2 * max_yaw,
+                             xml_dir=xml_dir)
+      self.arena.attach(agent)
+      self.agents.append(agent)
+    self.discs = []
+    for i, (group, _) in enumerate(layout.discs):
+      disc = entities.Disc(names.disc_name(i), group.kind, group.colour,
+                           radius=layout.disc_radius_of(group), fixed=group.fixed,
+                           xml_dir=xml_dir)
+      self.arena.attach(disc)
+      self.discs.append(disc)
+    equality = self.arena.mjcf_model.equality
+    self.welds = [[None if d.fixed else equality.add(
+        'weld', name=names.weld_name(a, i), body1=agent.body, body2=d.body,
+        active='false', solref=(0.02, 1.0))
+                   for i, d in enumerate(self.discs)]
+                  for a, agent in enumerate(self.agents)]
+    self.world = world_lib.World(layout, self.agents, self.discs, self.welds,
+                                 control_timestep, body_params)
+    for a, agent in enumerate(self.agents):
+      for key in world_lib.OBSERVATION_KEYS:
+        agent.observables.add_observable(key, observable.Generic(self._sense(a, key)))
+
+  def _sense(self, agent, key):
+    """An observable callable reading one of `agent`'s senses."""
+    world = self.world
+
+    def read(physics):
+      return getattr(world.senses(physics), key)[agent]
+    return read
+
+  def observables(self):
+    """Per-agent observable dicts, in agent order (as dm_control soccer does)."""
+    return [agent.observables.as_dict(fully_qualified=False) for agent in self.agents]
+
+  def enable_observables(self):
+    """Switches on every agent observable."""
+    for agent in self.agents:
+      for obs in agent.observables.as_dict().values():
+        obs.enabled = True

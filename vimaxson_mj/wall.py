@@ -1,0 +1,131 @@
+"""The wall-building task of section 5 as a dm_control composer task.
+
+Brown and green fixed discs mark the ends of the wall; red discs lie scattered. A disc is
+*laid* when it rests, held by no agent, inside the corridor between the ends (its centre
+projects between them and lies within ``corridor_half_width`` of their line) and has
+the wall colour (green by default: the sequence colours a disc green before dropping it
+at the wall's tip). Every agent is rewarded 1 for each disc newly laid; the episode ends
+when the wall holds ``wall_length`` discs, or at the environment's time limit.
+"""
+
+import numpy as np
+from dm_control import composer
+from dm_env import specs
+
+from vimaxson_mj import body
+from vimaxson_mj import layout as layout_lib
+from vimaxson_mj import motion
+from vimaxson_mj import scene as scene_lib
+from vimaxson_mj import vocabulary
+
+DEFAULT_CONTROL_TIMESTEP = 0.05
+DEFAULT_PHYSICS_TIMESTEP = 0.005
+
+
+class WallBuilding(composer.Task):
+  """Build a wall of `wall_length` discs between the brown and the green marker."""
+
+  def __init__(self, layout=None, wall_length=5, wall_colour='green',
+               corridor_half_width=None, control_timestep=DEFAULT_CONTROL_TIMESTEP,
+               physics_timestep=DEFAULT_PHYSICS_TIMESTEP, body_params=body.BodyParams(),
+               xml_dir=None):
+    """Builds the scene; `layout` defaults to `layout.wall_layout()`."""
+    layout = layout or layout_lib.wall_layout()
+    if wall_length < 1:
+      raise ValueError(f'wall_length must be >= 1, got {wall_length}')
+    ends = [d for d in layout.groups if d.kind == 'marker']
+    colours = [g.colour for g in ends]
+    if 'brown' not in colours or 'green' not in colours:
+      raise ValueError(f'the wall layout needs a brown and a green marker, has {colours}')
+    if wall_colour is not None:
+      vocabulary.check_colour(wall_colour, layout.palette)
+    self.layout = layout
+    self.wall_length = wall_length
+    self.wall_colour = wall_colour
+    self._half_width = corridor_half_width or 2 * layout.disc_radius
+    self.scene = scene_lib.Scene(layout, control_timestep, physics_timestep,
+                                 body_params, xml_dir)
+    self.world = self.scene.world
+    self.set_timesteps(control_timestep=control_timestep,
+                       physics_timestep=physics_timestep)
+    self.scene.enable_observables()
+    v = layout.vocabulary
+    self._brown = v.sense_type_index('brown')
+    self._green = v.sense_type_index('green')
+    self._wall_type = None if wall_colour is None else v.sense_type_index(wall_colour)
+    self._material = np.array([d.kind == 'material' for d in self.scene.discs])
+    self._ends = [self._marker_index(c) for c in ('brown', 'green')]
+    self._action_spec = specs.BoundedArray(
+        shape=(len(v.actions),), dtype=np.float64, name='action',
+        minimum=np.zeros(len(v.actions)),
+        maximum=np.r_[motion.MAX_TURN_DEG, motion.MAX_TURN_DEG, motion.MAX_FORWARD_UNITS,
+                      np.ones(len(v.actions) - 3)])
+
+  def _marker_index(self, colour):
+    """Disc index of the marker of `colour`."""
+    return next(i for i, d in enumerate(self.scene.discs)
+                if d.kind == 'marker' and d.colour == colour)
+
+  @property
+  def root_entity(self):
+    return self.scene.arena
+
+  @property
+  def observables(self):
+    return self.scene.observables()
+
+  @property
+  def agents(self):
+    return self.scene.agents
+
+  def action_spec(self, physics):
+    """One action spec per agent: [TL deg, TR deg, MF units] then interaction triggers."""
+    return [self._action_spec for _ in self.scene.agents]
+
+  def get_reward_spec(self):
+    return [specs.Array(shape=(), dtype=np.float64, name='reward')
+            for _ in self.scene.agents]
+
+  def after_compile(self, physics, random_state):
+    self.world.after_compile(physics)
+
+  def initialize_episode(self, physics, random_state):
+    self.world.initialize_episode(physics, random_state)
+    self._ever_laid = np.zeros(self.world.n_discs, dtype=bool)
+    self._new = 0
+    self.wall = np.zeros(0, dtype=int)
+
+  def before_step(self, physics, action, random_state):
+    self.world.apply_actions(physics, action, random_state)
+
+  def after_step(self, physics, random_state):
+    self.world.check_state(physics)
+    self.wall = self.laid_discs(physics)
+    fresh = self.wall[~self._ever_laid[self.wall]]
+    self._ever_laid[fresh] = True
+    self._new = len(fresh)
+
+  def laid_discs(self, physics):
+    """Indices of the discs now laid in the wall."""
+    xy = self.world.positions(physics)[:self.world.n_discs]
+    a, b = xy[self._ends[0]], xy[self._ends[1]]
+    axis = b - a
+    length = np.linalg.norm(axis)
+    rel = xy - a
+    t = rel @ axis / length
+    off = np.abs(rel[:, 0] * axis[1] - rel[:, 1] * axis[0]) / length
+    ok = self._material & (t > 0) & (t < length) & (off <= self._half_width)
+    if self._wall_type is not None:
+      ok &= self.world.types[:self.world.n_discs] == self._wall_type
+    held = self.world.held[self.world.held >= 0]
+    ok[held] = False
+    return np.flatnonzero(ok)
+
+  def get_reward(self, physics):
+    return [np.float64(self._new) for _ in self.scene.agents]
+
+  def should_terminate_episode(self, physics):
+    return len(self.wall) >= self.wall_length
+
+  def get_discount(self, physics):
+    return np.float64(0.0 if self.should_terminate_episode(physics) else 1.0)

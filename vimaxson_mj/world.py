@@ -1,0 +1,406 @@
+"""The DiscoTech world over a compiled MuJoCo model: colours, grasps, bodies and events.
+
+The MJCF gives the physics; this module keeps what the physics does not know (each
+disc's logical colour, who holds what, hunger, thirst and pain, the events of the last
+control step), turns the agents' actions into actuator commands and interactions, and
+synthesises every agent's senses once per control step.
+
+Objects are numbered discs first (layout order), then agents; "M" below is their count.
+"""
+
+import dataclasses
+import functools
+
+import numpy as np
+from dm_control.rl import control
+
+from vimaxson_mj import body
+from vimaxson_mj import entities
+from vimaxson_mj import layout as layout_lib
+from vimaxson_mj import motion
+from vimaxson_mj import senses as senses_lib
+from vimaxson_mj import vocabulary
+
+_N_MOTION = len(vocabulary.MOTION_ACTIONS)
+
+
+@dataclasses.dataclass
+class Senses:
+  """Every agent's senses at the end of one control step (leading axis: the agent)."""
+
+  vision: np.ndarray            # (A, 4T)
+  touching: np.ndarray          # (A, T)
+  holding: np.ndarray           # (A, T)
+  carry_bump: np.ndarray        # (A, T)
+  events: np.ndarray            # (A, A, I, T): observer, actor, interaction, type after
+  emotes: np.ndarray            # (A, A, 2): observer, actor, grin/grimace
+  others_visible: np.ndarray    # (A, A)
+  others_touching: np.ndarray   # (A, A, T)
+  others_holding: np.ndarray    # (A, A, T)
+  others_carry_bump: np.ndarray  # (A, A, T)
+  body: np.ndarray              # (A, 3)
+  performed: np.ndarray         # (A, I + 2)
+  touch: np.ndarray             # (M, M) bool object contacts
+  gap: np.ndarray               # (A, M) surface gaps
+
+  def observation(self, agent):
+    """The observation dict of `agent` (the keys of the observation contract)."""
+    return {key: getattr(self, key)[agent] for key in OBSERVATION_KEYS}
+
+
+OBSERVATION_KEYS = ('vision', 'touching', 'holding', 'carry_bump', 'events', 'emotes',
+                    'others_touching', 'others_holding', 'others_carry_bump',
+                    'others_visible', 'body', 'performed')
+
+
+@dataclasses.dataclass(frozen=True)
+class Event:
+  """An interaction performed by `actor` on disc `disc`; `sense_type` is the disc's after it."""
+
+  actor: int
+  interaction: int
+  disc: int
+  sense_type: int
+
+
+class World:
+  """Logical state and senses of DiscoTech, bound to one compiled physics."""
+
+  def __init__(self, layout, agents, discs, welds, control_timestep,
+               body_params=body.BodyParams()):
+    """`agents`, `discs`: the attached entities; `welds`: (A, N) weld elements or None."""
+    self.layout = layout
+    self.vocabulary = layout.vocabulary
+    self.agents, self.discs, self._welds = agents, discs, welds
+    self.control_timestep = control_timestep
+    self.body_params = body_params
+    v = self.vocabulary
+    self.n_agents, self.n_discs = len(agents), len(discs)
+    self.n_objects = self.n_agents + self.n_discs
+    self.n_types = len(v.sense_types)
+    self.n_actions = len(v.actions)
+    self._unit = motion.unit_length(layout.agent_radius)
+    self._handlers = {'pick_up': self._pick_up, 'drop': self._drop, 'eat': self._eat,
+                      'drink': self._drink}
+    for colour in v.palette:
+      self._handlers[f'colour_{colour}'] = functools.partial(self._colour, colour)
+    self._kinds = np.array([d.kind for d in discs] + ['agent'] * self.n_agents)
+    self.movable = np.array([not d.fixed for d in discs], dtype=bool)
+    self.radius = np.array([d.radius for d in discs] + [a.radius for a in agents])
+    self._initial_types = np.array(
+        [v.sense_type_index(d.sense_type) for d in discs]
+        + [v.sense_type_index('agent')] * self.n_agents)
+    self._cache_key = None
+    self._cache = None
+    self._reset_state()
+
+  def _reset_state(self):
+    """Initial colours, no grasps, initial bodies, no events."""
+    self.types = self._initial_types.copy()
+    self.held = np.full(self.n_agents, -1)
+    self.body = np.tile(np.asarray(self.body_params.initial, dtype=float),
+                        (self.n_agents, 1))
+    self.events = []
+    self.emote_events = []
+    self.performed = np.zeros((self.n_agents, len(self.vocabulary.interactions) + 2))
+    self.step_count = 0
+    self._cache_key = None
+
+  # ---- compile-time binding -------------------------------------------------------
+
+  def after_compile(self, physics):
+    """Caches the ids of every body, geom, joint, actuator and weld."""
+    bind = physics.bind
+    self._body_ids = np.array([bind(e.body).element_id for e in self.discs + self.agents])
+    geom_ids = np.array([bind(e.collision_geom).element_id
+                         for e in self.discs + self.agents])
+    self._geom_object = np.full(physics.model.ngeom, -1)
+    self._geom_object[geom_ids] = np.arange(self.n_objects)
+    self._visual_geoms = np.array([bind(d.visual_geom).element_id for d in self.discs])
+    self._disc_qpos = np.full((self.n_discs, 3), -1)
+    self._disc_dof = np.full((self.n_discs, 3), -1)
+    for i, d in enumerate(self.discs):
+      if not d.fixed:
+        self._disc_qpos[i] = bind(d.joints).qposadr
+        self._disc_dof[i] = bind(d.joints).dofadr
+    self._agent_qpos = np.array([bind(a.joints).qposadr for a in self.agents])
+    self._agent_dof = np.array([bind(a.joints).dofadr for a in self.agents])
+    self._thrust = np.array([bind(a.thrust).element_id for a in self.agents])
+    self._grip = np.array([bind(a.grip).element_id for a in self.agents])
+    self._yaw = np.array([bind(a.yaw).element_id for a in self.agents])
+    self._weld_ids = np.full((self.n_agents, self.n_discs), -1)
+    for a in range(self.n_agents):
+      for d in range(self.n_discs):
+        if self._welds[a][d] is not None:
+          self._weld_ids[a, d] = bind(self._welds[a][d]).element_id
+    self._fixed_body_pos = {i: bind(d.body).pos.copy() for i, d in enumerate(self.discs)
+                            if d.fixed}
+    self._cache_key = None
+
+  # ---- episodes -------------------------------------------------------------------
+
+  def initialize_episode(self, physics, random_state):
+    """Places discs and agents, resets colours, grasps and bodies."""
+    spawner = layout_lib.Spawner(self.layout, random_state)
+    disc_index = 0
+    positions = np.zeros((self.n_discs, 2))
+    scatter = []
+    for group, i in self.layout.discs:
+      radius = self.radius[disc_index]
+      if group.positions is not None:
+        positions[disc_index] = spawner.fixed(group.positions[i], radius)
+      else:
+        scatter.append((disc_index, group))
+      disc_index += 1
+    for index, group in scatter:
+      positions[index] = spawner.scatter(self.radius[index], group.region,
+                                         f'{group.kind} disc {index}')
+    for i, disc in enumerate(self.discs):
+      if disc.fixed:
+        physics.bind(disc.body).pos[:2] = positions[i]
+      else:
+        physics.data.qpos[self._disc_qpos[i]] = (positions[i][0], positions[i][1],
+                                                 random_state.uniform(-np.pi, np.pi))
+    for a in range(self.n_agents):
+      xy = spawner.scatter(self.radius[self.n_discs + a], self.layout.agent_region,
+                           f'agent {a}')
+      physics.data.qpos[self._agent_qpos[a]] = (xy[0], xy[1],
+                                                random_state.uniform(-np.pi, np.pi))
+    physics.data.qvel[:] = 0
+    physics.data.ctrl[:] = 0
+    physics.data.eq_active[:] = 0
+    self._reset_state()
+    physics.model.geom_rgba[self._visual_geoms] = [
+        entities.rgba_of(d.kind, d.colour) for d in self.discs]
+    physics.forward()
+
+  # ---- actions ----------------------------------------------------------------------
+
+  def check_actions(self, actions):
+    """Returns the actions as an (A, n_actions) array; ValueError names what is wrong."""
+    if isinstance(actions, np.ndarray) and actions.ndim == 2:
+      actions = list(actions)
+    if not isinstance(actions, (list, tuple)) or len(actions) != self.n_agents:
+      raise ValueError(f'expected a list of {self.n_agents} per-agent actions, got '
+                       f'{type(actions).__name__} of length {len(actions) if hasattr(actions, "__len__") else "?"}')
+    out = np.empty((self.n_agents, self.n_actions))
+    for a, action in enumerate(actions):
+      action = np.asarray(action, dtype=float)
+      if action.shape != (self.n_actions,):
+        raise ValueError(f'agent {a}: action has shape {action.shape}, expected '
+                         f'({self.n_actions},) = {list(self.vocabulary.actions)}')
+      if not np.all(np.isfinite(action)):
+        bad = [self.vocabulary.actions[i] for i in np.flatnonzero(~np.isfinite(action))]
+        raise ValueError(f'agent {a}: action is not finite in {bad}')
+      out[a] = action
+    return out
+
+  def apply_actions(self, physics, actions, random_state):
+    """Sets the drive commands, performs triggered interactions, advances the bodies."""
+    actions = self.check_actions(actions)
+    current = self.senses(physics)
+    self.events, self.emote_events = [], []
+    self.performed[:] = 0
+    turn, forward = motion.net_motion(motion.clip_command(actions[:, :_N_MOTION]))
+    physics.data.ctrl[self._thrust] = forward * self._unit / self.control_timestep
+    physics.data.ctrl[self._yaw] = np.radians(turn) / self.control_timestep
+    physics.data.ctrl[self._grip] = 0.0
+    triggers = actions[:, _N_MOTION:] > vocabulary.TRIGGER_THRESHOLD
+    for a in range(self.n_agents):
+      if triggers[a].any():
+        self._interact(physics, a, triggers[a], current, random_state)
+    sharp = self.vocabulary.sense_type_index('sharp')
+    body.drift(self.body, self.body_params, current.touching[:, sharp])
+    self.step_count += 1
+    self._cache_key = None
+
+  def _touched_discs(self, agent, current, kinds=None):
+    """Discs `agent` touches (not the one it holds), closest first, optionally of `kinds`."""
+    row = current.touch[self.n_discs + agent, :self.n_discs].copy()
+    if self.held[agent] >= 0:
+      row[self.held[agent]] = False
+    if kinds is not None:
+      row &= np.isin(self._kinds[:self.n_discs], kinds)
+    touched = np.flatnonzero(row)
+    return touched[np.argsort(current.gap[agent, touched])]
+
+  def _interact(self, physics, a, triggers, current, random_state):
+    """Performs agent `a`'s triggered interactions and emotes, in vocabulary order."""
+    names = self.vocabulary.interactions
+    for i, name in enumerate(names):
+      if not triggers[i]:
+        continue
+      done = self._handlers[name](physics, a, current, random_state)
+      if done is not None:
+        self.performed[a, i] = 1
+        self.events.append(Event(a, i, done, int(self.types[done])))
+    for e in range(len(vocabulary.EMOTES)):
+      if triggers[len(names) + e]:
+        self.performed[a, len(names) + e] = 1
+        self.emote_events.append((a, e))
+
+  def _pick_up(self, physics, a, current, random_state):
+    """Welds the closest touched free movable disc to agent `a`, at its current pose."""
+    if self.held[a] >= 0:
+      return None
+    for d in self._touched_discs(a, current):
+      if self.movable[d] and not np.any(self.held == d):
+        self._set_weld(physics, a, d)
+        self.held[a] = d
+        if self._kinds[d] == 'sharp':
+          self.body[a, body.PAIN] = min(
+              1.0, self.body[a, body.PAIN] + self.body_params.pick_up_sharp_pain)
+        return d
+    return None
+
+  def _set_weld(self, physics, a, d):
+    """Switches on the a-d weld with the current relative pose, so the disc does not jump."""
+    eq = self._weld_ids[a, d]
+    b1, b2 = self._body_ids[self.n_discs + a], self._body_ids[d]
+    data = physics.data
+    p1, p2 = data.xpos[b1], data.xpos[b2]
+    q1, q2 = data.xquat[b1], data.xquat[b2]
+    q1_inv = np.array([q1[0], -q1[1], -q1[2], -q1[3]])
+    relpos = data.xmat[b1].reshape(3, 3).T @ (p2 - p1)
+    relquat = np.empty(4)
+    _quat_mul(q1_inv, q2, relquat)
+    # eq_data of a weld: anchor (3, in body2's frame), relpose (pos 3 + quat 4), torquescale.
+    physics.model.eq_data[eq, 0:3] = 0.0
+    physics.model.eq_data[eq, 3:6] = relpos
+    physics.model.eq_data[eq, 6:10] = relquat
+    physics.data.eq_active[eq] = 1
+
+  def _release(self, physics, a):
+    """Switches off agent `a`'s weld; returns the disc it held."""
+    d = self.held[a]
+    physics.data.eq_active[self._weld_ids[a, d]] = 0
+    self.held[a] = -1
+    return d
+
+  def _drop(self, physics, a, current, random_state):
+    """Releases the held disc."""
+    return self._release(physics, a) if self.held[a] >= 0 else None
+
+  def _colour(self, colour, physics, a, current, random_state):
+    """Colours the held disc, else the closest touched material disc."""
+    if self.held[a] >= 0 and self._kinds[self.held[a]] == 'material':
+      d = self.held[a]
+    else:
+      touched = [t for t in self._touched_discs(a, current, ('material',))
+                 if self.movable[t]]
+      if not touched:
+        return None
+      d = touched[0]
+    self.types[d] = self.vocabulary.sense_type_index(colour)
+    physics.model.geom_rgba[self._visual_geoms[d]] = vocabulary.COLOUR_RGBA[colour]
+    return d
+
+  def _eat(self, physics, a, current, random_state):
+    """Eats the closest touched food: hunger falls, the food reappears elsewhere."""
+    touched = self._touched_discs(a, current, ('food',))
+    if not len(touched):
+      return None
+    d = touched[0]
+    for holder in np.flatnonzero(self.held == d):
+      self._release(physics, holder)
+    self.body[a, body.HUNGER] = max(0.0, self.body[a, body.HUNGER]
+                                    - self.body_params.eat_relief)
+    self._respawn(physics, d, random_state)
+    return d
+
+  def _drink(self, physics, a, current, random_state):
+    """Drinks from the closest touched water: thirst falls."""
+    touched = self._touched_discs(a, current, ('water',))
+    if not len(touched):
+      return None
+    self.body[a, body.THIRST] = max(0.0, self.body[a, body.THIRST]
+                                    - self.body_params.drink_relief)
+    return touched[0]
+
+  def _respawn(self, physics, d, random_state):
+    """Moves movable disc `d` to a random free place."""
+    spawner = layout_lib.Spawner(self.layout, random_state)
+    xy = physics.data.xpos[self._body_ids, :2]
+    for i in range(self.n_objects):
+      if i != d:
+        spawner.add(xy[i], self.radius[i])
+    new = spawner.scatter(self.radius[d], what=f'respawned disc {d}')
+    physics.data.qpos[self._disc_qpos[d, :2]] = new
+    physics.data.qvel[self._disc_dof[d]] = 0
+
+  # ---- senses ---------------------------------------------------------------------
+
+  def positions(self, physics):
+    """(M, 2) positions of every object, discs then agents."""
+    return physics.data.xpos[self._body_ids, :2]
+
+  def headings(self, physics):
+    """(A,) headings of the agents in radians."""
+    xmat = physics.data.xmat[self._body_ids[self.n_discs:]]
+    return np.arctan2(xmat[:, 3], xmat[:, 0])
+
+  def senses(self, physics):
+    """Every agent's senses for the current physics state (computed once per state)."""
+    key = (self.step_count, physics.data.time)
+    if self._cache_key != key:
+      self._cache = self._compute_senses(physics)
+      self._cache_key = key
+    return self._cache
+
+  def _compute_senses(self, physics):
+    """Synthesises vision, touch, events and body signals from the MuJoCo state."""
+    na, nd, nt = self.n_agents, self.n_discs, self.n_types
+    xy = self.positions(physics)
+    heading = self.headings(physics)
+    distance, bearing = senses_lib.relative_geometry(xy[nd:], heading, xy)
+    gap = distance - self.radius[None, nd:].T - self.radius[None, :]
+    type_onehot = self.types[None, :] == np.arange(nt)[:, None]       # (T, M)
+    visible = np.ones((na, self.n_objects), dtype=bool)
+    visible[np.arange(na), nd + np.arange(na)] = False
+    holding = self.held >= 0
+    visible[np.flatnonzero(holding), self.held[holding]] = False
+    vision = senses_lib.vision(gap, bearing, visible, type_onehot, self.layout.range)
+    contact = physics.data.contact
+    touch = senses_lib.contact_matrix(np.asarray(contact.geom).reshape(-1, 2),
+                                      self._geom_object, self.n_objects)
+    touching, holding_t, carry_bump = senses_lib.tactile(touch, nd, self.held, type_onehot)
+    in_view = senses_lib.in_field_of_view(bearing)                   # (A, M)
+    in_view[np.arange(na), nd + np.arange(na)] = True
+    agents_in_view = in_view[:, nd:].astype(float)                   # (A, A)
+    events = np.zeros((na, na, len(self.vocabulary.interactions), nt))
+    for ev in self.events:
+      seers = in_view[:, ev.disc].copy()
+      seers[ev.actor] = True
+      events[seers, ev.actor, ev.interaction, ev.sense_type] = 1.0
+    emotes = np.zeros((na, na, len(vocabulary.EMOTES)))
+    for actor, e in self.emote_events:
+      emotes[in_view[:, nd + actor], actor, e] = 1.0
+    seen = agents_in_view[:, :, None]
+    return Senses(
+        vision=vision, touching=touching, holding=holding_t, carry_bump=carry_bump,
+        events=events, emotes=emotes, others_visible=agents_in_view,
+        others_touching=seen * touching[None], others_holding=seen * holding_t[None],
+        others_carry_bump=seen * carry_bump[None], body=self.body.copy(),
+        performed=self.performed.copy(), touch=touch, gap=gap)
+
+  def check_state(self, physics):
+    """Raises PhysicsError when the simulation has diverged."""
+    data = physics.data
+    if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
+      raise control.PhysicsError(
+          f'physics diverged at t={data.time:.3f}s: qpos/qvel hold NaN or inf')
+    limit = 100.0 * self.layout.arena_half_size
+    if np.any(np.abs(data.qvel) > limit / self.control_timestep):
+      raise control.PhysicsError(
+          f'physics diverged at t={data.time:.3f}s: velocity beyond '
+          f'{limit / self.control_timestep:.0f} (max |qvel| = {np.abs(data.qvel).max():.3g})')
+
+
+def _quat_mul(a, b, out):
+  """Hamilton product a * b of (w, x, y, z) quaternions into `out`."""
+  aw, ax, ay, az = a
+  bw, bx, by, bz = b
+  out[:] = (aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw)

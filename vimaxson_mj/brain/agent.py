@@ -1,0 +1,280 @@
+"""A VI-MAXSON agent: the seven networks of Figure 1, its modes, and one control step.
+
+Modes (paper section 5):
+
+* ``observe``: the follow-the-teacher network moves the agent; the Detection-Model makes
+  the teacher's detection state the agent's D; every seen event of the teacher runs
+  Algorithm 1 (through the Interaction-Model) on the selected un-used goal; no own
+  interactions are emitted (the Interaction-Model's activation of the interaction output
+  nodes serves learning only); Policy off.
+* ``imitate``: own detection state; goals from the Sequence Network; movement from the
+  Policy Network, which learns (section 3); interactions from the Interaction Network;
+  sequence learning off.
+* ``perform``: as imitate with every weight fixed (no learning at all): the teacher.
+
+Value learning from drives and vicarious learning run in ``observe`` and ``imitate``.
+
+One step (``act``): detect own state -> drive/vicarious Value learning and emotes ->
+(observe) teacher state and Algorithm 1 | (imitate/perform) goals G = S[d] + drives (+
+Vicarious), Policy learning on the last step's reinforcement, Policy forward pass, wander
+when idle -> action vector.
+
+Model choices (see brain/README.md): a goal node is *active* when its activation exceeds
+``GOAL_ACTIVE`` = 0.05; with no active goal, or when the Policy output is below
+``IDLE_OUTPUT`` = 0.05 on every movement node, the agent wanders (``wander``) and the step
+is not credited to the Policy. Exploration noise: each movement output gets ``noise`` x
+U(0, 1) added (learner 0.25, teacher 0.05) before the maximally responding output is
+chosen and the output is clipped and scaled to the action.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from vimaxson_mj.brain import adapter as adapter_lib
+from vimaxson_mj.brain import detection as detection_lib
+from vimaxson_mj.brain import follow as follow_lib
+from vimaxson_mj.brain import interaction as interaction_lib
+from vimaxson_mj.brain import models as models_lib
+from vimaxson_mj.brain import nodes as nodes_lib
+from vimaxson_mj.brain import policy as policy_lib
+from vimaxson_mj.brain import sequence as sequence_lib
+from vimaxson_mj.brain import value as value_lib
+from vimaxson_mj.brain import vicarious as vicarious_lib
+from vimaxson_mj.brain import wander as wander_lib
+
+MODES = ('observe', 'imitate', 'perform')
+GOAL_ACTIVE = 0.05
+IDLE_OUTPUT = 0.05
+LEARNER_NOISE = 0.25
+TEACHER_NOISE = 0.05
+INITIAL_POLICY_MAX = 0.1
+
+
+@dataclasses.dataclass
+class Params:
+  """Tunable constants of one agent's step (defaults are the documented model choices)."""
+
+  policy_rate: float = policy_lib.POLICY_RATE
+  noise: float = LEARNER_NOISE
+  large_change: float = value_lib.LARGE_CHANGE
+  goal_active: float = GOAL_ACTIVE
+  idle_output: float = IDLE_OUTPUT
+  follow_distance: float = follow_lib.FOLLOW_DISTANCE
+
+
+class Networks:
+  """The seven networks of Figure 1 plus the follow-the-teacher network, by name."""
+
+  NAMES = ('policy', 'value', 'detection', 'interaction', 'sequence', 'interaction_model',
+           'detection_model')
+
+  def __init__(self, nodes, policy=None):
+    """Fresh networks over `nodes`: learned ones zero (or the given Policy weights)."""
+    self.policy = policy_lib.Policy(nodes, policy)
+    self.value = value_lib.Value(nodes)
+    self.detection = detection_lib.Detection(nodes)
+    self.interaction = interaction_lib.Interaction(nodes)
+    self.sequence = sequence_lib.Sequence(nodes)
+    self.interaction_model = models_lib.InteractionModel(nodes)
+    self.detection_model = models_lib.DetectionModel(nodes)
+
+  def __iter__(self):
+    """Iterates over (name, network) pairs."""
+    return ((n, getattr(self, n)) for n in self.NAMES)
+
+  def describe(self):
+    """Text listing of the learned networks' non-zero weights (Figure 7; Policy omitted)."""
+    return '\n'.join(getattr(self, n).describe() for n in ('sequence', 'interaction', 'value'))
+
+
+class Agent:
+  """One agent's brain: networks, mode, and the per-step state of its learning rules."""
+
+  def __init__(self, nodes, index, rng, mode='perform', teacher=None, params=None,
+               policy=None):
+    """An agent with zero learned weights (Policy `policy` if given) in `mode`."""
+    if not isinstance(rng, np.random.Generator):
+      raise ValueError(f'rng must be a numpy.random.Generator, got {type(rng).__name__}')
+    self.nodes, self.index, self.rng = nodes, index, rng
+    self.vocabulary = nodes.vocabulary
+    self.params = params or Params()
+    self.networks = Networks(nodes, policy)
+    self.adapter = adapter_lib.Adapter(self.vocabulary, index)
+    if teacher is not None and not (0 <= teacher < self.vocabulary.n_agents
+                                    and teacher != index):
+      raise ValueError(f'teacher index {teacher} must be another of the '
+                       f'{self.vocabulary.n_agents} agents (this agent is {index})')
+    self.teacher = teacher
+    self.learner = sequence_lib.SequenceLearner(nodes)
+    n_types = len(self.vocabulary.sense_types)
+    self.vicarious = vicarious_lib.VicariousNode(self.vocabulary.n_agents, n_types)
+    n_sensors, n_goals = len(nodes.sensors), len(nodes.goals)
+    self.goals = np.zeros(n_goals)
+    self._vic = nodes.goal(nodes_lib.VICARIOUS)
+    self._agent_sensors = self.vocabulary.vision_slice('agent')
+    self._prev_sensors = np.zeros(n_sensors)
+    self._prev_drives = None
+    self._reinf = np.zeros(n_sensors)
+    self._motion = np.zeros(3)
+    self._no_interaction = np.zeros(len(nodes.interactions))
+    self._credit = None          # (goal, output) of the last policy-driven movement
+    self.detection = 0           # the agent's D (teacher's state while observing)
+    self.own_detection = 0
+    self.active_goal = None
+    self.motion_source = 'none'
+    self._mode = None
+    self.mode = mode
+
+  # -- modes ---------------------------------------------------------------------------
+
+  @property
+  def mode(self):
+    """Current mode: 'observe', 'imitate' or 'perform'."""
+    return self._mode
+
+  @mode.setter
+  def mode(self, mode):
+    """Switches mode; entering 'observe' selects a random un-used goal (Algorithm 1 step 1)."""
+    if mode not in MODES:
+      raise ValueError(f'unknown mode {mode!r}: modes are {list(MODES)}')
+    if mode == 'observe' and self.teacher is None:
+      raise ValueError('observe mode needs a teacher index (Agent(..., teacher=k))')
+    if mode == self._mode:
+      return
+    self._mode = mode
+    self._credit = None
+    if mode == 'observe':
+      n = self.networks
+      self.learner.select(self.rng, n.sequence.weights, n.value.weights)
+    else:
+      self.learner.stop()
+
+  # -- one step ------------------------------------------------------------------------
+
+  def act(self, observation):
+    """Reads this agent's observation dict and returns its action vector."""
+    p = self.adapter.percept(observation)
+    n, nodes = self.networks, self.nodes
+    learning = self._mode != 'perform'
+    self.own_detection = n.detection.detect(p.touching, p.holding, p.carry_bump)
+    grin, grimace = self._drives_and_vicarious(p, learning)
+    if self._mode == 'observe':
+      motion, inter = self._observe(p), self._no_interaction
+    else:
+      motion, inter = self._pursue(p)
+    self._prev_sensors[:] = p.vision
+    return self.adapter.action(motion, inter, grin, grimace)
+
+  def _drives_and_vicarious(self, p, learning):
+    """Drive goals from the body, event-based and vicarious Value learning, emotes."""
+    drives = p.body
+    delta = drives - (drives if self._prev_drives is None else self._prev_drives)
+    self._prev_drives = drives.copy()
+    own = p.events[self.index]
+    own_event = own.any()
+    v = self.networks.value.weights
+    thr = self.params.large_change
+    if learning and own_event:
+      mask = value_lib.sensor_mask((own > 0.5).any(axis=0))
+      for k in range(len(nodes_lib.DRIVES)):
+        value_lib.value_learning(v, k, delta[k], mask, thr)
+    grin, grimace = vicarious_lib.emotes(delta, own_event, thr)
+    vic_delta, types = self.vicarious.update(p.events, p.emotes, self.index)
+    if learning and types is not None:
+      value_lib.value_learning(v, self._vic, vic_delta, value_lib.sensor_mask(types), thr)
+    return grin, grimace
+
+  def _observe(self, p):
+    """Observe mode: Detection-Model, Algorithm 1 on the teacher's events, follow."""
+    n, t = self.networks, self.teacher
+    state = n.detection_model.forward(p.others_touching[t], p.others_holding[t],
+                                      p.others_carry_bump[t], p.others_visible[t] > 0.5)
+    events = p.events[t]
+    if events.any():
+      a = n.interaction_model.forward(events)
+      mask = value_lib.sensor_mask((events > 0.5).any(axis=0))
+      self.learner.on_event(self.rng, n.sequence, n.interaction, n.value, a, mask)
+    self.learner.history.update(state)
+    self.detection = state
+    g = self.goals
+    g[:] = 0.0
+    g[:len(nodes_lib.DRIVES)] = p.body
+    if self.learner.goal is not None:
+      g[self.learner.goal] = 1.0
+    self.active_goal = self.learner.goal
+    self.motion_source = 'follow'
+    return follow_lib.follow(p.vision[self._agent_sensors], self._motion,
+                             self.params.follow_distance)
+
+  def _pursue(self, p):
+    """Imitate/perform: goals from the Sequence Network, Policy (learning), interactions."""
+    n, d = self.networks, self.own_detection
+    self.detection = d
+    g = self.goals
+    np.copyto(g, n.sequence.forward(d))
+    g[:len(nodes_lib.DRIVES)] += p.body
+    if n.value.weights[self._vic].any():
+      g[self._vic] += self.vicarious.level
+    if self._mode == 'imitate' and self._credit is not None:
+      goal, out = self._credit
+      policy_lib.reinforcement(n.value.weights[goal], self._prev_sensors, p.vision,
+                               self._reinf)
+      policy_lib.policy_learning(n.policy.weights, self._reinf, goal, out,
+                                 self.params.policy_rate)
+    self._credit = None
+    best = int(g.argmax())
+    if g[best] <= self.params.goal_active:
+      self.active_goal = None
+      return self._wander(), n.interaction.forward(d)
+    self.active_goal = best
+    out = n.policy.forward(p.vision, g)
+    if out.max() < self.params.idle_output:
+      return self._wander(), n.interaction.forward(d)
+    motion = self._motion
+    np.add(out, self.params.noise * self.rng.random(3), out=motion)
+    self._credit = (best, int(motion.argmax()))
+    self.motion_source = 'policy'
+    return motion, n.interaction.forward(d)
+
+  def _wander(self):
+    """Innate wander movement (no credit to the Policy)."""
+    self.motion_source = 'wander'
+    return wander_lib.wander(self.rng, self._motion)
+
+  # -- inspection and storage ------------------------------------------------------------
+
+  def state_summary(self):
+    """Dict for overlays: mode, detection state, own detection, active and learning goal."""
+    nodes = self.nodes
+    name = lambda i: None if i is None or i < 0 else nodes.detection[i]
+    goal = lambda i: None if i is None else nodes.goals[i]
+    return {'mode': self._mode, 'detection': name(self.detection),
+            'own_detection': name(self.own_detection), 'goal': goal(self.active_goal),
+            'learning_goal': goal(self.learner.goal), 'motion': self.motion_source}
+
+  def figure8(self, goal, sense_type='brown'):
+    """The 12 Policy weights of Figures 8-9 from `sense_type`'s sensors through `goal`."""
+    return self.networks.policy.figure8(goal, sense_type)
+
+  def save(self, path):
+    """Saves this agent's weights (with node names) to the .npz file `path`."""
+    from vimaxson_mj.brain import storage
+    storage.save(path, {'agent': self})
+
+  def load(self, path):
+    """Loads weights saved by `save`; ValueError says which names or shapes differ."""
+    from vimaxson_mj.brain import storage
+    storage.load(path, {'agent': self})
+
+
+def make_learner(vocabulary, rng, index=1, teacher=0, n_unused=nodes_lib.MIN_UNUSED_GOALS,
+                 mode='observe', params=None):
+  """A learner as in section 5: Policy weights uniform in [0, 0.1), all else 0."""
+  if n_unused < nodes_lib.MIN_UNUSED_GOALS:
+    raise ValueError(f'a learner needs at least {nodes_lib.MIN_UNUSED_GOALS} un-used goal '
+                     f'nodes, got {n_unused}')
+  nodes = nodes_lib.Nodes(vocabulary, n_unused=n_unused)
+  shape = (len(nodes.sensors), len(nodes.goals), len(nodes.outputs))
+  policy = rng.uniform(0.0, INITIAL_POLICY_MAX, shape)
+  return Agent(nodes, index, rng, mode=mode, teacher=teacher, params=params, policy=policy)

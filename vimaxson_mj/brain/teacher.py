@@ -1,0 +1,95 @@
+"""Teachers built from a goal sequence given as data (paper section 5, design.md).
+
+A ``GoalSequence`` is two tables over detection-node names: detection state -> the sense
+type to approach (a goal), and detection state -> the interaction to perform (vocabulary
+name, e.g. ``pick_up``, ``colour_brown``). ``make_teacher`` turns one into an agent in
+``perform`` mode whose Sequence, Interaction and Value weights encode it and whose Policy
+has hand-set weights for every approach goal; any sequence over the palette (or food,
+water, sharp) needs no code change. Nothing of the learner knows these tables.
+
+Hand-set approach weights (model choice) for goal ``Approach_X``, all others 0:
+
+* ``XAL -> Turn_Left`` = ``XAR -> Turn_Right`` = 1 (turn toward the side the disc is on);
+* ``XDL -> Turn_Left`` = ``XDR -> Turn_Right`` = 1 (turn harder when close, so a near disc
+  seen at the side is not circled);
+* ``XAL -> Move_Forward`` = ``XAR -> Move_Forward`` = 0.5 and ``XDL -> Move_Forward`` =
+  ``XDR -> Move_Forward`` = 0.25 (move forward the more the disc is ahead, and when near).
+
+This is the pattern the learner ends with in Figures 8-9 (angle and distance weights to
+the same-side turn) plus forward drive; a teacher in the kinematic test world reaches a
+disc from any start in view. Value ``Approach_X <-> X sensors`` = +1.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from vimaxson_mj.brain import agent as agent_lib
+from vimaxson_mj.brain import nodes as nodes_lib
+
+#: Hand-set approach weights: (sensor offset in DL, AL, DR, AR order, output index, w).
+APPROACH_WEIGHTS = (
+    (1, 0, 1.0), (3, 1, 1.0),        # angle -> same-side turn
+    (0, 0, 1.0), (2, 1, 1.0),        # distance -> same-side turn
+    (1, 2, 0.5), (3, 2, 0.5),        # angle -> forward
+    (0, 2, 0.25), (2, 2, 0.25),      # distance -> forward
+)
+
+
+@dataclasses.dataclass(frozen=True)
+class GoalSequence:
+  """A goal sequence: (detection state, sense type to approach) and (state, interaction)."""
+
+  goals: tuple
+  interactions: tuple
+
+  def __post_init__(self):
+    object.__setattr__(self, 'goals', tuple(tuple(x) for x in self.goals))
+    object.__setattr__(self, 'interactions', tuple(tuple(x) for x in self.interactions))
+    states = [s for s, _ in self.goals]
+    if len(set(states)) != len(states):
+      raise ValueError(f'a detection state has two goals in {self.goals}')
+    states = [s for s, _ in self.interactions]
+    if len(set(states)) != len(states):
+      raise ValueError(f'a detection state has two interactions in {self.interactions}')
+
+  def targets(self):
+    """Distinct sense types approached, in order of first appearance."""
+    return tuple(dict.fromkeys(t for _, t in self.goals))
+
+
+#: The wall sequence of section 5 (design.md).
+WALL_SEQUENCE = GoalSequence(
+    goals=(('Null', 'red'), ('Holding_Red', 'brown'), ('Holding_Brown', 'green')),
+    interactions=(('Touching_Red', 'pick_up'), ('Carry_Bump_Brown', 'colour_brown'),
+                  ('Carry_Bump_Green', 'colour_green'), ('Holding_Green', 'drop')))
+
+
+def set_approach_policy(policy, goal, sense_type):
+  """Writes the hand-set approach weights for `sense_type` through goal node `goal`."""
+  g = policy.nodes.goal(goal)
+  base = policy.nodes.sensors_of(sense_type).start
+  for offset, out, w in APPROACH_WEIGHTS:
+    policy.weights[base + offset, g, out] = w
+
+
+def make_teacher(sequence, vocabulary, rng, index=0, params=None):
+  """A teacher agent (mode 'perform') whose networks encode `sequence`."""
+  if not isinstance(sequence, GoalSequence):
+    raise ValueError(f'sequence must be a GoalSequence, got {type(sequence).__name__}')
+  nodes = nodes_lib.Nodes(vocabulary, approach=sequence.targets(), n_unused=0)
+  params = params or agent_lib.Params(noise=agent_lib.TEACHER_NOISE)
+  teacher = agent_lib.Agent(nodes, index, rng, mode='perform', params=params)
+  n = teacher.networks
+  for target in sequence.targets():
+    goal = nodes_lib.approach_goal(target)
+    set_approach_policy(n.policy, goal, target)
+    n.value.set_type(goal, target, 1.0)
+  for state, target in sequence.goals:
+    n.sequence.table.set(state, nodes_lib.approach_goal(target), 1.0)
+  for state, action in sequence.interactions:
+    if action not in vocabulary.interactions:
+      raise ValueError(f'unknown interaction {action!r} for state {state!r}: valid are '
+                       f'{list(vocabulary.interactions)}')
+    n.interaction.table.set(state, nodes_lib.node_name(action), 1.0)
+  return teacher

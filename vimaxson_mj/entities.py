@@ -5,13 +5,16 @@ Each loads its MJCF from assets/xml and names its parts as cached properties.
 
 from dm_control import composer
 
-from vimaxson_mj import assets
+from vimaxson_mj import mjcf_files
 from vimaxson_mj import names
 from vimaxson_mj import vocabulary
 
 _WALL_THICKNESS = 0.05
 _WALL_HALF_HEIGHT = 0.06
-_CAMERA_MARGIN = 1.08  # the top-down camera frames the arena with this slack.
+_CAMERA_MARGIN = 1.08
+#: Contact margin of every agent and disc (metres): a pair touches, and pushes, once
+#: its surfaces are closer than the sum of their margins.
+TOUCH_MARGIN = 0.003  # the top-down camera frames the arena with this slack.
 
 
 class Arena(composer.Arena):
@@ -19,7 +22,7 @@ class Arena(composer.Arena):
 
   def _build(self, half_size=2.0, name='discotech', xml_dir=None):
     """Loads arena.xml and sizes floor, walls and cameras for `half_size` metres."""
-    self._mjcf_root = assets.load(names.ARENA_XML, xml_dir)
+    self._mjcf_root = mjcf_files.load(names.ARENA_XML, xml_dir)
     self._mjcf_root.model = name
     self._half_size = half_size
     floor = self._mjcf_root.find('geom', names.FLOOR)
@@ -63,11 +66,11 @@ class Agent(composer.Entity):
   def _build(self, name, radius=0.12, marker_rgba=(1, 1, 1, 1), max_speed=2.0,
              max_yaw_rate=3.0, xml_dir=None):
     """Loads agent.xml, scales it to `radius` and sets the servo ranges."""
-    self._mjcf_root = assets.load(names.AGENT_XML, xml_dir)
+    self._mjcf_root = mjcf_files.load(names.AGENT_XML, xml_dir)
     self._mjcf_root.model = name
     scale = radius / 0.12
     self.collision_geom.size = (radius,)
-    self.collision_geom.margin = self.collision_geom.gap = 0.006 * scale
+    self.collision_geom.margin = TOUCH_MARGIN
     self.collision_geom.mass = 4.5 * scale ** 2
     self._mjcf_root.find('geom', names.AGENT_SHELL).size = (radius, 0.05)
     self.marker_geom.size = (0.58 * radius, 0.052)
@@ -124,10 +127,11 @@ class Disc(composer.Entity):
   def _build(self, name, kind, colour=None, radius=0.08, fixed=False, damping=1.5,
              mass=0.5, xml_dir=None):
     """Loads disc.xml, scales it to `radius` and removes the joints of a fixed disc."""
-    self._mjcf_root = assets.load(names.DISC_XML, xml_dir)
+    self._mjcf_root = mjcf_files.load(names.DISC_XML, xml_dir)
     self._mjcf_root.model = name
     self.kind, self.colour, self.fixed = kind, colour, fixed
     self.collision_geom.size = (radius,)
+    self.collision_geom.margin = TOUCH_MARGIN
     self.visual_geom.size = (radius, 0.04)
     self.visual_geom.rgba = rgba_of(kind, colour)
     if fixed:

@@ -36,37 +36,36 @@ def in_field_of_view(bearing):
   return np.abs(bearing) <= HALF_FIELD
 
 
-def vision(gap, bearing, visible, type_onehot, sensor_range):
+def vision(gap, bearing, seen, types, n_types, sensor_range):
   """The bilateral vision sensors of every agent.
 
   Args:
     gap: (A, M) surface-to-surface distances from each agent to each object.
     bearing: (A, M) bearings of the objects.
-    visible: (A, M) bool, objects each agent may see (not itself, not what it holds).
-    type_onehot: (T, M) bool, the sense type of each object.
+    seen: (A, M) bool, objects each agent sees: in its field of view, not itself, not
+      what it holds.
+    types: (M,) sense-type index of each object.
+    n_types: number of sense types T.
     sensor_range: the gap at which the distance activation reaches 0.
 
   Returns:
     (A, 4 * T) activations, type-major in DL, AL, DR, AR order.
   """
-  n_agents, n_types = gap.shape[0], type_onehot.shape[0]
-  seen = visible & in_field_of_view(bearing)
-  left = bearing > 0
-  sides = np.stack([seen & left, seen & ~left], axis=1)           # (A, 2, M)
-  mask = sides[:, :, None, :] & type_onehot[None, None, :, :]      # (A, 2, T, M)
-  masked_gap = np.where(mask, gap[:, None, None, :], np.inf)
-  closest = np.argmin(masked_gap, axis=-1)                         # (A, 2, T)
-  found = np.take_along_axis(mask, closest[..., None], -1)[..., 0]
-  closest_gap = np.take_along_axis(masked_gap, closest[..., None], -1)[..., 0]
-  closest_bearing = np.take_along_axis(
-      np.broadcast_to(bearing[:, None, None, :], mask.shape), closest[..., None], -1)[..., 0]
-  distance_act = np.where(found, np.clip(1.0 - closest_gap / sensor_range, 0.0, 1.0), 0.0)
-  angle_act = np.where(found, 1.0 - np.abs(closest_bearing) / HALF_FIELD, 0.0)
-  out = np.empty((n_agents, n_types, 4))
-  out[:, :, 0] = distance_act[:, 0]
-  out[:, :, 1] = angle_act[:, 0]
-  out[:, :, 2] = distance_act[:, 1]
-  out[:, :, 3] = angle_act[:, 1]
+  n_agents = gap.shape[0]
+  agent, obj = np.nonzero(seen)
+  # One bin per (agent, type, side); side 0 = left (bearing > 0), 1 = right.
+  bins = (agent * n_types + types[obj]) * 2 + (bearing[agent, obj] <= 0)
+  g = gap[agent, obj]
+  closest = np.full(n_agents * n_types * 2, np.inf)
+  np.minimum.at(closest, bins, g)
+  winner = g == closest[bins]
+  angle = np.zeros_like(closest)
+  angle[bins[winner]] = bearing[agent[winner], obj[winner]]
+  found = np.isfinite(closest)
+  out = np.zeros((closest.size, 2))
+  out[found, 0] = 1.0 - closest[found] / sensor_range
+  out[found, 1] = 1.0 - np.abs(angle[found]) / HALF_FIELD
+  np.clip(out, 0.0, 1.0, out=out)
   return out.reshape(n_agents, 4 * n_types)
 
 
@@ -82,25 +81,26 @@ def contact_matrix(contact_geoms, geom_object, n_objects):
   return touching
 
 
-def tactile(touch, n_discs, held, type_onehot):
+def tactile(touch, n_discs, held, types, onehot):
   """Touching, holding and carry-bump signals per agent, each (A, T).
 
   Args:
     touch: (M, M) object contact matrix; objects are the discs then the agents.
     n_discs: how many of the objects are discs.
     held: (A,) index of the disc each agent holds, -1 for none.
-    type_onehot: (T, M) bool, the sense type of each object.
+    types: (M,) sense-type index of each object.
+    onehot: (M, T) float one-hot of `types`.
   """
-  n_agents = len(held)
-  agent_rows = touch[n_discs:n_discs + n_agents].copy()           # (A, M)
-  holding = held >= 0
-  agent_rows[np.flatnonzero(holding), held[holding]] = False      # a held disc is not touched
-  onehot = type_onehot.T.astype(float)                            # (M, T)
-  touching = (agent_rows @ onehot) > 0
-  holding_types = np.zeros((n_agents, onehot.shape[1]))
-  holding_types[holding] = onehot[held[holding]]
-  bump_rows = np.zeros_like(agent_rows)
-  bump_rows[holding] = touch[held[holding]]
-  bump_rows[np.flatnonzero(holding), n_discs + np.flatnonzero(holding)] = False
-  carry_bump = (bump_rows @ onehot) > 0
-  return touching.astype(float), holding_types, carry_bump.astype(float)
+  n_agents, n_types = len(held), onehot.shape[1]
+  rows = touch[n_discs:n_discs + n_agents].astype(float)           # (A, M)
+  holders = np.flatnonzero(held >= 0)
+  holding = np.zeros((n_agents, n_types))
+  carry_bump = np.zeros((n_agents, n_types))
+  if holders.size:
+    discs = held[holders]
+    rows[holders, discs] = 0.0                                     # a held disc is not touched
+    holding[holders, types[discs]] = 1.0
+    bump = touch[discs].astype(float)
+    bump[np.arange(holders.size), n_discs + holders] = 0.0         # nor is its holder bumped
+    carry_bump[holders] = np.minimum(bump @ onehot, 1.0)
+  return np.minimum(rows @ onehot, 1.0), holding, carry_bump

@@ -92,6 +92,10 @@ class World:
         + [v.sense_type_index('agent')] * self.n_agents)
     self._cache_key = None
     self._cache = None
+    self._eye = np.eye(self.n_types)
+    self._gap_offset = self.radius[None, self.n_discs:].T + self.radius[None, :]
+    self._not_self = np.ones((self.n_agents, self.n_objects), dtype=bool)
+    self._not_self[np.arange(self.n_agents), self.n_discs + np.arange(self.n_agents)] = False
     self._reset_state()
 
   def _reset_state(self):
@@ -351,21 +355,19 @@ class World:
     """Synthesises vision, touch, events and body signals from the MuJoCo state."""
     na, nd, nt = self.n_agents, self.n_discs, self.n_types
     xy = self.positions(physics)
-    heading = self.headings(physics)
-    distance, bearing = senses_lib.relative_geometry(xy[nd:], heading, xy)
-    gap = distance - self.radius[None, nd:].T - self.radius[None, :]
-    type_onehot = self.types[None, :] == np.arange(nt)[:, None]       # (T, M)
-    visible = np.ones((na, self.n_objects), dtype=bool)
-    visible[np.arange(na), nd + np.arange(na)] = False
-    holding = self.held >= 0
-    visible[np.flatnonzero(holding), self.held[holding]] = False
-    vision = senses_lib.vision(gap, bearing, visible, type_onehot, self.layout.range)
-    contact = physics.data.contact
-    touch = senses_lib.contact_matrix(np.asarray(contact.geom).reshape(-1, 2),
-                                      self._geom_object, self.n_objects)
-    touching, holding_t, carry_bump = senses_lib.tactile(touch, nd, self.held, type_onehot)
-    in_view = senses_lib.in_field_of_view(bearing)                   # (A, M)
-    in_view[np.arange(na), nd + np.arange(na)] = True
+    distance, bearing = senses_lib.relative_geometry(xy[nd:], self.headings(physics), xy)
+    gap = distance - self._gap_offset
+    in_view = np.abs(bearing) <= senses_lib.HALF_FIELD                # (A, M)
+    seen = in_view & self._not_self
+    holders = np.flatnonzero(self.held >= 0)
+    if holders.size:
+      seen[holders, self.held[holders]] = False
+    in_view |= ~self._not_self
+    vision = senses_lib.vision(gap, bearing, seen, self.types, nt, self.layout.range)
+    touch = senses_lib.contact_matrix(physics.data.contact.geom, self._geom_object,
+                                      self.n_objects)
+    touching, holding_t, carry_bump = senses_lib.tactile(
+        touch, nd, self.held, self.types, self._eye[self.types])
     agents_in_view = in_view[:, nd:].astype(float)                   # (A, A)
     events = np.zeros((na, na, len(self.vocabulary.interactions), nt))
     for ev in self.events:

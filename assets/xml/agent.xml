@@ -1,8 +1,9 @@
 <!-- A DiscoTech agent: a cylinder on planar root joints, driven by velocity servos in
      its own frame (thrust along its heading, lateral grip, yaw). The collision proxy is
      a sphere of the cylinder's radius: in this planar world (every centre at the same
-     height) sphere contacts are exactly the 2-D disc contacts. margin = gap makes the
-     proxy report touches within `margin` without exerting force. -->
+     height) sphere contacts are exactly the 2-D disc contacts. The margin (set from
+     vimaxson_mj.entities.TOUCH_MARGIN) is the skin within which a contact, and touch,
+     begins. -->
 <mujoco model="agent">
   <compiler angle="radian"/>
   <default>
@@ -19,11 +20,11 @@
       <joint name="slide_y" class="agent_root" type="slide" axis="0 1 0"/>
       <joint name="hinge_z" class="agent_root" type="hinge" axis="0 0 1"/>
       <geom name="collision" type="sphere" size="0.12" contype="1" conaffinity="1" group="3"
-            mass="4.5" margin="0.006" gap="0.006" friction="0.3 0 0" rgba="1 1 1 0.2"/>
+            mass="4.5" friction="0.3 0 0" rgba="1 1 1 0.2"/>
       <geom name="shell" class="agent_visual" size="0.12 0.05" rgba="0.25 0.25 0.3 1" mass="0"/>
       <geom name="marker" class="agent_visual" size="0.07 0.052" rgba="1 1 1 1" mass="0"/>
       <geom name="heading" class="agent_visual" type="box" pos="0.085 0 0.055"
-            size="0.035 0.018 0.004" rgba="0.05 0.05 0.05 1" mass="0"/>
+            size="0.035 0.018 0.004" rgba="1 0.55 0 1" mass="0"/>
       <site name="drive" pos="0 0 0" size="0.01" group="4"/>
     </body>
   </worldbody>

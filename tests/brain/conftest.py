@@ -1,0 +1,8 @@
+"""Makes the repository importable when pytest runs from anywhere."""
+
+import pathlib
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+if str(ROOT) not in sys.path:
+  sys.path.insert(0, str(ROOT))

@@ -1,0 +1,84 @@
+"""A tiny kinematic test world without physics: point agents and discs on a plane.
+
+Units are the paper's (agent diameter 12 units). Vision follows the observation contract
+(distance = clip(1 - gap / range, 0, 1), angle = 1 - |bearing| / 90 deg, closest object per
+type and half-field, left = bearing > 0). Motion follows the paper's model (net turn TL -
+TR degrees, forward MF + 0.1 (TL + TR) units). A disc that the agent touches is moved to
+a fresh random place (``respawn``), so one episode holds many approaches.
+"""
+
+import numpy as np
+
+from vimaxson_mj.brain import adapter as adapter_lib
+
+AGENT_RADIUS = 6.0
+DISC_RADIUS = 4.0
+SENSOR_RANGE = 280.0   # the world's default: the diagonal of a 4 m arena, 1 unit = 2 cm
+
+
+class KinematicWorld:
+  """One agent (index `index` of the vocabulary's agents) and discs of given sense types."""
+
+  def __init__(self, vocabulary, rng, disc_types=('brown',), index=0,
+               spawn=(20.0, 120.0), sensor_range=SENSOR_RANGE):
+    """Agent at the origin facing +x; each disc at a random place `spawn` units away."""
+    self.vocabulary, self.rng, self.index = vocabulary, rng, index
+    self.types = np.array([vocabulary.sense_type_index(t) for t in disc_types])
+    self.spawn, self.range = spawn, sensor_range
+    self.pos = np.zeros(2)
+    self.heading = 0.0                       # degrees, counter-clockwise
+    self.discs = np.zeros((len(self.types), 2))
+    self.touches = 0
+    for k in range(len(self.types)):
+      self.respawn(k)
+
+  def respawn(self, k):
+    """Moves disc k to a uniformly random direction and distance in `spawn`."""
+    r = self.rng.uniform(*self.spawn)
+    a = self.rng.uniform(0, 2 * np.pi)
+    self.discs[k] = self.pos + r * np.array([np.cos(a), np.sin(a)])
+
+  def geometry(self):
+    """Gaps (surface to surface) and bearings (degrees, wrapped) of every disc."""
+    rel = self.discs - self.pos
+    gap = np.hypot(rel[:, 0], rel[:, 1]) - AGENT_RADIUS - DISC_RADIUS
+    bearing = np.degrees(np.arctan2(rel[:, 1], rel[:, 0])) - self.heading
+    bearing = (bearing + 180.0) % 360.0 - 180.0
+    return gap, bearing
+
+  def observation(self):
+    """The agent's observation dict (contract of brain/adapter.py)."""
+    obs = adapter_lib.empty_observation(self.vocabulary, self.index)
+    vision = obs['vision']
+    gap, bearing = self.geometry()
+    best = {}
+    for k, t in enumerate(self.types):
+      if abs(bearing[k]) > 90.0:
+        continue
+      side = 0 if bearing[k] > 0 else 1
+      if (t, side) not in best or gap[k] < gap[best[(t, side)]]:
+        best[(t, side)] = k
+    for (t, side), k in best.items():
+      vision[4 * t + 2 * side] = np.clip(1.0 - max(gap[k], 0.0) / self.range, 0.0, 1.0)
+      vision[4 * t + 2 * side + 1] = 1.0 - abs(bearing[k]) / 90.0
+    return obs
+
+  def sees(self, sense_type):
+    """True when a disc of `sense_type` is in the agent's field of view."""
+    i = self.vocabulary.sense_type_index(sense_type)
+    _, bearing = self.geometry()
+    return bool(np.any((self.types == i) & (np.abs(bearing) <= 90.0)))
+
+  def step(self, action):
+    """Applies the action's motion; respawns touched discs. Returns how many were touched."""
+    tl, tr, mf = np.clip(action[:3], 0.0, 4.0)
+    self.heading += tl - tr
+    forward = mf + 0.1 * (tl + tr)
+    h = np.radians(self.heading)
+    self.pos = self.pos + forward * np.array([np.cos(h), np.sin(h)])
+    gap, _ = self.geometry()
+    touched = np.flatnonzero(gap <= 0.0)
+    for k in touched:
+      self.respawn(k)
+    self.touches += len(touched)
+    return len(touched)

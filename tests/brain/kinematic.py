@@ -3,8 +3,9 @@
 Units are the paper's (agent diameter 12 units). Vision follows the observation contract
 (distance = clip(1 - gap / range, 0, 1), angle = 1 - |bearing| / 90 deg, closest object per
 type and half-field, left = bearing > 0). Motion follows the paper's model (net turn TL -
-TR degrees, forward MF + 0.1 (TL + TR) units). A disc that the agent touches is moved to
-a fresh random place (``respawn``), so one episode holds many approaches.
+TR degrees, forward MF + 0.1 (TL + TR) units). A disc that the agent touches, or that
+it has left far behind, is moved to a fresh random place (``respawn``), so one episode
+holds many approaches.
 """
 
 import numpy as np
@@ -78,7 +79,7 @@ class KinematicWorld:
     self.pos = self.pos + forward * np.array([np.cos(h), np.sin(h)])
     gap, _ = self.geometry()
     touched = np.flatnonzero(gap <= 0.0)
-    for k in touched:
+    for k in np.flatnonzero((gap <= 0.0) | (gap > self.spawn[1] + 60.0)):
       self.respawn(k)
     self.touches += len(touched)
     return len(touched)

@@ -21,7 +21,7 @@ when idle -> action vector.
 
 Model choices (see brain/README.md): a goal node is *active* when its activation exceeds
 ``GOAL_ACTIVE`` = 0.05; with no active goal, or when the Policy output is below
-``IDLE_OUTPUT`` = 0.05 on every movement node, the agent wanders (``wander``) and the step
+``IDLE_OUTPUT`` = 0.01 on every movement node, the agent wanders (``wander``) and the step
 is not credited to the Policy. Exploration noise: each movement output gets ``noise`` x
 U(0, 1) added (learner 0.25, teacher 0.05) before the maximally responding output is
 chosen and the output is clipped and scaled to the action.
@@ -45,7 +45,7 @@ from vimaxson_mj.brain import wander as wander_lib
 
 MODES = ('observe', 'imitate', 'perform')
 GOAL_ACTIVE = 0.05
-IDLE_OUTPUT = 0.05
+IDLE_OUTPUT = 0.01
 LEARNER_NOISE = 0.25
 TEACHER_NOISE = 0.05
 INITIAL_POLICY_MAX = 0.1

@@ -1,0 +1,84 @@
+"""Vision geometry against the documented formula (senses.py), with teleported discs."""
+
+import numpy as np
+import pytest
+
+from conftest import small_layout
+
+
+@pytest.fixture
+def scene(make_scene):
+  s = make_scene(small_layout(n_red=2))
+  s.park_all()
+  s.place_agent(0, 0.0, 0.0, 0.0)
+  return s
+
+
+def _red(scene):
+  return [i for i, d in enumerate(scene.world.discs) if d.colour == 'red']
+
+
+def _sensors(scene, sense_type):
+  ts = scene.step()
+  vision = ts.observation[0]['vision']
+  return vision[scene.vocabulary.vision_slice(sense_type)]
+
+
+def _place_polar(scene, disc, bearing_deg, gap):
+  r = scene.world.radius
+  dist = gap + r[disc] + r[-1]
+  b = np.radians(bearing_deg)
+  scene.place_disc(disc, dist * np.cos(b), dist * np.sin(b))
+
+
+def _expected(scene, bearing_deg, gap):
+  rng = scene.task.layout.range
+  return 1 - gap / rng, 1 - abs(bearing_deg) / 90
+
+
+@pytest.mark.parametrize('bearing,side', [(45, 'left'), (10, 'left'), (-30, 'right'),
+                                          (-89, 'right'), (89, 'left'), (0.0, 'right')])
+def test_activation_formula_and_side(scene, bearing, side):
+  red = _red(scene)
+  _place_polar(scene, red[0], bearing, 0.5)
+  d, a = _expected(scene, bearing, 0.5)
+  got = _sensors(scene, 'red')
+  want = [d, a, 0, 0] if side == 'left' else [0, 0, d, a]
+  np.testing.assert_allclose(got, want, atol=1e-6)
+
+
+@pytest.mark.parametrize('bearing', [91, 120, 180, -95, -150])
+def test_nothing_seen_behind_the_180_degree_field(scene, bearing):
+  _place_polar(scene, _red(scene)[0], bearing, 0.5)
+  np.testing.assert_array_equal(_sensors(scene, 'red'), 0)
+
+
+def test_closest_of_a_colour_wins_each_half(scene):
+  red = _red(scene)
+  _place_polar(scene, red[0], 30, 1.0)
+  _place_polar(scene, red[1], 60, 0.4)
+  d, a = _expected(scene, 60, 0.4)
+  np.testing.assert_allclose(_sensors(scene, 'red')[:2], [d, a], atol=1e-6)
+
+
+def test_sensor_names_follow_the_paper():
+  from vimaxson_mj import vocabulary
+  v = vocabulary.Vocabulary()
+  assert v.vision_codes[:4] == ('RDL', 'RAL', 'RDR', 'RAR')
+  assert v.vision_sensors[4:8] == ('Brown_Distance_Left', 'Brown_Angle_Left',
+                                   'Brown_Distance_Right', 'Brown_Angle_Right')
+  assert v.vision_codes[4:8] == ('BDL', 'BAL', 'BDR', 'BAR')
+
+
+def test_markers_and_agents_are_seen(make_scene):
+  s = make_scene(small_layout(n_agents=2))
+  s.park_all()
+  s.place_agent(0, -1.35, 1.0, np.pi / 2)     # facing north, brown up-left, green up-right
+  s.place_agent(1, -1.35, 0.3, 0.0)           # behind agent 0
+  vision = s.step().observation[0]['vision']
+  v = s.vocabulary
+  assert vision[v.vision_slice('brown')][0] > 0 and vision[v.vision_slice('brown')][2] == 0
+  assert vision[v.vision_slice('green')][2] > 0 and vision[v.vision_slice('green')][0] == 0
+  np.testing.assert_array_equal(vision[v.vision_slice('agent')], 0)
+  vision1 = s.timestep.observation[1]['vision']
+  assert vision1[v.vision_slice('agent')].max() > 0   # agent 1 looks east, sees 0 on its left

@@ -1,84 +1,10 @@
-"""Shared fixtures: small real scenes to teleport discs and agents in."""
+"""Shared fixtures for the world tests."""
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
-import numpy as np
 import pytest
-from dm_control import composer
 
-from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import wall
-
-
-def small_layout(extra=(), n_agents=1, n_red=1, **kwargs):
-  """Brown and green ends in a corner, `n_red` red discs far away, plus `extra` groups."""
-  groups = (layout_lib.DiscGroup('marker', colour='brown', positions=((-1.6, 1.6),),
-                                 fixed=True),
-            layout_lib.DiscGroup('marker', colour='green', positions=((-1.1, 1.6),),
-                                 fixed=True),
-            layout_lib.DiscGroup('material', colour='red', count=n_red,
-                                 region=(1.0, -1.8, 1.8, -1.0))) + tuple(extra)
-  return layout_lib.Layout(groups=groups, n_agents=n_agents, **kwargs)
-
-
-class Scene:
-  """An environment with helpers to place things and act."""
-
-  def __init__(self, layout, seed=0, **task_kwargs):
-    self.task = wall.WallBuilding(layout=layout, **task_kwargs)
-    self.env = composer.Environment(self.task, random_state=seed,
-                                    strip_singleton_obs_buffer_dim=True)
-    self.timestep = self.env.reset()
-    self.world = self.task.world
-    self.vocabulary = layout.vocabulary
-
-  @property
-  def physics(self):
-    return self.env.physics
-
-  def place_agent(self, agent, x, y, heading=0.0):
-    """Teleports an agent, at rest."""
-    w, p = self.world, self.physics
-    p.data.qpos[w._agent_qpos[agent]] = (x, y, heading)
-    p.data.qvel[w._agent_dof[agent]] = 0
-    p.forward()
-
-  def place_disc(self, disc, x, y):
-    """Teleports a movable disc (or moves a fixed one), at rest."""
-    w, p = self.world, self.physics
-    if w.movable[disc]:
-      p.data.qpos[w._disc_qpos[disc]] = (x, y, 0.0)
-      p.data.qvel[w._disc_dof[disc]] = 0
-    else:
-      p.model.body_pos[w._body_ids[disc], :2] = (x, y)
-    p.forward()
-
-  def park_all(self):
-    """Moves every movable disc to a row along the south wall, out of the way."""
-    for i, d in enumerate(np.flatnonzero(self.world.movable)):
-      self.place_disc(d, -1.8 + 0.2 * i, -1.85)
-
-  def action(self, **triggers):
-    """An action vector with the named entries set (e.g. move_forward=4, pick_up=1)."""
-    a = np.zeros(len(self.vocabulary.actions))
-    for name, value in triggers.items():
-      a[self.vocabulary.action_index(name)] = value
-    return a
-
-  def step(self, *actions):
-    """Steps with one action per agent (zeros for agents not given)."""
-    n = self.world.n_agents
-    acts = list(actions) + [np.zeros(len(self.vocabulary.actions))] * (n - len(actions))
-    self.timestep = self.env.step(acts)
-    return self.timestep
-
-  def obs(self, agent=0):
-    return self.timestep.observation[agent]
-
-  def disc_of(self, kind, colour=None):
-    """Index of the first disc of `kind` (and `colour`)."""
-    return next(i for i, d in enumerate(self.world.discs)
-                if d.kind == kind and (colour is None or d.colour == colour))
+from world_scenes import Scene
 
 
 @pytest.fixture

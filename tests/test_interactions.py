@@ -6,7 +6,7 @@ import pytest
 from vimaxson_mj import body
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import vocabulary
-from conftest import small_layout
+from world_scenes import small_layout
 
 EXTRA = (layout_lib.DiscGroup('food', count=1, region=(1.0, 1.0, 1.8, 1.8)),
          layout_lib.DiscGroup('water', count=1, region=(1.0, 1.0, 1.8, 1.8)),

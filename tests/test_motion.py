@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from vimaxson_mj import motion
-from conftest import small_layout
+from world_scenes import small_layout
 
 
 def test_paper_example_combines_commands():

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from conftest import small_layout
+from world_scenes import small_layout
 
 
 @pytest.fixture

@@ -21,14 +21,16 @@ import numpy as np
 HALF_FIELD = np.pi / 2
 
 
-def relative_geometry(agent_xy, heading, object_xy):
-  """Centre distances (A, M) and bearings (A, M) of objects seen from each agent."""
-  rel = object_xy[None, :, :] - agent_xy[:, None, :]
-  distance = np.hypot(rel[..., 0], rel[..., 1])
-  bearing = np.arctan2(rel[..., 1], rel[..., 0]) - heading[:, None]
-  bearing = (bearing + np.pi) % (2 * np.pi) - np.pi
-  bearing[bearing == -np.pi] = np.pi
-  return distance, bearing
+def relative_geometry(agent_xy, heading_cos_sin, object_xy):
+  """Centre distances (A, M) and bearings (A, M) of objects seen from each agent.
+
+  `heading_cos_sin` is (A, 2): the cosine and sine of each agent's heading.
+  """
+  dx = object_xy[None, :, 0] - agent_xy[:, None, 0]
+  dy = object_xy[None, :, 1] - agent_xy[:, None, 1]
+  c, s = heading_cos_sin[:, 0:1], heading_cos_sin[:, 1:2]
+  ahead, left = dx * c + dy * s, dy * c - dx * s
+  return np.hypot(dx, dy), np.arctan2(left, ahead)
 
 
 def in_field_of_view(bearing):

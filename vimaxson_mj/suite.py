@@ -8,6 +8,7 @@ other task kwargs go to the task's constructor, ``environment_kwargs`` to
 """
 
 from dm_control import composer
+from dm_control.rl import control
 
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import wall
@@ -45,4 +46,17 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None):
   environment_kwargs.setdefault('time_limit', DEFAULT_TIME_LIMIT)
   environment_kwargs.setdefault('strip_singleton_obs_buffer_dim', True)
   task = _TASKS[key](**task_kwargs)
-  return composer.Environment(task, random_state=random_state, **environment_kwargs)
+  return Environment(task, random_state=random_state, **environment_kwargs)
+
+
+class Environment(composer.Environment):
+  """A composer Environment whose physics errors say where the episode diverged."""
+
+  def step(self, action):
+    try:
+      return super().step(action)
+    except control.PhysicsError as e:
+      raise control.PhysicsError(
+          f'physics diverged at control step {self._task.world.step_count} '
+          f'(t={self.physics.data.time:.3f}s); the episode is over, call reset(). '
+          f'Cause: {e}') from e

@@ -85,6 +85,7 @@ class World:
     for colour in v.palette:
       self._handlers[f'colour_{colour}'] = functools.partial(self._colour, colour)
     self._kinds = np.array([d.kind for d in discs] + ['agent'] * self.n_agents)
+    self._kind_mask = {k: self._kinds[:self.n_discs] == k for k in vocabulary.OBJECT_KINDS}
     self.movable = np.array([not d.fixed for d in discs], dtype=bool)
     self.radius = np.array([d.radius for d in discs] + [a.radius for a in agents])
     self._initial_types = np.array(
@@ -182,22 +183,30 @@ class World:
 
   def check_actions(self, actions):
     """Returns the actions as an (A, n_actions) array; ValueError names what is wrong."""
-    if isinstance(actions, np.ndarray) and actions.ndim == 2:
-      actions = list(actions)
-    if not isinstance(actions, (list, tuple)) or len(actions) != self.n_agents:
-      raise ValueError(f'expected a list of {self.n_agents} per-agent actions, got '
-                       f'{type(actions).__name__} of length {len(actions) if hasattr(actions, "__len__") else "?"}')
-    out = np.empty((self.n_agents, self.n_actions))
-    for a, action in enumerate(actions):
-      action = np.asarray(action, dtype=float)
-      if action.shape != (self.n_actions,):
-        raise ValueError(f'agent {a}: action has shape {action.shape}, expected '
-                         f'({self.n_actions},) = {list(self.vocabulary.actions)}')
-      if not np.all(np.isfinite(action)):
-        bad = [self.vocabulary.actions[i] for i in np.flatnonzero(~np.isfinite(action))]
-        raise ValueError(f'agent {a}: action is not finite in {bad}')
-      out[a] = action
+    try:
+      out = np.asarray(actions, dtype=float)
+    except (TypeError, ValueError):
+      out = None
+    if out is None or out.shape != (self.n_agents, self.n_actions):
+      self._explain_bad_actions(actions)
+    if not np.all(np.isfinite(out)):
+      a, i = np.argwhere(~np.isfinite(out))[0]
+      bad = [self.vocabulary.actions[j] for j in np.flatnonzero(~np.isfinite(out[a]))]
+      raise ValueError(f'agent {a}: action is not finite in {bad}')
     return out
+
+  def _explain_bad_actions(self, actions):
+    """Raises ValueError saying how `actions` fails to be one action per agent."""
+    if not isinstance(actions, (list, tuple, np.ndarray)) or len(actions) != self.n_agents:
+      length = len(actions) if hasattr(actions, '__len__') else '?'
+      raise ValueError(f'expected a list of {self.n_agents} per-agent actions, got '
+                       f'{type(actions).__name__} of length {length}')
+    for a, action in enumerate(actions):
+      shape = np.shape(action)
+      if shape != (self.n_actions,):
+        raise ValueError(f'agent {a}: action has shape {shape}, expected '
+                         f'({self.n_actions},) = {list(self.vocabulary.actions)}')
+    raise ValueError(f'actions are not numeric: {actions!r}')
 
   def apply_actions(self, physics, actions, random_state):
     """Sets the drive commands, performs triggered interactions, advances the bodies."""
@@ -218,15 +227,13 @@ class World:
     self.step_count += 1
     self._cache_key = None
 
-  def _touched_discs(self, agent, current, kinds=None):
-    """Discs `agent` touches (not the one it holds), closest first, optionally of `kinds`."""
-    row = current.touch[self.n_discs + agent, :self.n_discs].copy()
-    if self.held[agent] >= 0:
-      row[self.held[agent]] = False
-    if kinds is not None:
-      row &= np.isin(self._kinds[:self.n_discs], kinds)
-    touched = np.flatnonzero(row)
-    return touched[np.argsort(current.gap[agent, touched])]
+  def _touched_discs(self, agent, current, kind=None):
+    """Discs `agent` touches (not the one it holds), closest first, optionally of `kind`."""
+    row = current.touch[self.n_discs + agent, :self.n_discs]
+    if kind is not None:
+      row = row & self._kind_mask[kind]
+    touched = [d for d in np.flatnonzero(row) if d != self.held[agent]]
+    return sorted(touched, key=lambda d: current.gap[agent, d])
 
   def _interact(self, physics, a, triggers, current, random_state):
     """Performs agent `a`'s triggered interactions and emotes, in vocabulary order."""
@@ -290,7 +297,7 @@ class World:
     if self.held[a] >= 0 and self._kinds[self.held[a]] == 'material':
       d = self.held[a]
     else:
-      touched = [t for t in self._touched_discs(a, current, ('material',))
+      touched = [t for t in self._touched_discs(a, current, 'material')
                  if self.movable[t]]
       if not touched:
         return None
@@ -301,8 +308,8 @@ class World:
 
   def _eat(self, physics, a, current, random_state):
     """Eats the closest touched food: hunger falls, the food reappears elsewhere."""
-    touched = self._touched_discs(a, current, ('food',))
-    if not len(touched):
+    touched = self._touched_discs(a, current, 'food')
+    if not touched:
       return None
     d = touched[0]
     for holder in np.flatnonzero(self.held == d):
@@ -314,8 +321,8 @@ class World:
 
   def _drink(self, physics, a, current, random_state):
     """Drinks from the closest touched water: thirst falls."""
-    touched = self._touched_discs(a, current, ('water',))
-    if not len(touched):
+    touched = self._touched_discs(a, current, 'water')
+    if not touched:
       return None
     self.body[a, body.THIRST] = max(0.0, self.body[a, body.THIRST]
                                     - self.body_params.drink_relief)
@@ -355,7 +362,8 @@ class World:
     """Synthesises vision, touch, events and body signals from the MuJoCo state."""
     na, nd, nt = self.n_agents, self.n_discs, self.n_types
     xy = self.positions(physics)
-    distance, bearing = senses_lib.relative_geometry(xy[nd:], self.headings(physics), xy)
+    xmat = physics.data.xmat[self._body_ids[nd:]]
+    distance, bearing = senses_lib.relative_geometry(xy[nd:], xmat[:, [0, 3]], xy)
     gap = distance - self._gap_offset
     in_view = np.abs(bearing) <= senses_lib.HALF_FIELD                # (A, M)
     seen = in_view & self._not_self

@@ -1,0 +1,109 @@
+"""World benchmark: environment control step vs bare physics, renderer vs bare renderer.
+
+Run: python benchmarks/bench_world.py [--reps 5]
+The step benchmark drives both agents with random motion and fires each interaction
+trigger with probability 0.05 per step. Both sides of each ratio run on the same compiled model, interleaved in one process,
+so machine noise hits them alike; the figure reported is the median over repetitions.
+"""
+
+import argparse
+import time
+
+import vimaxson_mj  # noqa: F401  (GL backend before dm_control)
+import mujoco
+import numpy as np
+
+from vimaxson_mj import layout
+from vimaxson_mj import render
+from vimaxson_mj import suite
+
+
+def _time(fn, n):
+  """Seconds per call of `fn`, over `n` calls."""
+  start = time.perf_counter()
+  for _ in range(n):
+    fn()
+  return (time.perf_counter() - start) / n
+
+
+def _actions(spec, steps, rng, trigger_rate=0.05):
+  """Random motion; each interaction trigger fires with probability `trigger_rate`."""
+  out = []
+  for _ in range(steps):
+    step = []
+    for s in spec:
+      a = rng.uniform(s.minimum, s.maximum)
+      a[3:] = rng.random(s.shape[0] - 3) < trigger_rate
+      step.append(a)
+    out.append(step)
+  return out
+
+
+def bench_step(reps, steps, n_discs):
+  """Median (env step, bare physics) seconds per control step, 2 agents, all observables."""
+  task_kwargs = {'random': 0, 'layout': layout.wall_layout(n_red=n_discs - 2)}
+  env = suite.load('discotech', 'wall', task_kwargs=task_kwargs,
+                   environment_kwargs={'time_limit': float('inf')})
+  env.reset()
+  actions = _actions(env.action_spec(), steps, np.random.default_rng(0))
+  substeps = env.task.physics_steps_per_control_step
+  model, data = env.physics.model.ptr, env.physics.data.ptr
+  it = iter(range(10 ** 9))
+
+  def env_step():
+    env.step(actions[next(it) % steps])
+
+  def bare_step():
+    mujoco.mj_step(model, data, nstep=substeps)
+
+  results = []
+  for _ in range(reps):
+    results.append((_time(env_step, steps), _time(bare_step, steps)))
+  env_s, bare_s = np.median(np.array(results), axis=0)
+  n_obs = sum(len(o) for o in env.observation_spec())
+  return env_s, bare_s, substeps, n_obs, env.task.world.n_discs
+
+
+def bench_render(reps, frames, width, height):
+  """Median (project renderer, bare mujoco.Renderer) seconds per frame."""
+  env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
+  env.reset()
+  physics = env.physics
+  ours = render.Renderer(physics, width, height)
+  bare = mujoco.Renderer(physics.model.ptr, height=height, width=width)
+  option = render.scene_option()
+  camera = physics.model.name2id('top_down', 'camera')
+
+  def bare_frame():
+    bare.update_scene(physics.data.ptr, camera=camera, scene_option=option)
+    bare.render()
+
+  results = []
+  for _ in range(reps):
+    results.append((_time(lambda: ours.render(physics), frames), _time(bare_frame, frames)))
+  ours.close()
+  bare.close()
+  return tuple(np.median(np.array(results), axis=0))
+
+
+def main():
+  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+  parser.add_argument('--reps', type=int, default=5)
+  parser.add_argument('--steps', type=int, default=400)
+  parser.add_argument('--frames', type=int, default=100)
+  parser.add_argument('--discs', type=int, default=30, help='discs in the scene (>= 2)')
+  args = parser.parse_args()
+  env_s, bare_s, substeps, n_obs, n_discs = bench_step(args.reps, args.steps, args.discs)
+  print(f'control step (2 agents, {n_discs} discs, {n_obs} observables, {substeps} substeps):')
+  print(f'  environment step   {env_s * 1e6:8.1f} us')
+  print(f'  bare mj_step x{substeps:<3d}  {bare_s * 1e6:8.1f} us')
+  print(f'  ratio              {env_s / bare_s:8.2f}x   (goal <= 1.5x)')
+  ours_s, bare_r = bench_render(args.reps, args.frames, 480, 480)
+  print('rendering 480x480, top-down camera, same settings:')
+  print(f'  project renderer   {1 / ours_s:8.1f} fps')
+  print(f'  bare Renderer      {1 / bare_r:8.1f} fps')
+  print(f'  ratio              {bare_r / ours_s:8.2f}x of bare   (goal >= 0.9x)')
+
+
+if __name__ == '__main__':
+  main()

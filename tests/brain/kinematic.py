@@ -5,7 +5,8 @@ Units are the paper's (agent diameter 12 units). Vision follows the observation 
 type and half-field, left = bearing > 0). Motion follows the paper's model (net turn TL -
 TR degrees, forward MF + 0.1 (TL + TR) units). A disc that the agent touches, or that
 it has left far behind, is moved to a fresh random place (``respawn``), so one episode
-holds many approaches.
+holds many approaches; it is unseen for the one observation after the move, as if taken
+away and a new one put down (a jump of the sensors is not a movement of the agent).
 """
 
 import numpy as np
@@ -30,6 +31,7 @@ class KinematicWorld:
     self.heading = 0.0                       # degrees, counter-clockwise
     self.discs = np.zeros((len(self.types), 2))
     self.touches = 0
+    self._hidden = np.zeros(len(self.types), dtype=bool)
     for k in range(len(self.types)):
       self.respawn(k)
 
@@ -38,6 +40,7 @@ class KinematicWorld:
     r = self.rng.uniform(*self.spawn)
     a = self.rng.uniform(0, 2 * np.pi)
     self.discs[k] = self.pos + r * np.array([np.cos(a), np.sin(a)])
+    self._hidden[k] = True
 
   def geometry(self):
     """Gaps (surface to surface) and bearings (degrees, wrapped) of every disc."""
@@ -54,7 +57,7 @@ class KinematicWorld:
     gap, bearing = self.geometry()
     best = {}
     for k, t in enumerate(self.types):
-      if abs(bearing[k]) > 90.0:
+      if abs(bearing[k]) > 90.0 or self._hidden[k]:
         continue
       side = 0 if bearing[k] > 0 else 1
       if (t, side) not in best or gap[k] < gap[best[(t, side)]]:
@@ -72,6 +75,7 @@ class KinematicWorld:
 
   def step(self, action):
     """Applies the action's motion; respawns touched discs. Returns how many were touched."""
+    self._hidden[:] = False
     tl, tr, mf = np.clip(action[:3], 0.0, 4.0)
     self.heading += tl - tr
     forward = mf + 0.1 * (tl + tr)

@@ -22,9 +22,13 @@ when idle -> action vector.
 Model choices (see brain/README.md): a goal node is *active* when its activation exceeds
 ``GOAL_ACTIVE`` = 0.05; with no active goal, or when the Policy output is below
 ``IDLE_OUTPUT`` = 0.01 on every movement node, the agent wanders (``wander``) and the step
-is not credited to the Policy. Exploration noise: each movement output gets ``noise`` x
-U(0, 1) added (learner 0.25, teacher 0.05) before the maximally responding output is
-chosen and the output is clipped and scaled to the action.
+is not credited to the Policy. Exploration noise: Turn_Left and Turn_Right each get
+``noise`` x U(0, 1) added (learner 1.0, i.e. up to 4 degrees each way; teacher 0.05)
+before the maximally responding output is chosen and the outputs are clipped and scaled
+to the action. Move_Forward gets no noise: random forward steps make every approach
+sensor's change look like the credited turn's doing (the distance weights to the turns
+then rise as fast as the angle weights, against Figure 9), whereas random turns only
+sweep the view.
 """
 
 import dataclasses
@@ -46,7 +50,7 @@ from vimaxson_mj.brain import wander as wander_lib
 MODES = ('observe', 'imitate', 'perform')
 GOAL_ACTIVE = 0.05
 IDLE_OUTPUT = 0.01
-LEARNER_NOISE = 0.25
+LEARNER_NOISE = 1.0
 TEACHER_NOISE = 0.05
 INITIAL_POLICY_MAX = 0.1
 
@@ -232,7 +236,8 @@ class Agent:
     if out.max() < self.params.idle_output:
       return self._wander(), n.interaction.forward(d)
     motion = self._motion
-    np.add(out, self.params.noise * self.rng.random(3), out=motion)
+    motion[:] = out
+    motion[:2] += self.params.noise * self.rng.random(2)
     self._credit = (best, int(motion.argmax()))
     self.motion_source = 'policy'
     return motion, n.interaction.forward(d)

@@ -13,11 +13,13 @@ Learning (section 3), one step:
 
 Model choices (see brain/README.md):
 
-* step size ``rate`` = ``POLICY_RATE`` = 2.0 per unit of activation change. A 4-degree
-  turn changes an angle sensor by 4/90 = 0.044, so one full turn onto a disc seen at the
-  side of the field adds about 2 x (its bearing / 90). With this rate the kinematic test
-  world shows Figure 8's pattern (BAL->TL, BAR->TR largest by 250 steps) and Figure 9's
-  (distance weights rising toward 1 by ~1800 steps, Move_Forward weights not rising).
+* step size ``rate`` = ``POLICY_RATE`` = 1.5 per unit of activation change. A 4-degree
+  turn changes an angle sensor by 4/90 = 0.044, so a turn onto a disc seen at bearing b
+  adds about 1.5 x b / 90 to the angle weight. With this rate (and the learner's
+  turn-only exploration noise, see ``agent``) the kinematic test world shows Figure 8's
+  pattern (BAL->TL and BAR->TR largest by 250 steps, in 19-20 of 20 seeds) and Figure
+  9's (BDL->TL and BDR->TR rising to ~1 by 1800 steps, Move_Forward weights staying near
+  their initial values); rates 1.0-2.0 give the same picture.
 * the change is proportional to the reinforcement (not a fixed step), so the small
   distance improvements made while turning make the distance weights rise slowly, as
   the paper describes.
@@ -31,7 +33,7 @@ import numpy as np
 
 from vimaxson_mj.brain import nodes as nodes_lib
 
-POLICY_RATE = 2.0
+POLICY_RATE = 1.5
 #: Figure 8's connection order: k -> (sensor offset within the type, output index).
 #: Sensor offsets in observation order DL=0, AL=1, DR=2, AR=3; outputs TL=0, TR=1, MF=2.
 FIGURE8_SENSORS = (1, 0, 3, 2)        # BAL, BDL, BAR, BDR
@@ -53,7 +55,6 @@ class Policy:
       if weights.shape != shape:
         raise ValueError(f'Policy: weights have shape {weights.shape}, expected {shape}')
       self.weights[...] = weights
-    self._wg = np.zeros((len(self.rows), len(self.cols)))
 
   def forward(self, sensors, goals):
     """Output activations O (eq. 1) for sensor activations I and goal activations G."""

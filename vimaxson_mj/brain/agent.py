@@ -98,8 +98,7 @@ class Agent:
   def __init__(self, nodes, index, rng, mode='perform', teacher=None, params=None,
                policy=None):
     """An agent with zero learned weights (Policy `policy` if given) in `mode`."""
-    if not isinstance(rng, np.random.Generator):
-      raise ValueError(f'rng must be a numpy.random.Generator, got {type(rng).__name__}')
+    check_rng(rng)
     self.nodes, self.index, self.rng = nodes, index, rng
     self.vocabulary = nodes.vocabulary
     self.params = params or Params()
@@ -273,12 +272,19 @@ class Agent:
     storage.load(path, {'agent': self})
 
 
+def check_rng(rng):
+  """Raises ValueError unless `rng` is a numpy.random.Generator."""
+  if not isinstance(rng, np.random.Generator):
+    raise ValueError(f'rng must be a numpy.random.Generator, got {type(rng).__name__}')
+
+
 def make_learner(vocabulary, rng, index=1, teacher=0, n_unused=nodes_lib.MIN_UNUSED_GOALS,
                  mode='observe', params=None):
   """A learner as in section 5: Policy weights uniform in [0, 0.1), all else 0."""
   if n_unused < nodes_lib.MIN_UNUSED_GOALS:
     raise ValueError(f'a learner needs at least {nodes_lib.MIN_UNUSED_GOALS} un-used goal '
                      f'nodes, got {n_unused}')
+  check_rng(rng)
   nodes = nodes_lib.Nodes(vocabulary, n_unused=n_unused)
   shape = (len(nodes.sensors), len(nodes.goals), len(nodes.outputs))
   policy = rng.uniform(0.0, INITIAL_POLICY_MAX, shape)

@@ -98,8 +98,9 @@ class Adapter:
       if key not in observation:
         raise ValueError(f'agent {self.index}: observation has no {key!r} (keys: '
                          f'{sorted(observation)})')
-      got = np.shape(observation[key])
+      got = getattr(observation[key], 'shape', None)
       if got != shape:
+        got = np.shape(observation[key])
         raise ValueError(f'agent {self.index}: observation[{key!r}] has shape {got}, '
                          f'expected {shape} for palette {list(self.vocabulary.palette)} '
                          f'and {self.vocabulary.n_agents} agents')
@@ -112,8 +113,10 @@ class Adapter:
   def action(self, motion, interactions, grin, grimace):
     """Action vector from motion activations (3,), interaction activations (I,), emotes."""
     act = np.zeros(self.n_actions)
-    np.clip(motion, 0.0, 1.0, out=act[:3])
-    act[:3] *= self._scale
+    m = act[:3]
+    np.maximum(motion, 0.0, out=m)
+    np.minimum(m, 1.0, out=m)
+    m *= self._scale
     k = 3 + self.n_interactions
     act[3:k] = interactions > vocab.TRIGGER_THRESHOLD
     act[k] = float(grin)

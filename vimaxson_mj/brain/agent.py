@@ -118,6 +118,7 @@ class Agent:
     self._agent_sensors = self.vocabulary.vision_slice('agent')
     self._prev_sensors = np.zeros(n_sensors)
     self._prev_drives = None
+    self._drive_delta = np.zeros(len(nodes_lib.DRIVES))
     self._reinf = np.zeros(n_sensors)
     self._motion = np.zeros(3)
     self._no_interaction = np.zeros(len(nodes.interactions))
@@ -171,9 +172,11 @@ class Agent:
 
   def _drives_and_vicarious(self, p, learning):
     """Drive goals from the body, event-based and vicarious Value learning, emotes."""
-    drives = p.body
-    delta = drives - (drives if self._prev_drives is None else self._prev_drives)
-    self._prev_drives = drives.copy()
+    drives, delta = p.body, self._drive_delta
+    if self._prev_drives is None:
+      self._prev_drives = drives.copy()
+    np.subtract(drives, self._prev_drives, out=delta)
+    self._prev_drives[:] = drives
     own = p.events[self.index]
     own_event = own.any()
     v = self.networks.value.weights

@@ -32,8 +32,10 @@ class Detection:
     """Precomputes the priority order of the detection nodes for `nodes`."""
     self.nodes = nodes
     types = nodes.vocabulary.sense_types
-    self._types = np.array([types.index(t) for t in nodes.tactile_types])
-    n = len(self._types)
+    index = [types.index(t) for t in nodes.tactile_types]
+    n = len(index)
+    contiguous = index == list(range(index[0], index[0] + n))
+    self._types = slice(index[0], index[0] + n) if contiguous else np.array(index)
     self._n = n
     # candidate k (carry-bump block, holding block, touching block) -> detection index
     kinds = (2, 1, 0)  # positions of Carry_Bump, Holding, Touching in DETECTION_KINDS

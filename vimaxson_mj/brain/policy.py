@@ -58,11 +58,8 @@ class Policy:
 
   def forward(self, sensors, goals):
     """Output activations O (eq. 1) for sensor activations I and goal activations G."""
-    active = np.flatnonzero(goals)
-    if len(active) == 1:
-      g = active[0]
-      return goals[g] * (sensors @ self.weights[:, g, :])
-    return np.einsum('i,g,igo->o', sensors, goals, self.weights)
+    s, g, o = self.weights.shape
+    return goals @ (sensors @ self.weights.reshape(s, g * o)).reshape(g, o)
 
   def get(self, sensor, goal, output):
     """Weight W[sensor, goal, output] by node names."""
@@ -111,7 +108,7 @@ def reinforcement(value_row, sensors_prev, sensors_now, out):
   """Per-sensor reinforcement r_i = dI_i * sign(V[g*, i]), 0 where a step saw nothing."""
   np.subtract(sensors_now, sensors_prev, out=out)
   out *= np.sign(value_row)
-  out[(sensors_prev == 0) | (sensors_now == 0)] = 0.0
+  out *= (sensors_prev != 0) & (sensors_now != 0)
   return out
 
 
@@ -119,5 +116,6 @@ def policy_learning(weights, reinf, goal, output, rate=POLICY_RATE):
   """Adds rate * r_i to W[i, goal, output] for every sensor i, keeping W in [-1, 1]."""
   col = weights[:, goal, output]
   col += rate * reinf
-  np.clip(col, -1.0, 1.0, out=col)
+  np.maximum(col, -1.0, out=col)
+  np.minimum(col, 1.0, out=col)
   return col

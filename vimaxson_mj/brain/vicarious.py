@@ -56,7 +56,13 @@ class VicariousNode:
     Returns (change of level, mask over sense types of the objects the emoting agents
     interacted with on this or the previous step, or None when no emote was seen).
     """
-    now = (events > 0.5).any(axis=1) if events.any() else self._none
+    if not events.any():
+      if not emotes_seen.any():
+        delta, self.level, self._last = self.rest - self.level, self.rest, self._none
+        return delta, None
+      now = self._none
+    else:
+      now = (events > 0.5).any(axis=1)
     seen = emotes_seen > 0.5
     seen[self_index] = False
     types = None

@@ -212,3 +212,13 @@ def test_inspection_prints_weights_by_name():
   assert dict(learner.networks)['detection'].describe().startswith('Detection (innate)')
   assert set(learner.state_summary()) == {'mode', 'detection', 'own_detection', 'goal',
                                           'learning_goal', 'motion'}
+
+
+def test_the_brain_imports_no_physics():
+  import subprocess
+  import sys
+  code = ('import sys; import vimaxson_mj.brain; '
+          'bad = [m for m in sys.modules if m.split(".")[0] in ("mujoco", "dm_control")]; '
+          'assert not bad, bad')
+  root = __import__('pathlib').Path(__file__).resolve().parents[2]
+  subprocess.run([sys.executable, '-c', code], check=True, cwd=root)

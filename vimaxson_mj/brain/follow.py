@@ -13,13 +13,14 @@ units (1 = the full 4 degrees / 4 units):
   leaves the teacher (and the disc it handles) in the learner's field of view;
 * no agent in view: turn left on the spot (full turn) to look for it.
 
-Model choice: ``FOLLOW_DISTANCE`` = 0.6 of distance activation (with a sensor range of R
-units the learner keeps a gap of 0.4 R), ``FOLLOW_TURN_GAIN`` = 3. With several other
+Model choice: ``FOLLOW_DISTANCE`` = 0.8 of distance activation (with a sensor range of R
+the learner keeps a gap of 0.2 R: about 1.1 m, 4.7 agent diameters, with the world's
+default range of 5.7 m), ``FOLLOW_TURN_GAIN`` = 3. With several other
 agents the network follows the closest in view, which is the teacher in the paper's
 two-agent experiments.
 """
 
-FOLLOW_DISTANCE = 0.6
+FOLLOW_DISTANCE = 0.8
 FOLLOW_TURN_GAIN = 3.0
 
 

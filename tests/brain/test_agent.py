@@ -222,3 +222,13 @@ def test_the_brain_imports_no_physics():
           'assert not bad, bad')
   root = __import__('pathlib').Path(__file__).resolve().parents[2]
   subprocess.run([sys.executable, '-c', code], check=True, cwd=root)
+
+
+def test_a_sequence_goal_beats_a_saturated_drive():
+  learner = brain.make_learner(V, np.random.default_rng(0), mode='imitate')
+  learner.networks.sequence.table.set('Null', 'g1', 1.0)
+  learner.act(obs_for(body=[(0, 1.0)], vision=[(V.vision_slice('red'), 0.5)]))
+  assert learner.state_summary()['goal'] == 'g1'
+  learner.networks.sequence.table.set('Null', 'g1', 0.0)
+  learner.act(obs_for(body=[(0, 0.7)], vision=[(V.vision_slice('red'), 0.5)]))
+  assert learner.state_summary()['goal'] == 'Hunger'

@@ -22,7 +22,10 @@ when idle -> action vector.
 Model choices (see brain/README.md): a goal node is *active* when its activation exceeds
 ``GOAL_ACTIVE`` = 0.05; with no active goal, or when the Policy output is below
 ``IDLE_OUTPUT`` = 0.01 on every movement node, the agent wanders (``wander``) and the step
-is not credited to the Policy. Exploration noise: Turn_Left and Turn_Right each get
+is not credited to the Policy. The maximally active goal is the one credited by Policy
+learning; on a tie the goal later in the bank wins, so a goal the Sequence Network drives
+(activation 1) beats a drive that has saturated at 1 (the world's hunger reaches 1 after
+8000 steps) — otherwise a learner stops learning its sequence goals once hungry. Exploration noise: Turn_Left and Turn_Right each get
 ``noise`` x U(0, 1) added (learner 1.0, i.e. up to 4 degrees each way; teacher 0.05)
 before the maximally responding output is chosen and the outputs are clipped and scaled
 to the action. Move_Forward gets no noise: random forward steps make every approach
@@ -229,7 +232,7 @@ class Agent:
       policy_lib.policy_learning(n.policy.weights, self._reinf, goal, out,
                                  self.params.policy_rate)
     self._credit = None
-    best = int(g.argmax())
+    best = len(g) - 1 - int(g[::-1].argmax())       # ties: the later goal in the bank
     if g[best] <= self.params.goal_active:
       self.active_goal = None
       return self._wander(), n.interaction.forward(d)

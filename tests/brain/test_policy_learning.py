@@ -91,3 +91,25 @@ def test_hand_set_teacher_reaches_a_disc_in_view():
                            f'{np.degrees(bearing):.0f} deg')
     steps.append(step)
   assert np.median(steps) < 100
+
+
+def test_observed_goal_learns_to_approach_brown():
+  """End to end: one observed wall pass, then the goal of Holding_Red learns Figure 8."""
+  import streams
+  v2 = vocabulary.Vocabulary()
+  learner = brain.make_learner(v2, np.random.default_rng(21))
+  for obs in streams.wall_stream(v2):
+    learner.act(obs)
+  learner.mode = 'imitate'
+  goal = next(g for d, g, _ in learner.networks.sequence.nonzero() if d == 'Holding_Red')
+  world = kinematic.KinematicWorld(v2, np.random.default_rng(22), index=1, spawn=(50, 200))
+  seen = 0
+  while seen < 250:
+    visible = world.sees('brown')
+    obs = world.observation()
+    obs['holding'][v2.sense_type_index('red')] = 1.0
+    world.step(learner.act(obs))
+    assert learner.state_summary()['goal'] == goal
+    seen += visible
+  w = learner.figure8(goal)
+  assert set(np.argsort(w)[-2:]) == {TL_ANGLE, TR_ANGLE}

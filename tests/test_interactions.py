@@ -15,7 +15,7 @@ EXTRA = (layout_lib.DiscGroup('food', count=1, region=(1.0, 1.0, 1.8, 1.8)),
 
 @pytest.fixture
 def scene(make_scene):
-  s = make_scene(small_layout(EXTRA, n_agents=2, n_red=2))
+  s = make_scene(small_layout(EXTRA, n_agents=2, n_red=2), body_params=body.BodyParams())
   s.park_all()
   s.place_agent(0, 0.0, 0.0, 0.0)
   s.place_agent(1, 0.0, -1.0, np.pi / 2)    # looking north at agent 0
@@ -28,7 +28,7 @@ def _touch(scene, disc, agent=0, bearing=0.0):
   w = scene.world
   xy = w.positions(scene.physics)[w.n_discs + agent]
   h = w.headings(scene.physics)[agent] + bearing
-  dist = w.radius[disc] + w.radius[w.n_discs + agent] + 0.004
+  dist = w.radius[disc] + w.radius[w.n_discs + agent] + 0.0055   # skin: 2 x 3 mm
   scene.place_disc(disc, xy[0] + dist * np.cos(h), xy[1] + dist * np.sin(h))
   return scene.step()
 
@@ -51,7 +51,7 @@ def test_pick_up_welds_without_jump_and_carries(scene):
   assert ts.observation[0]['holding'][scene.vocabulary.sense_type_index('red')] == 1
   rel = w.positions(p)[red] - w.positions(p)[w.n_discs]
   for _ in range(30):
-    scene.step(scene.action(move_forward=4, turn_left=2))
+    scene.step(scene.action(move_forward=1, turn_left=4))
   rel_after = w.positions(p)[red] - w.positions(p)[w.n_discs]
   assert abs(np.linalg.norm(rel_after) - np.linalg.norm(rel)) < 2e-3   # carried rigidly
   assert np.linalg.norm(w.positions(p)[w.n_discs] - w.positions(p)[w.n_discs] * 0) > 0

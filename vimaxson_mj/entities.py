@@ -12,6 +12,13 @@ from vimaxson_mj import vocabulary
 _WALL_THICKNESS = 0.05
 _WALL_HALF_HEIGHT = 0.06
 _CAMERA_MARGIN = 1.08
+#: Thrust and grip bound of an agent's drive (N): enough to reach full speed in about
+#: three control steps, and to push a resting disc along slowly.
+DRIVE_FORCE = 60.0
+#: Time constant (s) of the agents' velocity servos.
+SERVO_TIME_CONSTANT = 0.01
+#: Viscous floor drag on a resting disc (N s/m); a held disc is lifted clear of it.
+FLOOR_DAMPING = 600.0
 #: Contact margin of every agent and disc (metres): a pair touches, and pushes, once
 #: its surfaces are closer than the sum of their margins.
 TOUCH_MARGIN = 0.003  # the top-down camera frames the arena with this slack.
@@ -64,8 +71,14 @@ class Agent(composer.Entity):
   """An agent: a cylinder with planar joints and thrust, grip and yaw velocity servos."""
 
   def _build(self, name, radius=0.12, marker_rgba=(1, 1, 1, 1), max_speed=2.0,
-             max_yaw_rate=3.0, xml_dir=None):
-    """Loads agent.xml, scales it to `radius` and sets the servo ranges."""
+             max_yaw_rate=3.0, drive_force=DRIVE_FORCE, xml_dir=None):
+    """Loads agent.xml, scales it to `radius` and sets the servo ranges and strength.
+
+    `drive_force` (N) bounds the thrust and grip servos; the yaw torque bound scales
+    with it and the agent's inertia.
+    """
+    if not drive_force > 0:
+      raise ValueError(f'drive_force must be > 0, got {drive_force}')
     self._mjcf_root = mjcf_files.load(names.AGENT_XML, xml_dir)
     self._mjcf_root.model = name
     scale = radius / 0.12
@@ -79,9 +92,15 @@ class Agent(composer.Entity):
     heading.pos = (0.71 * radius, 0, 0.055)
     heading.size = (0.29 * radius, 0.15 * radius, 0.004)
     self.thrust.ctrlrange = (-max_speed, max_speed)
-    self.thrust.kv = 200.0 * self.collision_geom.mass
+    # Servo gains for a 10 ms time constant (two physics steps): stiff tracking that
+    # stays stable when the force bound clips the servo.
+    self.thrust.kv = self.collision_geom.mass / SERVO_TIME_CONSTANT
     self.grip.kv = self.thrust.kv
+    self.thrust.forcerange = self.grip.forcerange = (-drive_force, drive_force)
     self.yaw.ctrlrange = (-max_yaw_rate, max_yaw_rate)
+    self.yaw.kv = 0.5 * self.collision_geom.mass * radius ** 2 / SERVO_TIME_CONSTANT
+    torque = drive_force * radius / 3.0
+    self.yaw.forcerange = (-torque, torque)
     self._radius = radius
 
   @property
@@ -124,8 +143,8 @@ class Agent(composer.Entity):
 class Disc(composer.Entity):
   """A disc of some kind and colour; fixed discs have no joints."""
 
-  def _build(self, name, kind, colour=None, radius=0.08, fixed=False, damping=1.5,
-             mass=0.5, xml_dir=None):
+  def _build(self, name, kind, colour=None, radius=0.08, fixed=False,
+             damping=FLOOR_DAMPING, mass=0.5, xml_dir=None):
     """Loads disc.xml, scales it to `radius` and removes the joints of a fixed disc."""
     self._mjcf_root = mjcf_files.load(names.DISC_XML, xml_dir)
     self._mjcf_root.model = name
@@ -134,6 +153,8 @@ class Disc(composer.Entity):
     self.collision_geom.margin = TOUCH_MARGIN
     self.visual_geom.size = (radius, 0.04)
     self.visual_geom.rgba = rgba_of(kind, colour)
+    if not damping >= 0 or not mass > 0:
+      raise ValueError(f'disc damping must be >= 0 and mass > 0, got {damping}, {mass}')
     if fixed:
       for joint_name in names.JOINTS:
         self._mjcf_root.find('joint', joint_name).remove()

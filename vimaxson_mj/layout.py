@@ -117,7 +117,7 @@ class Layout:
     return group.radius or self.disc_radius
 
 
-def wall_layout(n_red=10, brown=(-0.6, 1.1), green=(0.6, 1.1), n_agents=2,
+def wall_layout(n_red=20, brown=(-1.0, 1.2), green=(1.0, 1.2), n_agents=2,
                 palette=vocabulary.DEFAULT_PALETTE, arena_half_size=2.0, **kwargs):
   """The wall-building scene of section 5: fixed brown and green ends, scattered red discs.
 

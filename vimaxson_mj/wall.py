@@ -2,7 +2,8 @@
 
 Brown and green fixed discs mark the ends of the wall; red discs lie scattered. A disc is
 *laid* when it rests, held by no agent, inside the corridor between the ends (its centre
-projects between them and lies within ``corridor_half_width`` of their line) and has
+projects between them and lies within ``corridor_half_width`` of their line; default
+1.25 agent diameters, for a physical agent's approach is never exactly on the line) and has
 the wall colour (green by default: the sequence colours a disc green before dropping it
 at the wall's tip). Every agent is rewarded 1 for each disc newly laid; the episode ends
 when the wall holds ``wall_length`` discs, or at the environment's time limit.
@@ -20,6 +21,9 @@ from vimaxson_mj import vocabulary
 
 DEFAULT_CONTROL_TIMESTEP = 0.05
 DEFAULT_PHYSICS_TIMESTEP = 0.005
+#: The wall scene holds no food or water, so the drives rest at 0 (section 5 is about
+#: the construction sequence alone; other scenes use body.BodyParams()).
+WALL_BODY = body.BodyParams(initial=(0.0, 0.0, 0.0), hunger_rate=0.0, thirst_rate=0.0)
 
 
 class WallBuilding(composer.Task):
@@ -27,7 +31,7 @@ class WallBuilding(composer.Task):
 
   def __init__(self, layout=None, wall_length=5, wall_colour='green',
                corridor_half_width=None, control_timestep=DEFAULT_CONTROL_TIMESTEP,
-               physics_timestep=DEFAULT_PHYSICS_TIMESTEP, body_params=body.BodyParams(),
+               physics_timestep=DEFAULT_PHYSICS_TIMESTEP, body_params=WALL_BODY,
                xml_dir=None):
     """Builds the scene; `layout` defaults to `layout.wall_layout()`."""
     layout = layout or layout_lib.wall_layout()
@@ -42,7 +46,7 @@ class WallBuilding(composer.Task):
     self.layout = layout
     self.wall_length = wall_length
     self.wall_colour = wall_colour
-    self._half_width = corridor_half_width or 2 * layout.disc_radius
+    self._half_width = corridor_half_width or 2.5 * layout.agent_radius
     self.scene = scene_lib.Scene(layout, control_timestep, physics_timestep,
                                  body_params, xml_dir)
     self.world = self.scene.world

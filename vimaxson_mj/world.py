@@ -11,6 +11,7 @@ Objects are numbered discs first (layout order), then agents; "M" below is their
 import dataclasses
 import functools
 
+import mujoco
 import numpy as np
 from dm_control.rl import control
 
@@ -22,6 +23,10 @@ from vimaxson_mj import senses as senses_lib
 from vimaxson_mj import vocabulary
 
 _N_MOTION = len(vocabulary.MOTION_ACTIONS)
+#: Collision affinity of a resting disc (meets walls, agents, discs) and a held one.
+RESTING_CONAFFINITY, LIFTED_CONAFFINITY = 3, 1
+#: Largest turn (degrees) of a held disc around its agent per control step.
+GRASP_SWING_DEG = 12.0
 
 
 @dataclasses.dataclass
@@ -42,6 +47,7 @@ class Senses:
   performed: np.ndarray         # (A, I + 2)
   touch: np.ndarray             # (M, M) bool object contacts
   gap: np.ndarray               # (A, M) surface gaps
+  bearing: np.ndarray           # (A, M) bearings, radians CCW from each heading
 
   def observation(self, agent):
     """The observation dict of `agent` (the keys of the observation contract)."""
@@ -67,8 +73,12 @@ class World:
   """Logical state and senses of DiscoTech, bound to one compiled physics."""
 
   def __init__(self, layout, agents, discs, welds, control_timestep,
-               body_params=body.BodyParams()):
+               body_params=body.BodyParams(), grasp_half_angle_deg=180.0):
     """`agents`, `discs`: the attached entities; `welds`: (A, N) weld elements or None."""
+    if not 0 < grasp_half_angle_deg <= 180:
+      raise ValueError(f'grasp_half_angle_deg must be in (0, 180], got {grasp_half_angle_deg}')
+    self.grasp_half_angle = np.radians(grasp_half_angle_deg)
+    self._swing = np.radians(GRASP_SWING_DEG)
     self.layout = layout
     self.vocabulary = layout.vocabulary
     self.agents, self.discs, self._welds = agents, discs, welds
@@ -121,6 +131,7 @@ class World:
                          for e in self.discs + self.agents])
     self._geom_object = np.full(physics.model.ngeom, -1)
     self._geom_object[geom_ids] = np.arange(self.n_objects)
+    self._collision_geoms = geom_ids[:self.n_discs]
     self._visual_geoms = np.array([bind(d.visual_geom).element_id for d in self.discs])
     self._disc_qpos = np.full((self.n_discs, 3), -1)
     self._disc_dof = np.full((self.n_discs, 3), -1)
@@ -138,8 +149,9 @@ class World:
       for d in range(self.n_discs):
         if self._welds[a][d] is not None:
           self._weld_ids[a, d] = bind(self._welds[a][d]).element_id
-    self._fixed_body_pos = {i: bind(d.body).pos.copy() for i, d in enumerate(self.discs)
-                            if d.fixed}
+    self._floor_damping = np.zeros((self.n_discs, 3))
+    movable = np.flatnonzero(self.movable)
+    self._floor_damping[movable] = physics.model.dof_damping[self._disc_dof[movable]]
     self._cache_key = None
 
   # ---- episodes -------------------------------------------------------------------
@@ -174,6 +186,9 @@ class World:
     physics.data.qvel[:] = 0
     physics.data.ctrl[:] = 0
     physics.data.eq_active[:] = 0
+    physics.model.geom_conaffinity[self._collision_geoms] = RESTING_CONAFFINITY
+    movable = np.flatnonzero(self.movable)
+    physics.model.dof_damping[self._disc_dof[movable]] = self._floor_damping[movable]
     self._reset_state()
     physics.model.geom_rgba[self._visual_geoms] = [
         entities.rgba_of(d.kind, d.colour) for d in self.discs]
@@ -222,6 +237,7 @@ class World:
     for a in range(self.n_agents):
       if triggers[a].any():
         self._interact(physics, a, triggers[a], current, random_state)
+    self._centre_grasps(physics)
     sharp = self.vocabulary.sense_type_index('sharp')
     body.drift(self.body, self.body_params, current.touching[:, sharp])
     self.step_count += 1
@@ -251,12 +267,20 @@ class World:
         self.emote_events.append((a, e))
 
   def _pick_up(self, physics, a, current, random_state):
-    """Welds the closest touched free movable disc to agent `a`, at its current pose."""
+    """Welds the closest touched free movable disc in front of `a` to it, at its current pose.
+
+    The grasp reaches discs within `grasp_half_angle` of the heading (the agent's
+    "mouth"), so a carried disc leads the agent.
+    """
     if self.held[a] >= 0:
       return None
     for d in self._touched_discs(a, current):
-      if self.movable[d] and not np.any(self.held == d):
+      in_reach = abs(current.bearing[a, d]) <= self.grasp_half_angle
+      if in_reach and self.movable[d] and not np.any(self.held == d):
         self._set_weld(physics, a, d)
+        # Lifted: off the floor's drag, and clear of the low boundary walls.
+        physics.model.dof_damping[self._disc_dof[d]] = 0.0
+        physics.model.geom_conaffinity[self._collision_geoms[d]] = LIFTED_CONAFFINITY
         self.held[a] = d
         if self._kinds[d] == 'sharp':
           self.body[a, body.PAIN] = min(
@@ -269,28 +293,51 @@ class World:
     eq = self._weld_ids[a, d]
     b1, b2 = self._body_ids[self.n_discs + a], self._body_ids[d]
     data = physics.data
-    p1, p2 = data.xpos[b1], data.xpos[b2]
-    q1, q2 = data.xquat[b1], data.xquat[b2]
-    q1_inv = np.array([q1[0], -q1[1], -q1[2], -q1[3]])
-    relpos = data.xmat[b1].reshape(3, 3).T @ (p2 - p1)
+    relpos = data.xmat[b1].reshape(3, 3).T @ (data.xpos[b2] - data.xpos[b1])
     relquat = np.empty(4)
-    _quat_mul(q1_inv, q2, relquat)
+    mujoco.mju_negQuat(relquat, data.xquat[b1])
+    mujoco.mju_mulQuat(relquat, relquat, data.xquat[b2])
     # eq_data of a weld: anchor (3, in body2's frame), relpose (pos 3 + quat 4), torquescale.
     physics.model.eq_data[eq, 0:3] = 0.0
     physics.model.eq_data[eq, 3:6] = relpos
     physics.model.eq_data[eq, 6:10] = relquat
     physics.data.eq_active[eq] = 1
 
+  def _centre_grasps(self, physics):
+    """Swings each held disc a little toward the agent's heading (its "mouth").
+
+    A grasp starts at the disc's pose when picked up (no jump); the weld's target then
+    turns by at most `GRASP_SWING_DEG` a control step until the disc sits dead ahead, so
+    that a carried disc leads the agent into what it approaches.
+    """
+    for a in np.flatnonzero(self.held >= 0):
+      eq = self._weld_ids[a, self.held[a]]
+      x, y = physics.model.eq_data[eq, 3:5]
+      angle = np.arctan2(y, x)
+      if angle == 0.0:
+        continue
+      step = np.clip(-angle, -self._swing, self._swing)
+      c, s = np.cos(step), np.sin(step)
+      physics.model.eq_data[eq, 3:5] = (c * x - s * y, s * x + c * y)
+
   def _release(self, physics, a):
     """Switches off agent `a`'s weld; returns the disc it held."""
     d = self.held[a]
     physics.data.eq_active[self._weld_ids[a, d]] = 0
+    physics.model.dof_damping[self._disc_dof[d]] = self._floor_damping[d]
+    physics.model.geom_conaffinity[self._collision_geoms[d]] = RESTING_CONAFFINITY
     self.held[a] = -1
     return d
 
   def _drop(self, physics, a, current, random_state):
-    """Releases the held disc."""
-    return self._release(physics, a) if self.held[a] >= 0 else None
+    """Sets the held disc down, unless it hangs over the boundary wall."""
+    if self.held[a] < 0:
+      return None
+    d = self.held[a]
+    limit = self.layout.arena_half_size - self.radius[d]
+    if np.any(np.abs(self.positions(physics)[d]) > limit):
+      return None
+    return self._release(physics, a)
 
   def _colour(self, colour, physics, a, current, random_state):
     """Colours the held disc, else the closest touched material disc."""
@@ -391,7 +438,7 @@ class World:
         events=events, emotes=emotes, others_visible=agents_in_view,
         others_touching=seen * touching[None], others_holding=seen * holding_t[None],
         others_carry_bump=seen * carry_bump[None], body=self.body.copy(),
-        performed=self.performed.copy(), touch=touch, gap=gap)
+        performed=self.performed.copy(), touch=touch, gap=gap, bearing=bearing)
 
   def check_state(self, physics):
     """Raises PhysicsError when the simulation has diverged."""
@@ -404,13 +451,3 @@ class World:
       raise control.PhysicsError(
           f'physics diverged at t={data.time:.3f}s: velocity beyond '
           f'{limit / self.control_timestep:.0f} (max |qvel| = {np.abs(data.qvel).max():.3g})')
-
-
-def _quat_mul(a, b, out):
-  """Hamilton product a * b of (w, x, y, z) quaternions into `out`."""
-  aw, ax, ay, az = a
-  bw, bx, by, bz = b
-  out[:] = (aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw)

@@ -1,5 +1,8 @@
 <!-- The DiscoTech arena: a floor, four boundary walls, lights and cameras.
-     Sizes here are placeholders; vimaxson_mj.arena resizes them from the layout. -->
+     Sizes here are placeholders; vimaxson_mj.entities.Arena resizes them from the layout.
+     Collision bits: walls are contype 2; agents and resting discs have conaffinity 3
+     (they meet walls and each other); a held disc is lifted to conaffinity 1, so it
+     clears the low boundary walls. -->
 <mujoco model="discotech">
   <include file="common/visual.xml"/>
   <include file="common/materials.xml"/>
@@ -9,7 +12,7 @@
   </option>
   <default>
     <default class="boundary">
-      <geom type="box" material="boundary" contype="1" conaffinity="1" friction="0.3 0 0"/>
+      <geom type="box" material="boundary" contype="2" conaffinity="0" condim="1"/>
     </default>
   </default>
   <worldbody>

@@ -130,6 +130,7 @@ class Agent:
     self.own_detection = 0
     self.active_goal = None
     self.motion_source = 'none'
+    self._scan = 0
     self._mode = None
     self.mode = mode
 
@@ -248,9 +249,11 @@ class Agent:
     return motion, n.interaction.forward(d)
 
   def _wander(self):
-    """Innate wander movement (no credit to the Policy)."""
+    """Innate wander movement (no credit to the Policy); a new bout picks its direction."""
+    if self.motion_source != 'wander':
+      self._scan = int(self.rng.integers(2))
     self.motion_source = 'wander'
-    return wander_lib.wander(self.rng, self._motion)
+    return wander_lib.wander(self.rng, self._motion, self._scan)
 
   # -- inspection and storage ------------------------------------------------------------
 

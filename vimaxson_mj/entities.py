@@ -75,7 +75,7 @@ class Agent(composer.Entity):
     """Loads agent.xml, scales it to `radius` and sets the servo ranges and strength.
 
     `drive_force` (N) bounds the thrust and grip servos; the yaw torque bound scales
-    with it and the agent's inertia.
+    with it and the agent's radius.
     """
     if not drive_force > 0:
       raise ValueError(f'drive_force must be > 0, got {drive_force}')
@@ -99,7 +99,9 @@ class Agent(composer.Entity):
     self.thrust.forcerange = self.grip.forcerange = (-drive_force, drive_force)
     self.yaw.ctrlrange = (-max_yaw_rate, max_yaw_rate)
     self.yaw.kv = 0.5 * self.collision_geom.mass * radius ** 2 / SERVO_TIME_CONSTANT
-    torque = drive_force * radius / 3.0
+    # Strong enough to turn against the agent's own thrust pressing a carried disc
+    # (lever ~2.3 radii) into an obstacle, so no push can lock the agent's heading.
+    torque = drive_force * 2.5 * radius
     self.yaw.forcerange = (-torque, torque)
     self._radius = radius
 

@@ -80,6 +80,7 @@ class Layout:
   keep_out: Tuple[Region, ...] = ()
   sensor_range: Optional[float] = None
   spawn_clearance: float = 0.04
+  follow_distance: Optional[float] = None
 
   def __post_init__(self):
     object.__setattr__(self, 'palette', vocabulary.check_palette(self.palette))
@@ -89,6 +90,9 @@ class Layout:
     for name in ('arena_half_size', 'agent_radius', 'disc_radius', 'spawn_clearance'):
       if not getattr(self, name) > 0:
         raise ValueError(f'{name} must be > 0, got {getattr(self, name)}')
+    if self.follow_distance is not None and not self.follow_distance > 2 * self.agent_radius:
+      raise ValueError(f'follow_distance must exceed an agent diameter, got '
+                       f'{self.follow_distance}')
     if self.sensor_range is not None and not self.sensor_range > 0:
       raise ValueError(f'sensor_range must be > 0, got {self.sensor_range}')
     for group in self.groups:
@@ -160,22 +164,38 @@ class Spawner:
     self.add(xy, radius)
     return xy
 
-  def scatter(self, radius, region=None, what='disc'):
-    """A random free position for a disc of `radius` in `region` (default: the arena)."""
+  def _bounds(self, radius, region):
+    """The (lo, hi) corners inside which a disc of `radius` may be centred in `region`."""
     half = self._layout.arena_half_size - radius - self._layout.spawn_clearance
     region = region or (-half, -half, half, half)
-    lo = np.maximum(region[:2], -half)
-    hi = np.minimum(region[2:], half)
+    return np.maximum(region[:2], -half), np.minimum(region[2:], half)
+
+  def fits(self, xy, radius, region=None):
+    """Whether a disc of `radius` at `xy` is inside the arena, clear of keep-out regions
+    and of every disc placed so far."""
+    lo, hi = self._bounds(radius, region)
+    if np.any(xy < lo) or np.any(xy > hi):
+      return False
+    if any(_inside(xy, r) for r in self._layout.keep_out):
+      return False
+    gap = self._layout.spawn_clearance
+    return all((xy[0] - x) ** 2 + (xy[1] - y) ** 2 >= (radius + r + gap) ** 2
+               for x, y, r in self._placed)
+
+  def sample(self, radius, region=None, what='disc'):
+    """A random free position for a disc of `radius`, not yet recorded."""
+    lo, hi = self._bounds(radius, region)
     if np.any(lo >= hi):
       raise ValueError(f'{what}: region {region} leaves no room inside the arena')
-    gap = self._layout.spawn_clearance
     for _ in range(self.MAX_TRIES):
       xy = self._random.uniform(lo, hi)
-      if any(_inside(xy, r) for r in self._layout.keep_out):
-        continue
-      if all((xy[0] - x) ** 2 + (xy[1] - y) ** 2 >= (radius + r + gap) ** 2
-             for x, y, r in self._placed):
-        self.add(xy, radius)
+      if self.fits(xy, radius, region):
         return xy
     raise ValueError(f'cannot place {what} without overlap after {self.MAX_TRIES} '
                      f'tries: the layout is too crowded for its arena')
+
+  def scatter(self, radius, region=None, what='disc'):
+    """A random free position for a disc of `radius` in `region` (default: the arena)."""
+    xy = self.sample(radius, region, what)
+    self.add(xy, radius)
+    return xy

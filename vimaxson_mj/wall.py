@@ -79,6 +79,11 @@ class WallBuilding(composer.Task):
     return self.scene.observables()
 
   @property
+  def ends(self):
+    """Disc indices of the brown and the green end markers."""
+    return list(self._ends)
+
+  @property
   def agents(self):
     return self.scene.agents
 

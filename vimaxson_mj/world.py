@@ -23,8 +23,11 @@ from vimaxson_mj import senses as senses_lib
 from vimaxson_mj import vocabulary
 
 _N_MOTION = len(vocabulary.MOTION_ACTIONS)
-#: Collision affinity of a resting disc (meets walls, agents, discs) and a held one.
-RESTING_CONAFFINITY, LIFTED_CONAFFINITY = 3, 1
+#: Collision bits (contype, conaffinity): walls (2, 0); agents (4, 7): resting discs,
+#: walls, agents; resting discs (1, 15): discs, walls, agents, held discs; a held disc is
+#: lifted to (8, 1): it meets resting discs only (its carry-bumps), and clears walls and
+#: agents, so no carried disc can lock an agent against a wall or another agent.
+RESTING_BITS, LIFTED_BITS = (1, 15), (8, 1)
 #: Largest turn (degrees) of a held disc around its agent per control step.
 GRASP_SWING_DEG = 12.0
 
@@ -119,6 +122,7 @@ class World:
     self.emote_events = []
     self.performed = np.zeros((self.n_agents, len(self.vocabulary.interactions) + 2))
     self.step_count = 0
+    self.active = np.ones(self.n_agents, dtype=bool)
     self._cache_key = None
 
   # ---- compile-time binding -------------------------------------------------------
@@ -178,21 +182,53 @@ class World:
       else:
         physics.data.qpos[self._disc_qpos[i]] = (positions[i][0], positions[i][1],
                                                  random_state.uniform(-np.pi, np.pi))
-    for a in range(self.n_agents):
-      xy = spawner.scatter(self.radius[self.n_discs + a], self.layout.agent_region,
-                           f'agent {a}')
-      physics.data.qpos[self._agent_qpos[a]] = (xy[0], xy[1],
-                                                random_state.uniform(-np.pi, np.pi))
+    for a, pose in enumerate(self._agent_poses(spawner, random_state)):
+      physics.data.qpos[self._agent_qpos[a]] = pose
     physics.data.qvel[:] = 0
     physics.data.ctrl[:] = 0
     physics.data.eq_active[:] = 0
-    physics.model.geom_conaffinity[self._collision_geoms] = RESTING_CONAFFINITY
+    self._set_bits(physics, np.arange(self.n_discs), RESTING_BITS)
     movable = np.flatnonzero(self.movable)
     physics.model.dof_damping[self._disc_dof[movable]] = self._floor_damping[movable]
     self._reset_state()
     physics.model.geom_rgba[self._visual_geoms] = [
         entities.rgba_of(d.kind, d.colour) for d in self.discs]
     physics.forward()
+
+  def _agent_poses(self, spawner, random_state):
+    """(x, y, heading) of every agent: scattered, or in a file behind agent 0.
+
+    With ``layout.follow_distance`` set, agent k stands k * follow_distance metres behind
+    agent 0 and faces the same way (a learner that starts watching its teacher).
+    """
+    radius = self.radius[self.n_discs:]
+    gap = self.layout.follow_distance
+    if gap is None:
+      return [(*spawner.scatter(radius[a], self.layout.agent_region, f'agent {a}'),
+               random_state.uniform(-np.pi, np.pi)) for a in range(self.n_agents)]
+    for _ in range(layout_lib.Spawner.MAX_TRIES):
+      lead = spawner.sample(radius[0], self.layout.agent_region)
+      heading = random_state.uniform(-np.pi, np.pi)
+      back = -np.array([np.cos(heading), np.sin(heading)])
+      poses = [lead + k * gap * back for k in range(self.n_agents)]
+      if all(spawner.fits(p, radius[k]) for k, p in enumerate(poses)):
+        for k, p in enumerate(poses):
+          spawner.add(p, radius[k])
+        return [(p[0], p[1], heading) for p in poses]
+    raise ValueError('cannot place the agents in file without overlap: the layout is '
+                     'too crowded for its arena')
+
+  def deactivate(self, physics, agent):
+    """Takes `agent` out of the world: it sets down what it holds, leaves the arena,
+    is seen by no one and ignores its actions (the paper's "teacher is removed")."""
+    if self.held[agent] >= 0:
+      self._release(physics, agent)
+    self.active[agent] = False
+    park = self.layout.arena_half_size + 10.0 + 2.0 * agent
+    physics.data.qpos[self._agent_qpos[agent]] = (park, park, 0.0)
+    physics.data.qvel[self._agent_dof[agent]] = 0.0
+    physics.forward()
+    self._cache_key = None
 
   # ---- actions ----------------------------------------------------------------------
 
@@ -226,6 +262,7 @@ class World:
   def apply_actions(self, physics, actions, random_state):
     """Sets the drive commands, performs triggered interactions, advances the bodies."""
     actions = self.check_actions(actions)
+    actions[~self.active] = 0.0
     current = self.senses(physics)
     self.events, self.emote_events = [], []
     self.performed[:] = 0
@@ -278,9 +315,9 @@ class World:
       in_reach = abs(current.bearing[a, d]) <= self.grasp_half_angle
       if in_reach and self.movable[d] and not np.any(self.held == d):
         self._set_weld(physics, a, d)
-        # Lifted: off the floor's drag, and clear of the low boundary walls.
+        # Lifted: off the floor's drag, clear of walls and agents.
         physics.model.dof_damping[self._disc_dof[d]] = 0.0
-        physics.model.geom_conaffinity[self._collision_geoms[d]] = LIFTED_CONAFFINITY
+        self._set_bits(physics, [d], LIFTED_BITS)
         self.held[a] = d
         if self._kinds[d] == 'sharp':
           self.body[a, body.PAIN] = min(
@@ -325,9 +362,14 @@ class World:
     d = self.held[a]
     physics.data.eq_active[self._weld_ids[a, d]] = 0
     physics.model.dof_damping[self._disc_dof[d]] = self._floor_damping[d]
-    physics.model.geom_conaffinity[self._collision_geoms[d]] = RESTING_CONAFFINITY
+    self._set_bits(physics, [d], RESTING_BITS)
     self.held[a] = -1
     return d
+
+  def _set_bits(self, physics, discs, bits):
+    """Sets the collision (contype, conaffinity) of `discs`."""
+    geoms = self._collision_geoms[discs]
+    physics.model.geom_contype[geoms], physics.model.geom_conaffinity[geoms] = bits
 
   def _drop(self, physics, a, current, random_state):
     """Sets the held disc down, unless it hangs over the boundary wall."""
@@ -414,6 +456,9 @@ class World:
     gap = distance - self._gap_offset
     in_view = np.abs(bearing) <= senses_lib.HALF_FIELD                # (A, M)
     seen = in_view & self._not_self
+    if not self.active.all():
+      seen[:, nd:] &= self.active[None, :]
+      in_view[:, nd:] &= self.active[None, :]
     holders = np.flatnonzero(self.held >= 0)
     if holders.size:
       seen[holders, self.held[holders]] = False

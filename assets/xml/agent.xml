@@ -19,7 +19,7 @@
       <joint name="slide_x" class="agent_root" type="slide" axis="1 0 0"/>
       <joint name="slide_y" class="agent_root" type="slide" axis="0 1 0"/>
       <joint name="hinge_z" class="agent_root" type="hinge" axis="0 0 1"/>
-      <geom name="collision" type="sphere" size="0.12" contype="1" conaffinity="3" group="3"
+      <geom name="collision" type="sphere" size="0.12" contype="4" conaffinity="7" group="3"
             mass="4.5" condim="1" rgba="1 1 1 0.2"/>
       <geom name="shell" class="agent_visual" size="0.12 0.05" rgba="0.25 0.25 0.3 1" mass="0"/>
       <geom name="marker" class="agent_visual" size="0.07 0.052" rgba="1 1 1 1" mass="0"/>

@@ -1,8 +1,7 @@
 <!-- The DiscoTech arena: a floor, four boundary walls, lights and cameras.
      Sizes here are placeholders; vimaxson_mj.entities.Arena resizes them from the layout.
-     Collision bits: walls are contype 2; agents and resting discs have conaffinity 3
-     (they meet walls and each other); a held disc is lifted to conaffinity 1, so it
-     clears the low boundary walls. -->
+     Collision bits (contype/conaffinity): walls 2/0, agents 4/7, resting discs 1/15; a
+     held disc is lifted to 8/1 (see vimaxson_mj.world): it meets resting discs only. -->
 <mujoco model="discotech">
   <include file="common/visual.xml"/>
   <include file="common/materials.xml"/>

@@ -13,7 +13,7 @@
       <joint name="slide_x" class="disc_joint" type="slide" axis="1 0 0"/>
       <joint name="slide_y" class="disc_joint" type="slide" axis="0 1 0"/>
       <joint name="hinge_z" class="disc_joint" type="hinge" axis="0 0 1" damping="0.01"/>
-      <geom name="collision" type="sphere" size="0.08" contype="1" conaffinity="3" group="3"
+      <geom name="collision" type="sphere" size="0.08" contype="1" conaffinity="15" group="3"
             mass="0.5" condim="1" rgba="1 1 1 0.2"/>
       <geom name="visual" type="cylinder" size="0.08 0.04" contype="0" conaffinity="0"
             group="1" rgba="0.85 0.15 0.12 1" mass="0"/>

@@ -238,6 +238,11 @@ class Agent:
       self.active_goal = None
       return self._wander(), n.interaction.forward(d)
     self.active_goal = best
+    valued = n.value.weights[best] != 0
+    if valued.any() and not p.vision[valued].any():
+      # Nothing this goal cares about is in view: search instead of obeying the random
+      # weights of sensors the goal does not value.
+      return self._wander(), n.interaction.forward(d)
     out = n.policy.forward(p.vision, g)
     if out.max() < self.params.idle_output:
       return self._wander(), n.interaction.forward(d)
@@ -249,11 +254,24 @@ class Agent:
     return motion, n.interaction.forward(d)
 
   def _wander(self):
-    """Innate wander movement (no credit to the Policy); a new bout picks its direction."""
+    """Innate wander movement (no credit to the Policy); bouts alternate their direction."""
     if self.motion_source != 'wander':
-      self._scan = int(self.rng.integers(2))
+      self._scan = 1 - self._scan
     self.motion_source = 'wander'
     return wander_lib.wander(self.rng, self._motion, self._scan)
+
+  def forget_sequence(self):
+    """Clears what sequence learning set (Sequence, Interaction, Value) and starts over.
+
+    For an experimenter who repeats a demonstration the learner did not see whole; the
+    Policy Network (which observation does not change) is kept.
+    """
+    n = self.networks
+    for net in (n.sequence, n.interaction, n.value):
+      net.weights[:] = 0.0
+    self.learner = sequence_lib.SequenceLearner(self.nodes)
+    if self._mode == 'observe':
+      self.learner.select(self.rng, n.sequence.weights, n.value.weights)
 
   # -- inspection and storage ------------------------------------------------------------
 

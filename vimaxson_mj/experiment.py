@@ -1,0 +1,310 @@
+"""The wall-building experiment of section 5: cases A, B and C, one run at a time.
+
+Protocol (design.md, "The experiment"):
+
+* **A** - the teacher alone builds the wall with its hand-set networks.
+* **B** - the learner follows the teacher and observes one pass (until the teacher's
+  drop); then its follow-the-teacher network and sequence learning are switched off and
+  its Policy Network on (``imitate``), and both build until the wall is done.
+* **C** - as B, but when the observed pass ends the teacher is removed and the learner
+  finishes the wall alone.
+
+A physical follower cannot always keep the teacher in view (the teacher may turn back
+and pass it closer than it can turn). With ``Settings.repeat_demonstration`` (the
+default) the experimenter therefore repeats the demonstration when the learner missed
+any of the teacher's events in a pass (fewer of its learning goals fell than the teacher
+performed events): at the teacher's drop the learner's sequence learning is cleared once the teacher is next seen in the Null state, and it observes
+the next pass afresh, until it has seen one pass whole. ``RunResult.demonstrations`` counts the passes shown; ``figure7_first_pass``
+says whether the first pass alone gave design.md's networks.
+
+Time to build counts control steps from the episode's start until the wall holds
+``wall_length`` discs. A `Run` owns one environment and the brains; `Run.step` advances
+one control step, so a recorder (``tasks.wall``'s video) can watch between steps
+without taking part in them.
+"""
+
+import dataclasses
+from typing import Optional
+
+import numpy as np
+
+from vimaxson_mj import brain
+from vimaxson_mj import layout as layout_lib
+from vimaxson_mj import suite
+
+CASES = ('A', 'B', 'C')
+SCENARIOS = ('default', 'stray-green')
+TEACHER, LEARNER = 0, 1
+#: The learner starts this far (m) behind the teacher, facing the same way, so that it
+#: watches the teacher's first pass from the first step (Figure 7's opening shot).
+LEARNER_START_BEHIND = 0.6
+
+#: design.md's table: event -> (Sequence row, Interaction pair, valued colour).
+FIGURE7 = (
+    ('pick_up', 'Null', ('Touching_Red', 'Pick_Up'), 'red'),
+    ('colour_brown', 'Holding_Red', ('Carry_Bump_Brown', 'Colour_Brown'), 'brown'),
+    ('colour_green', 'Holding_Brown', ('Carry_Bump_Green', 'Colour_Green'), 'green'),
+    ('drop', 'Carry_Bump_Green', ('Holding_Green', 'Drop'), 'green'),
+)
+FIGURE8_STEPS = 1800  # learning steps of the brown goal that Figures 8 and 9 span
+
+
+@dataclasses.dataclass(frozen=True)
+class Settings:
+  """Everything a run depends on besides its case and seed."""
+
+  wall_length: int = 5
+  max_steps: int = 20000
+  n_red: int = 24
+  scenario: str = 'default'
+  n_unused_goals: int = 8
+  repeat_demonstration: bool = True
+
+  def __post_init__(self):
+    if self.wall_length < 1:
+      raise ValueError(f'wall_length must be >= 1, got {self.wall_length}')
+    if self.max_steps < 1:
+      raise ValueError(f'max_steps must be >= 1, got {self.max_steps}')
+    if self.n_red < self.wall_length:
+      raise ValueError(f'n_red ({self.n_red}) must be at least wall_length '
+                       f'({self.wall_length})')
+    if self.scenario not in SCENARIOS:
+      raise ValueError(f'unknown scenario {self.scenario!r}: valid are {list(SCENARIOS)}')
+
+
+def scene_layout(settings, n_agents):
+  """The wall layout of `settings`; 'stray-green' adds a green disc before brown."""
+  follow = LEARNER_START_BEHIND if n_agents > 1 else None
+  lay = layout_lib.wall_layout(n_red=settings.n_red, n_agents=n_agents,
+                               follow_distance=follow)
+  if settings.scenario == 'stray-green':
+    brown = next(g for g in lay.groups if g.colour == 'brown').positions[0]
+    stray = layout_lib.DiscGroup('material', colour='green',
+                                 positions=((brown[0], brown[1] - 0.45),))
+    lay = dataclasses.replace(lay, groups=lay.groups + (stray,))
+  return lay
+
+
+@dataclasses.dataclass
+class RunResult:
+  """What one run measured."""
+
+  case: str
+  seed: int
+  steps: Optional[int]            # time to build; None when not finished in max_steps
+  steps_run: int
+  wall_discs: int
+  straightness: Optional[float]   # RMS distance of laid discs from the line, agent diameters
+  misplaced_drops: int            # drops of a disc that did not join the wall
+  figure7: Optional[bool]         # learner's networks after observation == design.md table
+  networks: Optional[str]         # the learner's Sequence/Interaction/Value, as text
+  observe_steps: Optional[int]    # steps until the learner stopped observing
+  demonstrations: Optional[int]   # passes shown until one was seen whole
+  figure7_first_pass: Optional[bool]  # the first pass alone gave design.md's networks
+  wall_xy: list = dataclasses.field(default_factory=list)
+
+  def as_dict(self):
+    """A JSON-ready dict."""
+    return dataclasses.asdict(self)
+
+
+def canonical_networks(learner):
+  """The learner's Sequence, Interaction and Value networks up to goal names."""
+  n = learner.networks
+  seq, inter, val = n.sequence.nonzero(), n.interaction.nonzero(), n.value.nonzero()
+  goals = sorted({g for _, g, _ in seq} | {g for g, _, _ in val})
+  per_goal = sorted((tuple(sorted(r for r, gg, _ in seq if gg == g)),
+                     tuple(n.value.valued_types(g))) for g in goals)
+  return per_goal, sorted((r, c) for r, c, _ in inter)
+
+
+def figure7_networks():
+  """design.md's table in the form of `canonical_networks`."""
+  per_goal = sorted(((row,), (colour,)) for _, row, _, colour in FIGURE7)
+  return per_goal, sorted(pair for _, _, pair, _ in FIGURE7)
+
+
+def matches_figure7(learner):
+  """Whether the learner's networks are exactly design.md's table (up to goal names)."""
+  return canonical_networks(learner) == figure7_networks()
+
+
+def goal_valuing(learner, sense_type):
+  """The name of the learner's un-used goal whose Value weights point at `sense_type`."""
+  n = learner.networks
+  for g in dict.fromkeys(g for g, _, _ in n.value.nonzero()):
+    if g.startswith('g') and n.value.valued_types(g) == (sense_type,):
+      return g
+  return None
+
+
+class Run:
+  """One episode of one case: the environment, the teacher and (B, C) the learner."""
+
+  def __init__(self, case, seed, settings=Settings()):
+    """Builds the scene and brains for `case` ('A', 'B' or 'C') from `seed`."""
+    if case not in CASES:
+      raise ValueError(f'unknown case {case!r}: valid cases are {list(CASES)}')
+    self.case, self.seed, self.settings = case, seed, settings
+    n_agents = 1 if case == 'A' else 2
+    rngs = np.random.default_rng(seed).spawn(3)
+    self.env = suite.load(
+        'discotech', 'wall' if n_agents == 2 else 'wall_solo',
+        task_kwargs={'random': int(rngs[0].integers(2 ** 31)),
+                     'layout': scene_layout(settings, n_agents),
+                     'wall_length': settings.wall_length},
+        environment_kwargs={'time_limit': float('inf')})
+    self.task = self.env.task
+    self.world = self.task.world
+    vocab = self.task.layout.vocabulary
+    self.teacher = brain.make_teacher(brain.WALL_SEQUENCE, vocab, rngs[1], index=TEACHER)
+    self.learner = None
+    if n_agents == 2:
+      self.learner = brain.make_learner(vocab, rngs[2], index=LEARNER, teacher=TEACHER,
+                                        n_unused=settings.n_unused_goals, mode='observe')
+    self.timestep = self.env.reset()
+    self.step_count = 0
+    self.phase = 'observe' if self.learner else 'build'
+    self.observe_steps = None
+    self.figure7 = None
+    self.networks_text = None
+    self.misplaced_drops = 0
+    self.demonstrations = 0
+    self.figure7_first_pass = None
+    self._pass_events = 0
+    self._restart_pending = False
+    self.finished_at = None
+    self.brown_trace = []          # Figure 8: the 12 weights per brown-learning step
+    self._brown_goal = None
+    self._pass_ended = False
+
+  @property
+  def agents(self):
+    """The brains acting, in agent order (None for a removed agent)."""
+    if self.learner is None:
+      return [self.teacher]
+    return [self.teacher if self.world.active[TEACHER] else None, self.learner]
+
+  @property
+  def done(self):
+    """Whether the wall is complete or the step budget is spent."""
+    return self.finished_at is not None or self.step_count >= self.settings.max_steps
+
+  def step(self):
+    """One control step of every agent, and the protocol's phase changes."""
+    obs = self.timestep.observation
+    n_actions = len(self.task.layout.vocabulary.actions)
+    actions = [agent.act(o) if agent is not None else np.zeros(n_actions)
+               for agent, o in zip(self.agents, obs)]
+    if self._pass_ended:
+      # The learner has now seen the observation holding the teacher's drop.
+      self._end_pass()
+      if not self.world.active[TEACHER]:
+        actions[TEACHER] = np.zeros(n_actions)
+    self.timestep = self.env.step(actions)
+    self.step_count += 1
+    self._after_step()
+
+  def _after_step(self):
+    """Counts misplaced drops, ends the observed pass, records Figure 8, checks the wall."""
+    world = self.world
+    drops = [e for e in world.events if world.vocabulary.interactions[e.interaction] == 'drop']
+    for e in drops:
+      if e.disc not in self.task.wall:
+        self.misplaced_drops += 1
+    if self.phase == 'observe':
+      if self._restart_pending and self.learner.state_summary()['detection'] == 'Null':
+        self._restart_pending = False
+        self.learner.forget_sequence()
+        self._pass_events = 0
+      self._pass_events += sum(e.actor == TEACHER for e in world.events)
+      if any(e.actor == TEACHER for e in drops):
+        self._pass_ended = True
+    if self.learner is not None and self.phase == 'build':
+      self._record_brown_learning()
+    if self.finished_at is None and len(self.task.wall) >= self.settings.wall_length:
+      self.finished_at = self.step_count
+
+  def _end_pass(self):
+    """At a pass's end: stop observing, or (a pass not seen whole) observe another."""
+    self._pass_ended = False
+    self.demonstrations += 1
+    if self.figure7_first_pass is None:
+      self.figure7_first_pass = matches_figure7(self.learner)
+    # Seen whole: every event of the teacher's pass made a learning goal fall.
+    learned = int(self.learner.learner.consumed.sum())
+    missed = self._restart_pending or learned < self._pass_events
+    self._pass_events = 0
+    if missed and self.settings.repeat_demonstration:
+      self._restart_pending = True     # a fresh pass starts when the teacher is in Null
+      return
+    self._end_observation()
+
+  def _end_observation(self):
+    """The learner stops following and starts imitating; in case C the teacher leaves."""
+    self.observe_steps = self.step_count
+    self.figure7 = matches_figure7(self.learner)
+    self.networks_text = self.learner.networks.describe()
+    self.learner.mode = 'imitate'
+    self._brown_goal = goal_valuing(self.learner, 'brown')
+    if self.case == 'C':
+      self.world.deactivate(self.env.physics, TEACHER)
+    self.phase = 'build'
+
+  def _record_brown_learning(self):
+    """Appends the Figure 8 weights when the brown goal is active and brown in view."""
+    summary = self.learner.state_summary()
+    if self._brown_goal is None or summary['goal'] != self._brown_goal:
+      return
+    vocab = self.task.layout.vocabulary
+    if self.timestep.observation[LEARNER]['vision'][vocab.vision_slice('brown')].any():
+      self.brown_trace.append(self.learner.figure8(self._brown_goal, 'brown'))
+
+  def run(self, on_step=None, stop_at_wall=True):
+    """Steps until done (or, with `stop_at_wall` false, until max_steps); returns the result.
+
+    `on_step(run)` is called after every step (a progress bar or a video recorder).
+    """
+    while self.step_count < self.settings.max_steps:
+      if stop_at_wall and self.finished_at is not None:
+        break
+      self.step()
+      if on_step is not None:
+        on_step(self)
+    return self.result()
+
+  def result(self):
+    """The RunResult of the run so far."""
+    xy = self.world.positions(self.env.physics)[self.task.wall]
+    return RunResult(
+        case=self.case, seed=self.seed, steps=self.finished_at, steps_run=self.step_count,
+        wall_discs=len(self.task.wall), straightness=self.straightness(xy),
+        misplaced_drops=self.misplaced_drops, figure7=self.figure7,
+        networks=self.networks_text, observe_steps=self.observe_steps,
+        demonstrations=self.demonstrations or None,
+        figure7_first_pass=self.figure7_first_pass,
+        wall_xy=[[round(float(a), 4), round(float(b), 4)] for a, b in xy])
+
+  def straightness(self, xy):
+    """RMS distance (agent diameters) of the laid discs from the brown-green line."""
+    if not len(xy):
+      return None
+    ends = self.world.positions(self.env.physics)[self.task.ends]
+    axis = ends[1] - ends[0]
+    rel = xy - ends[0]
+    off = (rel[:, 0] * axis[1] - rel[:, 1] * axis[0]) / np.linalg.norm(axis)
+    return float(np.sqrt(np.mean(off ** 2)) / (2 * self.task.layout.agent_radius))
+
+
+def figure8_trace(seed, settings=Settings(), max_steps=60000):
+  """Figures 8-9: the brown goal's 12 weights over its first FIGURE8_STEPS learning steps.
+
+  Runs case C (the learner alone after one observed pass) past the wall's completion,
+  until the learner has had FIGURE8_STEPS steps with its brown goal active and brown in
+  view, or `max_steps`. Returns (trace (n, 12), the brown goal's name, the Run).
+  """
+  run = Run('C', seed, dataclasses.replace(settings, max_steps=max_steps,
+                                           wall_length=settings.n_red))
+  while run.step_count < max_steps and len(run.brown_trace) < FIGURE8_STEPS:
+    run.step()
+  return np.array(run.brown_trace), run._brown_goal, run

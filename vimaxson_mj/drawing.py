@@ -354,24 +354,24 @@ def network_panel(sequence, interaction, width, height, title='Learner networks'
   top += _line_height(header_font) + margin
   bottom = H - margin
 
-  # The largest font (<= 14 px) at which the three name columns and two line gaps fit.
+  # The largest font (<= 14 px) at which the three name columns, with two gaps for
+  # the lines, fit across and the rows fit down; names are shortened if even the
+  # smallest font is too wide.
   rows = max(len(detections), len(goals), len(outputs))
   dot = max(2 * s, int(round(2.5 * s)))
+  available = W - 2 * margin - 8 * dot - 2 * 0.1 * W
   size = 14 * s
-  while size > 7 * s:
+  while True:
     font = _font(size)
     widths = [max((_text_size(font, n)[0] for n in names), default=0)
               for names in (goals, detections, outputs)]
-    link_gap = (W - 2 * margin - sum(widths) - 8 * dot) / 2
     row_fits = rows * _line_height(font) * 1.3 <= bottom - top
-    if link_gap >= 0.12 * W and row_fits:
+    if (sum(widths) <= available and row_fits) or size <= 7 * s:
       break
     size -= s
-  font = _font(size)
-  # Column widths, shortening names that still do not fit at the smallest size.
-  column = (W - 2 * margin - 8 * dot) * 0.3
-  widths = [min(max((_text_size(font, n)[0] for n in names), default=0), column)
-            for names in (goals, detections, outputs)]
+  if sum(widths) > available:
+    scale = max(available, 0) / sum(widths)
+    widths = [w * scale for w in widths]
   goal_right = margin + widths[0]                     # goal names end here,
   goal_dot = goal_right + 2 * dot                     # their dots,
   centre = (goal_dot + W - margin - widths[2] - 2 * dot) / 2

@@ -55,7 +55,7 @@ class Settings:
 
   wall_length: int = 5
   max_steps: int = 20000
-  n_red: int = 24
+  n_red: Optional[int] = None    # default: 4 per wall disc, plus 4
   scenario: str = 'default'
   n_unused_goals: int = 8
   repeat_demonstration: bool = True
@@ -65,6 +65,8 @@ class Settings:
       raise ValueError(f'wall_length must be >= 1, got {self.wall_length}')
     if self.max_steps < 1:
       raise ValueError(f'max_steps must be >= 1, got {self.max_steps}')
+    if self.n_red is None:
+      object.__setattr__(self, 'n_red', 4 * self.wall_length + 4)
     if self.n_red < self.wall_length:
       raise ValueError(f'n_red ({self.n_red}) must be at least wall_length '
                        f'({self.wall_length})')

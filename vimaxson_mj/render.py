@@ -85,6 +85,18 @@ class Renderer:
     self._renderer.update_scene(data, camera=self._camera, scene_option=self._option)
     return self._renderer.render()
 
+  def pixels(self, physics, xy, z=0.06):
+    """(n, 2) pixel coordinates (column, row) of world points `xy` seen by the camera."""
+    model, data = physics.model, physics.data
+    pos = data.cam_xpos[self._camera]
+    mat = data.cam_xmat[self._camera].reshape(3, 3)
+    pts = np.column_stack([np.asarray(xy, float), np.full(len(xy), z)]) - pos
+    cam = pts @ mat                      # camera frame: x right, y up, -z forward
+    f = 0.5 * self.height / np.tan(np.radians(model.cam_fovy[self._camera]) / 2)
+    col = self.width / 2 + f * cam[:, 0] / -cam[:, 2]
+    row = self.height / 2 - f * cam[:, 1] / -cam[:, 2]
+    return np.column_stack([col, row])
+
   def close(self):
     """Frees the GL context."""
     self._renderer.close()

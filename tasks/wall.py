@@ -1,0 +1,430 @@
+"""The wall-building experiment of section 5, end to end.
+
+    python -m tasks.wall --render out.mp4                 # case B, seed 0, as a video
+    python -m tasks.wall --case all --runs 10 --out results/   # the paper's table, figures
+
+A run is one episode of a case (A: teacher alone; B: learner observes one pass, then
+teacher and learner build; C: learner observes one pass, then builds alone); its time to
+build is the control steps from the episode's start until the wall is complete. Runs of
+several seeds go to worker processes; the rendered runs (the first seed of each case)
+run in this process and are written to one video.
+"""
+
+import argparse
+import concurrent.futures
+import csv
+import dataclasses
+import json
+import os
+import sys
+import time
+
+import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
+import imageio
+import numpy as np
+
+from vimaxson_mj import experiment
+from vimaxson_mj import stats
+
+PAPER = {'A': 10152.5, 'B': 6672.0, 'C': 15969.6}
+FIGURE8_LABELS = ('BAL->TL', 'BDL->TL', 'BAR->TL', 'BDR->TL', 'BAL->MF', 'BDL->MF',
+                  'BAR->MF', 'BDR->MF', 'BAL->TR', 'BDL->TR', 'BAR->TR', 'BDR->TR')
+VIDEO_SIZE = 480
+PANEL_WIDTH = 320
+
+
+# ---- command line -------------------------------------------------------------------
+
+def _positive(name, minimum=1):
+  """An argparse type for integers >= `minimum`."""
+  def parse(text):
+    try:
+      value = int(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f'{name} must be an integer, got {text!r}') from None
+    if value < minimum:
+      raise argparse.ArgumentTypeError(f'{name} must be >= {minimum}, got {value}')
+    return value
+  return parse
+
+
+def build_parser():
+  """The command line of the experiment."""
+  p = argparse.ArgumentParser(prog='python -m tasks.wall', description=__doc__.split('\n\n')[0],
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
+  p.add_argument('--case', default='B', type=str.upper, choices=('A', 'B', 'C', 'ALL'),
+                 help='A: teacher alone; B: teacher and learner; C: learner alone after '
+                      'observing; all: A, B and C (default: B)')
+  p.add_argument('--seed', type=_positive('--seed', 0), default=0, help='first seed')
+  p.add_argument('--runs', type=_positive('--runs'), default=1,
+                 help='runs per case, seeds seed..seed+runs-1 (default 1)')
+  p.add_argument('--max-steps', type=_positive('--max-steps'),
+                 default=experiment.Settings.max_steps,
+                 help='control steps before a run is cut short (default %(default)s)')
+  p.add_argument('--wall-length', type=_positive('--wall-length'),
+                 default=experiment.Settings.wall_length, help='discs in a complete wall')
+  p.add_argument('--scenario', default='default', choices=experiment.SCENARIOS,
+                 help="'stray-green' puts a green disc on the way to brown (section 6.1)")
+  p.add_argument('--render', metavar='PATH.mp4',
+                 help='video of the first seed of each case (top-down, with overlay)')
+  p.add_argument('--frame-every', type=_positive('--frame-every'), default=4,
+                 help='take a video frame every K control steps (default 4)')
+  p.add_argument('--json', metavar='PATH', help='write the results as JSON')
+  p.add_argument('--out', metavar='DIR',
+                 help="write the table, Figure 7, 8, 9 and 10 images and CSV into DIR")
+  p.add_argument('--workers', type=_positive('--workers'), default=os.cpu_count() or 1,
+                 help='worker processes for independent runs (default: the cores)')
+  p.add_argument('--quiet', action='store_true', help='no progress bar')
+  return p
+
+
+def _check_file(parser, path, flag, suffix=None):
+  """parser.error unless `path` can be written (and ends with `suffix`)."""
+  if suffix and not path.lower().endswith(suffix):
+    parser.error(f'{flag} must end in {suffix}, got {path!r}')
+  folder = os.path.dirname(os.path.abspath(path))
+  if os.path.isdir(path):
+    parser.error(f'{flag} {path!r} is a directory')
+  if not os.path.isdir(folder):
+    parser.error(f'{flag}: folder {folder} does not exist')
+  if not os.access(folder, os.W_OK):
+    parser.error(f'{flag}: folder {folder} is not writable')
+
+
+def parse_args(argv=None):
+  """Parses and checks every flag before any simulation starts."""
+  parser = build_parser()
+  args = parser.parse_args(argv)
+  if args.render:
+    _check_file(parser, args.render, '--render', '.mp4')
+  if args.json:
+    _check_file(parser, args.json, '--json')
+  if args.out:
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+      parser.error(f'--out {args.out!r} exists and is not a directory')
+    parent = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(args.out) and not os.access(parent, os.W_OK):
+      parser.error(f'--out: cannot create {args.out!r} in {parent}')
+  args.cases = list(experiment.CASES) if args.case == 'ALL' else [args.case]
+  args.seeds = list(range(args.seed, args.seed + args.runs))
+  try:
+    args.settings = experiment.Settings(wall_length=args.wall_length,
+                                        max_steps=args.max_steps, scenario=args.scenario)
+  except ValueError as e:
+    parser.error(str(e))
+  return args
+
+
+# ---- progress -----------------------------------------------------------------------
+
+class Progress:
+  """A one-line text progress bar on stderr."""
+
+  def __init__(self, total, what, quiet=False):
+    self.total, self.what, self.quiet = total, what, quiet
+    self.done = self.unfinished = 0
+    self._start = time.time()
+    self._last = 0.0
+
+  def update(self, done=None, unfinished=None, force=False):
+    """Redraws the bar (at most ten times a second unless `force`)."""
+    if done is not None:
+      self.done = done
+    if unfinished is not None:
+      self.unfinished = unfinished
+    now = time.time()
+    if self.quiet or (not force and now - self._last < 0.1):
+      return
+    self._last = now
+    width = 30
+    filled = int(width * self.done / max(self.total, 1))
+    extra = f', {self.unfinished} not finished' if self.unfinished else ''
+    sys.stderr.write(f'\r{self.what} [{"#" * filled}{"." * (width - filled)}] '
+                     f'{self.done}/{self.total}{extra} {now - self._start:5.0f}s')
+    sys.stderr.flush()
+
+  def close(self):
+    """Ends the bar's line."""
+    if not self.quiet:
+      self.update(force=True)
+      sys.stderr.write('\n')
+
+
+# ---- the video ----------------------------------------------------------------------
+
+class Recorder:
+  """Renders every k-th control step of runs, with an overlay, into one mp4."""
+
+  def __init__(self, path, every):
+    from vimaxson_mj import render
+    self._render = render
+    self.writer = render.VideoWriter(path, fps=25)
+    self.every = every
+    self._renderer = None
+
+  def watch(self, run):
+    """Starts recording `run` (a new renderer for its physics)."""
+    if self._renderer is not None:
+      self._renderer.close()
+    self._renderer = self._render.Renderer(run.env.physics, VIDEO_SIZE, VIDEO_SIZE)
+    self.frame(run)
+
+  def __call__(self, run):
+    """The on_step hook: a frame every `every` steps and at the end."""
+    if run.step_count % self.every == 0 or run.done:
+      self.frame(run)
+
+  def frame(self, run):
+    """Renders and writes one annotated frame of `run`."""
+    from vimaxson_mj import drawing
+    physics = run.env.physics
+    image = self._renderer.render(physics)
+    world = run.world
+    names = ['teacher', 'learner']
+    xy = world.positions(physics)[world.n_discs:]
+    for a, (col, row) in enumerate(self._renderer.pixels(physics, xy)):
+      if world.active[a]:
+        image = drawing.label(image, names[a], (int(col), int(row) - 16))
+    image = drawing.text_block(image, overlay_lines(run), size=13)
+    brain = run.learner or run.teacher
+    net = brain.networks
+    panel = drawing.network_panel(
+        net.sequence.nonzero(), net.interaction.nonzero(), PANEL_WIDTH, VIDEO_SIZE,
+        title='Learner networks' if run.learner else 'Teacher networks')
+    self.writer.add(drawing.hstack_panel(image, panel))
+
+  def close(self):
+    """Finishes the video."""
+    if self._renderer is not None:
+      self._renderer.close()
+    self.writer.close()
+
+
+def overlay_lines(run):
+  """The overlay text: case, step, wall, and each agent's state and goal."""
+  lines = [f'case {run.case}  seed {run.seed}  step {run.step_count}',
+           f'wall {len(run.task.wall)}/{run.settings.wall_length} discs']
+  t = run.teacher.state_summary()
+  if run.world.active[experiment.TEACHER]:
+    lines.append(f'teacher: {t["own_detection"]} -> {t["goal"] or "wander"}')
+  else:
+    lines.append('teacher: removed')
+  if run.learner is not None:
+    s = run.learner.state_summary()
+    if s['mode'] == 'observe':
+      lines.append(f'learner: observing (pass {run.demonstrations + 1}), '
+                   f'goal {s["learning_goal"]}')
+    else:
+      lines.append(f'learner: {s["own_detection"]} -> {s["goal"] or "wander"}')
+  return lines
+
+
+# ---- running ------------------------------------------------------------------------
+
+def run_job(job):
+  """Worker: one (case, seed, settings) run; returns its RunResult as a dict."""
+  case, seed, settings = job
+  return experiment.Run(case, seed, settings).run().as_dict()
+
+
+def run_all(args, progress):
+  """Every (case, seed) run; rendered ones here, the rest in workers. {case: [dict]}."""
+  settings = args.settings
+  results = {c: [None] * len(args.seeds) for c in args.cases}
+  jobs = [(c, s) for c in args.cases for s in args.seeds]
+  rendered = {(c, args.seeds[0]) for c in args.cases} if args.render else set()
+  done = [0, 0]
+
+  def record(case, seed, result):
+    results[case][args.seeds.index(seed)] = result
+    done[0] += 1
+    done[1] += result['steps'] is None
+    progress.update(done[0], done[1], force=True)
+
+  pool = None
+  futures = {}
+  remote = [j for j in jobs if j not in rendered]
+  if remote:
+    workers = min(args.workers, len(remote))
+    if workers > 1:
+      pool = concurrent.futures.ProcessPoolExecutor(workers)
+      futures = {pool.submit(run_job, (c, s, settings)): (c, s) for c, s in remote}
+  try:
+    if rendered:
+      recorder = Recorder(args.render, args.frame_every)
+      try:
+        for case, seed in sorted(rendered, key=lambda j: args.cases.index(j[0])):
+          run = experiment.Run(case, seed, settings)
+          recorder.watch(run)
+          record(case, seed, run.run(on_step=recorder).as_dict())
+      finally:
+        recorder.close()
+    if pool is None:
+      for case, seed in remote:
+        record(case, seed, run_job((case, seed, settings)))
+    for future in concurrent.futures.as_completed(futures):
+      case, seed = futures[future]
+      record(case, seed, future.result())
+  finally:
+    if pool is not None:
+      pool.shutdown(cancel_futures=True)
+  return results
+
+
+# ---- results ------------------------------------------------------------------------
+
+def summarize(args, results):
+  """The JSON document: per-case steps in seed order and their statistics."""
+  cases = {}
+  for case, runs in results.items():
+    steps = [r['steps'] for r in runs]
+    mean, lo, hi = stats.mean_ci(steps)
+    straight = stats.finished([r['straightness'] for r in runs])
+    entry = {
+        'steps': steps, 'finished': sum(s is not None for s in steps), 'runs': len(runs),
+        'mean_steps': mean, 'ci95': [lo, hi], 'paper_mean_steps': PAPER[case],
+        'straightness': [r['straightness'] for r in runs],
+        'mean_straightness': float(straight.mean()) if len(straight) else None,
+        'misplaced_drops': [r['misplaced_drops'] for r in runs],
+        'wall_discs': [r['wall_discs'] for r in runs]}
+    if case != 'A':
+      entry['figure7_first_pass'] = [r['figure7_first_pass'] for r in runs]
+      entry['figure7'] = [r['figure7'] for r in runs]
+      entry['demonstrations'] = [r['demonstrations'] for r in runs]
+    cases[case] = entry
+  doc = {'cases': cases, 'seeds': args.seeds,
+         'settings': dict(dataclasses.asdict(args.settings), cases=args.cases)}
+  if 'A' in results:
+    doc['ratios'] = {}
+    for case in ('B', 'C'):
+      if case in results:
+        r, lo, hi = stats.ratio_ci([x['steps'] for x in results[case]],
+                                   [x['steps'] for x in results['A']])
+        doc['ratios'][f'{case}/A'] = {'ratio': r, 'ci95': [lo, hi],
+                                      'paper': PAPER[case] / PAPER['A']}
+  return doc
+
+
+def _fmt(x, digits=0):
+  """A number for the table, '-' for NaN or None."""
+  if x is None or (isinstance(x, float) and np.isnan(x)):
+    return '-'
+  return f'{x:.{digits}f}'
+
+
+def table(doc):
+  """Figure 10's table as markdown."""
+  lines = ['| case | mean time to build (steps) | 95% CI | paper | finished | '
+           'straightness (agent diameters) | misplaced drops |',
+           '|---|---|---|---|---|---|---|']
+  for case, e in doc['cases'].items():
+    lines.append(f'| {case} | {_fmt(e["mean_steps"], 1)} | {_fmt(e["ci95"][0])}-'
+                 f'{_fmt(e["ci95"][1])} | {e["paper_mean_steps"]} | '
+                 f'{e["finished"]}/{e["runs"]} | {_fmt(e["mean_straightness"], 2)} | '
+                 f'{sum(e["misplaced_drops"])} |')
+  for name, r in doc.get('ratios', {}).items():
+    lines.append(f'\n{name}: {_fmt(r["ratio"], 2)} (95% CI {_fmt(r["ci95"][0], 2)}-'
+                 f'{_fmt(r["ci95"][1], 2)}; paper {r["paper"]:.2f})')
+  for case, e in doc['cases'].items():
+    if 'figure7_first_pass' in e:
+      first = sum(bool(x) for x in e['figure7_first_pass'])
+      final = sum(bool(x) for x in e['figure7'])
+      lines.append(f'\nFigure 7 networks, case {case}: {first}/{e["runs"]} seeds after the '
+                   f'first observed pass, {final}/{e["runs"]} when the learner stopped '
+                   f'observing')
+  return '\n'.join(lines)
+
+
+def write_figures(args, doc, progress_quiet):
+  """Figures 7-10 and the table into args.out."""
+  from vimaxson_mj import drawing
+  from vimaxson_mj import render
+  os.makedirs(args.out, exist_ok=True)
+  with open(os.path.join(args.out, 'table.md'), 'w') as f:
+    f.write(table(doc) + '\n')
+  seed = args.seeds[0]
+  # Figure 10: the final wall of the first seed of each case, rendered top-down.
+  walls, captions = [], []
+  for case in args.cases:
+    run = experiment.Run(case, seed, args.settings)
+    run.run()
+    with render.Renderer(run.env.physics, VIDEO_SIZE, VIDEO_SIZE) as r:
+      walls.append(r.render(run.env.physics))
+    steps = run.finished_at
+    captions.append(f'{case}: ' + (f'{steps} steps' if steps else 'not finished'))
+    if case in ('B', 'C') and not os.path.exists(os.path.join(args.out, 'figure7.png')):
+      _figure7(args.out, case, seed, args.settings)
+  imageio.imwrite(os.path.join(args.out, 'figure10.png'),
+                  drawing.side_by_side(walls, captions=captions))
+  if any(c in args.cases for c in ('B', 'C')):
+    _figures8_9(args.out, seed, args.settings)
+
+
+def _figure7(out, case, seed, settings):
+  """The learner's networks after observation, as text and picture."""
+  from vimaxson_mj import drawing
+  run = experiment.Run(case, seed, settings)
+  while run.phase == 'observe' and run.step_count < settings.max_steps:
+    run.step()
+  net = run.learner.networks
+  with open(os.path.join(out, 'figure7.txt'), 'w') as f:
+    f.write(f'case {case}, seed {seed}, after {run.demonstrations} observed pass(es), '
+            f'{run.step_count} steps; matches design.md: '
+            f'{experiment.matches_figure7(run.learner)}\n\n{net.describe()}\n')
+  imageio.imwrite(os.path.join(out, 'figure7.png'), drawing.network_panel(
+      net.sequence.nonzero(), net.interaction.nonzero(), 480, 400,
+      title=f'Figure 7: learner after observing (seed {seed})'))
+
+
+def _figures8_9(out, seed, settings):
+  """The brown goal's 12 Policy weights against learning time, plots and CSV."""
+  from vimaxson_mj import drawing
+  trace, goal, _ = experiment.figure8_trace(seed, settings)
+  if not len(trace):
+    return
+  with open(os.path.join(out, 'figure8_9.csv'), 'w', newline='') as f:
+    w = csv.writer(f)
+    w.writerow(['learning_step'] + list(FIGURE8_LABELS))
+    for i, row in enumerate(trace):
+      w.writerow([i + 1] + [f'{x:.5f}' for x in row])
+  for name, lo, hi in (('figure8.png', 0, 250), ('figure9.png', 250, len(trace))):
+    x = np.arange(lo + 1, min(hi, len(trace)) + 1)
+    if len(x) < 2:
+      continue
+    series = [(f'{k}: {lab}', x, trace[lo:hi, k]) for k, lab in enumerate(FIGURE8_LABELS)]
+    drawing.line_plot(os.path.join(out, name), series,
+                      title=f'Policy weights, brown sensors through {goal} (seed {seed})',
+                      xlabel='learning steps (goal active, brown in view)',
+                      ylabel='weight', ylim=(-1.05, 1.05))
+
+
+def main(argv=None):
+  """Runs the experiment and writes what the flags ask for."""
+  args = parse_args(argv)
+  start = time.time()
+  progress = Progress(len(args.cases) * len(args.seeds), 'runs', args.quiet)
+  progress.update(force=True)
+  results = run_all(args, progress)
+  progress.close()
+  doc = summarize(args, results)
+  doc['wall_clock_seconds'] = round(time.time() - start, 1)
+  print(table(doc))
+  for case, e in doc['cases'].items():
+    for seed, steps, discs in zip(args.seeds, e['steps'], e['wall_discs']):
+      if steps is None:
+        print(f'case {case} seed {seed}: the wall was not finished within --max-steps '
+              f'{args.max_steps} ({discs}/{args.wall_length} discs laid)')
+  if args.json:
+    with open(args.json, 'w') as f:
+      json.dump(doc, f, indent=1)
+  if args.out:
+    write_figures(args, doc, args.quiet)
+    print(f'figures and table written to {args.out}/')
+  if args.render:
+    print(f'video written to {args.render}')
+  print(f'done in {time.time() - start:.1f} s')
+  return doc
+
+
+if __name__ == '__main__':
+  main()

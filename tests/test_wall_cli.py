@@ -1,0 +1,86 @@
+"""python -m tasks.wall: flag errors, short runs per case, the JSON schema, the video."""
+
+import vimaxson_mj  # noqa: F401
+
+import json
+import os
+
+import imageio
+import pytest
+
+from tasks import wall
+
+
+def _error(capsys, argv):
+  with pytest.raises(SystemExit) as e:
+    wall.parse_args(argv)
+  assert e.value.code == 2
+  return capsys.readouterr().err
+
+
+@pytest.mark.parametrize('argv,message', [
+    (['--case', 'D'], "invalid choice: 'D'"),
+    (['--runs', '-2'], '--runs must be >= 1, got -2'),
+    (['--runs', 'many'], "--runs must be an integer, got 'many'"),
+    (['--max-steps', '0'], '--max-steps must be >= 1'),
+    (['--seed', '-1'], '--seed must be >= 0'),
+    (['--render', 'out.avi'], '--render must end in .mp4'),
+    (['--render', '/no/such/dir/out.mp4'], 'folder /no/such/dir does not exist'),
+    (['--json', '/no/such/dir/r.json'], 'does not exist'),
+    (['--scenario', 'chaos'], "invalid choice: 'chaos'"),
+])
+def test_bad_flags_fail_before_simulating(capsys, argv, message):
+  assert message in _error(capsys, argv)
+
+
+def test_out_that_is_a_file_fails(capsys, tmp_path):
+  f = tmp_path / 'file'
+  f.write_text('x')
+  assert 'is not a directory' in _error(capsys, ['--out', str(f)])
+
+
+def test_defaults_are_case_b_seed_0():
+  args = wall.parse_args([])
+  assert args.cases == ['B'] and args.seeds == [0]
+  assert wall.parse_args(['--case', 'all', '--runs', '3', '--seed', '5']).seeds == [5, 6, 7]
+
+
+@pytest.mark.parametrize('case', ['A', 'B', 'C'])
+def test_short_run_per_case_and_json_schema(tmp_path, case, capsys):
+  path = tmp_path / 'r.json'
+  wall.main(['--case', case, '--wall-length', '2', '--max-steps', '2500', '--quiet',
+             '--json', str(path), '--workers', '1'])
+  doc = json.loads(path.read_text())
+  assert set(doc) >= {'cases', 'seeds', 'settings'}
+  assert doc['seeds'] == [0]
+  entry = doc['cases'][case]
+  assert len(entry['steps']) == 1
+  steps = entry['steps'][0]
+  assert steps is None or 0 < steps <= 2500
+  assert doc['settings']['wall_length'] == 2 and doc['settings']['max_steps'] == 2500
+  out = capsys.readouterr().out
+  assert f'| {case} |' in out
+  if steps is None:
+    assert 'not finished within --max-steps' in out
+
+
+def test_cut_short_run_still_writes_video_and_results(tmp_path, capsys):
+  video, result = tmp_path / 'v.mp4', tmp_path / 'r.json'
+  wall.main(['--render', str(video), '--max-steps', '60', '--frame-every', '10',
+             '--json', str(result), '--quiet'])
+  frames = list(imageio.v3.imiter(str(video)))
+  assert len(frames) == 7                       # steps 0, 10, ..., 60
+  assert frames[0].shape == (wall.VIDEO_SIZE, wall.VIDEO_SIZE + wall.PANEL_WIDTH, 3)
+  assert all(f.std() > 10 for f in frames)
+  doc = json.loads(result.read_text())
+  assert doc['cases']['B']['steps'] == [None]
+  assert 'the wall was not finished' in capsys.readouterr().out
+
+
+def test_runs_in_workers_match_runs_in_process(tmp_path):
+  a, b = tmp_path / 'a.json', tmp_path / 'b.json'
+  argv = ['--case', 'A', '--runs', '2', '--wall-length', '1', '--max-steps', '1500',
+          '--quiet']
+  wall.main(argv + ['--workers', '1', '--json', str(a)])
+  wall.main(argv + ['--workers', '2', '--json', str(b)])
+  assert json.loads(a.read_text())['cases'] == json.loads(b.read_text())['cases']

@@ -31,6 +31,7 @@ FIGURE8_LABELS = ('BAL->TL', 'BDL->TL', 'BAR->TL', 'BDR->TL', 'BAL->MF', 'BDL->M
                   'BAR->MF', 'BDR->MF', 'BAL->TR', 'BDL->TR', 'BAR->TR', 'BDR->TR')
 VIDEO_SIZE = 480
 PANEL_WIDTH = 320
+STATUS_HEIGHT = 84
 
 
 # ---- command line -------------------------------------------------------------------
@@ -185,13 +186,16 @@ class Recorder:
     for a, (col, row) in enumerate(self._renderer.pixels(physics, xy)):
       if world.active[a]:
         image = drawing.label(image, names[a], (int(col), int(row) - 16))
-    image = drawing.text_block(image, overlay_lines(run), size=13)
     brain = run.learner or run.teacher
     net = brain.networks
     panel = drawing.network_panel(
-        net.sequence.nonzero(), net.interaction.nonzero(), PANEL_WIDTH, VIDEO_SIZE,
+        net.sequence.nonzero(), net.interaction.nonzero(), PANEL_WIDTH,
+        VIDEO_SIZE - STATUS_HEIGHT,
         title='Learner networks' if run.learner else 'Teacher networks')
-    self.writer.add(drawing.hstack_panel(image, panel))
+    status = np.full((STATUS_HEIGHT, PANEL_WIDTH, 3), 255, np.uint8)
+    status = drawing.text_block(status, overlay_lines(run), xy=(4, 4), size=12,
+                                colour=(255, 255, 255), background=(40, 40, 60, 255))
+    self.writer.add(drawing.hstack_panel(image, np.concatenate([panel, status])))
 
   def close(self):
     """Finishes the video."""

@@ -98,14 +98,15 @@ def parse_args(argv=None):
   args = parser.parse_args(argv)
   if args.render:
     _check_file(parser, args.render, '--render', '.mp4')
-  if args.json:
-    _check_file(parser, args.json, '--json')
   if args.out:
     if os.path.exists(args.out) and not os.path.isdir(args.out):
       parser.error(f'--out {args.out!r} exists and is not a directory')
-    parent = os.path.dirname(os.path.abspath(args.out))
-    if not os.path.isdir(args.out) and not os.access(parent, os.W_OK):
-      parser.error(f'--out: cannot create {args.out!r} in {parent}')
+    try:
+      os.makedirs(args.out, exist_ok=True)
+    except OSError as e:
+      parser.error(f'--out: cannot create {args.out!r}: {e.strerror}')
+  if args.json:
+    _check_file(parser, args.json, '--json')
   args.cases = list(experiment.CASES) if args.case == 'ALL' else [args.case]
   args.seeds = list(range(args.seed, args.seed + args.runs))
   try:

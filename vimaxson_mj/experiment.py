@@ -30,6 +30,7 @@ import numpy as np
 
 from vimaxson_mj import brain
 from vimaxson_mj import layout as layout_lib
+from vimaxson_mj import physics_params
 from vimaxson_mj import suite
 
 CASES = ('A', 'B', 'C')
@@ -59,6 +60,7 @@ class Settings:
   scenario: str = 'default'
   n_unused_goals: int = 8
   repeat_demonstration: bool = True
+  physics: physics_params.PhysicsParams = physics_params.PhysicsParams()
 
   def __post_init__(self):
     if self.wall_length < 1:
@@ -154,7 +156,8 @@ class Run:
         'discotech', 'wall' if n_agents == 2 else 'wall_solo',
         task_kwargs={'random': int(rngs[0].integers(2 ** 31)),
                      'layout': scene_layout(settings, n_agents),
-                     'wall_length': settings.wall_length},
+                     'wall_length': settings.wall_length,
+                     'physics': settings.physics},
         environment_kwargs={'time_limit': float('inf')})
     self.task = self.env.task
     self.world = self.task.world

@@ -1,12 +1,14 @@
 """Builds a DiscoTech scene from a layout: arena, agents, discs, grasp welds, world state."""
 
-import numpy as np
+import dataclasses
+
 from dm_control.composer.observation import observable
 
 from vimaxson_mj import body
 from vimaxson_mj import entities
 from vimaxson_mj import motion
 from vimaxson_mj import names
+from vimaxson_mj import physics_params
 from vimaxson_mj import world as world_lib
 
 #: Marker colours that tell agents apart in a video (white, black, then others).
@@ -16,36 +18,41 @@ AGENT_MARKERS = ((1, 1, 1, 1), (0.1, 0.1, 0.1, 1), (1, 0.5, 0, 1), (0.6, 0.2, 0.
 class Scene:
   """The composer entities of one layout and the World that animates them."""
 
-  def __init__(self, layout, control_timestep=0.05, physics_timestep=0.005,
+  def __init__(self, layout, physics=physics_params.PhysicsParams(),
                body_params=body.BodyParams(), xml_dir=None):
     """Builds the MJCF: every disc and agent attached to the arena, welds inactive."""
+    if physics.disc_radius is not None:
+      layout = dataclasses.replace(layout, disc_radius=physics.disc_radius)
     self.layout = layout
+    self.physics_params = physics
+    control_timestep = physics_params.CONTROL_TIMESTEP
     self.arena = entities.Arena(half_size=layout.arena_half_size, xml_dir=xml_dir)
-    self.arena.mjcf_model.option.timestep = physics_timestep
+    self.arena.mjcf_model.option.timestep = physics.physics_timestep
     max_speed, max_yaw = motion.max_speeds(layout.agent_radius, control_timestep)
     self.agents = []
     for a in range(layout.n_agents):
       agent = entities.Agent(names.agent_name(a), radius=layout.agent_radius,
                              marker_rgba=AGENT_MARKERS[a % len(AGENT_MARKERS)],
                              max_speed=1.2 * max_speed, max_yaw_rate=1.2 * max_yaw,
-                             xml_dir=xml_dir)
+                             drive_force=physics.drive_force, xml_dir=xml_dir)
       self.arena.attach(agent)
       self.agents.append(agent)
     self.discs = []
     for i, (group, _) in enumerate(layout.discs):
       disc = entities.Disc(names.disc_name(i), group.kind, group.colour,
                            radius=layout.disc_radius_of(group), fixed=group.fixed,
+                           damping=physics.floor_damping, mass=physics.disc_mass,
                            xml_dir=xml_dir)
       self.arena.attach(disc)
       self.discs.append(disc)
     equality = self.arena.mjcf_model.equality
     self.welds = [[None if d.fixed else equality.add(
         'weld', name=names.weld_name(a, i), body1=agent.body, body2=d.body,
-        active='false', solref=(0.02, 1.0))
+        active='false', solref=(physics.grip_time_constant, 1.0))
                    for i, d in enumerate(self.discs)]
                   for a, agent in enumerate(self.agents)]
     self.world = world_lib.World(layout, self.agents, self.discs, self.welds,
-                                 control_timestep, body_params)
+                                 control_timestep, body_params, physics=physics)
     for a, agent in enumerate(self.agents):
       for key in world_lib.OBSERVATION_KEYS:
         agent.observables.add_observable(key, observable.Generic(self._sense(a, key)))

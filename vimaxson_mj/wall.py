@@ -16,11 +16,10 @@ from dm_env import specs
 from vimaxson_mj import body
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import motion
+from vimaxson_mj import physics_params
 from vimaxson_mj import scene as scene_lib
 from vimaxson_mj import vocabulary
 
-DEFAULT_CONTROL_TIMESTEP = 0.05
-DEFAULT_PHYSICS_TIMESTEP = 0.005
 #: The wall scene holds no food or water, so the drives rest at 0 (section 5 is about
 #: the construction sequence alone; other scenes use body.BodyParams()).
 WALL_BODY = body.BodyParams(initial=(0.0, 0.0, 0.0), hunger_rate=0.0, thirst_rate=0.0)
@@ -30,9 +29,8 @@ class WallBuilding(composer.Task):
   """Build a wall of `wall_length` discs between the brown and the green marker."""
 
   def __init__(self, layout=None, wall_length=5, wall_colour='green',
-               corridor_half_width=None, control_timestep=DEFAULT_CONTROL_TIMESTEP,
-               physics_timestep=DEFAULT_PHYSICS_TIMESTEP, body_params=WALL_BODY,
-               xml_dir=None):
+               corridor_half_width=None, physics=physics_params.PhysicsParams(),
+               body_params=WALL_BODY, xml_dir=None):
     """Builds the scene; `layout` defaults to `layout.wall_layout()`."""
     layout = layout or layout_lib.wall_layout()
     if wall_length < 1:
@@ -47,11 +45,11 @@ class WallBuilding(composer.Task):
     self.wall_length = wall_length
     self.wall_colour = wall_colour
     self._half_width = corridor_half_width or 2.5 * layout.agent_radius
-    self.scene = scene_lib.Scene(layout, control_timestep, physics_timestep,
-                                 body_params, xml_dir)
+    self.scene = scene_lib.Scene(layout, physics, body_params, xml_dir)
+    self.layout = self.scene.layout
     self.world = self.scene.world
-    self.set_timesteps(control_timestep=control_timestep,
-                       physics_timestep=physics_timestep)
+    self.set_timesteps(control_timestep=physics_params.CONTROL_TIMESTEP,
+                       physics_timestep=physics.physics_timestep)
     self.scene.enable_observables()
     v = layout.vocabulary
     self._brown = v.sense_type_index('brown')
@@ -106,6 +104,9 @@ class WallBuilding(composer.Task):
 
   def before_step(self, physics, action, random_state):
     self.world.apply_actions(physics, action, random_state)
+
+  def before_substep(self, physics, action, random_state):
+    self.world.before_substep(physics)
 
   def after_step(self, physics, random_state):
     self.world.check_state(physics)

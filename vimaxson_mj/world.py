@@ -19,6 +19,7 @@ from vimaxson_mj import body
 from vimaxson_mj import entities
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import motion
+from vimaxson_mj import physics_params
 from vimaxson_mj import senses as senses_lib
 from vimaxson_mj import vocabulary
 
@@ -76,7 +77,8 @@ class World:
   """Logical state and senses of DiscoTech, bound to one compiled physics."""
 
   def __init__(self, layout, agents, discs, welds, control_timestep,
-               body_params=body.BodyParams(), grasp_half_angle_deg=180.0):
+               body_params=body.BodyParams(), grasp_half_angle_deg=180.0,
+               physics=physics_params.PhysicsParams()):
     """`agents`, `discs`: the attached entities; `welds`: (A, N) weld elements or None."""
     if not 0 < grasp_half_angle_deg <= 180:
       raise ValueError(f'grasp_half_angle_deg must be in (0, 180], got {grasp_half_angle_deg}')
@@ -87,6 +89,9 @@ class World:
     self.agents, self.discs, self._welds = agents, discs, welds
     self.control_timestep = control_timestep
     self.body_params = body_params
+    self.physics_params = physics
+    self._ideal = physics.mode == 'ideal'
+    self._noise = np.random.default_rng(0)
     v = self.vocabulary
     self.n_agents, self.n_discs = len(agents), len(discs)
     self.n_objects = self.n_agents + self.n_discs
@@ -163,6 +168,7 @@ class World:
   def initialize_episode(self, physics, random_state):
     """Places discs and agents, resets colours, grasps and bodies."""
     spawner = layout_lib.Spawner(self.layout, random_state)
+    self._noise = np.random.default_rng(random_state.randint(2 ** 31))
     disc_index = 0
     positions = np.zeros((self.n_discs, 2))
     scatter = []
@@ -267,8 +273,14 @@ class World:
     self.events, self.emote_events = [], []
     self.performed[:] = 0
     turn, forward = motion.net_motion(motion.clip_command(actions[:, :_N_MOTION]))
-    physics.data.ctrl[self._thrust] = forward * self._unit / self.control_timestep
-    physics.data.ctrl[self._yaw] = np.radians(turn) / self.control_timestep
+    speed = forward * self._unit / self.control_timestep
+    yaw_rate = np.radians(turn) / self.control_timestep
+    noise = self.physics_params.actuator_noise
+    if noise:
+      speed = speed * (1 + noise * self._noise.standard_normal(self.n_agents))
+      yaw_rate = yaw_rate * (1 + noise * self._noise.standard_normal(self.n_agents))
+    physics.data.ctrl[self._thrust] = speed
+    physics.data.ctrl[self._yaw] = yaw_rate
     physics.data.ctrl[self._grip] = 0.0
     triggers = actions[:, _N_MOTION:] > vocabulary.TRIGGER_THRESHOLD
     for a in range(self.n_agents):
@@ -279,6 +291,22 @@ class World:
     body.drift(self.body, self.body_params, current.touching[:, sharp])
     self.step_count += 1
     self._cache_key = None
+
+  def before_substep(self, physics):
+    """In 'ideal' mode, imposes each active agent's commanded velocity exactly."""
+    if not self._ideal:
+      return
+    data = physics.data
+    active = np.flatnonzero(self.active)
+    xmat = data.xmat[self._body_ids[self.n_discs + active]]
+    speed = data.ctrl[self._thrust[active]]
+    dof = self._agent_dof[active]
+    data.qvel[dof[:, 0]] = speed * xmat[:, 0]
+    data.qvel[dof[:, 1]] = speed * xmat[:, 3]
+    data.qvel[dof[:, 2]] = data.ctrl[self._yaw[active]]
+    # dm_control's split step integrates with forces from mj_step1: refresh the
+    # velocity-dependent ones so the servos see the imposed velocity.
+    mujoco.mj_fwdVelocity(physics.model.ptr, data.ptr)
 
   def _touched_discs(self, agent, current, kind=None):
     """Discs `agent` touches (not the one it holds), closest first, optionally of `kind`."""
@@ -464,6 +492,9 @@ class World:
       seen[holders, self.held[holders]] = False
     in_view |= ~self._not_self
     vision = senses_lib.vision(gap, bearing, seen, self.types, nt, self.layout.range)
+    if self.physics_params.sensor_noise:
+      vision += self.physics_params.sensor_noise * self._noise.standard_normal(vision.shape)
+      np.clip(vision, 0.0, 1.0, out=vision)
     touch = senses_lib.contact_matrix(physics.data.contact.geom, self._geom_object,
                                       self.n_objects)
     touching, holding_t, carry_bump = senses_lib.tactile(

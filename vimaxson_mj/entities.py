@@ -67,7 +67,27 @@ class Arena(composer.Arena):
     return [self._mjcf_root.find('geom', n) for n in names.BOUNDARY_WALLS]
 
 
-class Agent(composer.Entity):
+class _DiscShaped(composer.Entity):
+  """What agents and discs share: a model from file, a body, a spherical collision proxy."""
+
+  @property
+  def mjcf_model(self):
+    return self._mjcf_root
+
+  @property
+  def radius(self):
+    return self._radius
+
+  @composer.cached_property
+  def body(self):
+    return self._mjcf_root.find('body', names.BODY)
+
+  @composer.cached_property
+  def collision_geom(self):
+    return self._mjcf_root.find('geom', names.COLLISION_GEOM)
+
+
+class Agent(_DiscShaped):
   """An agent: a cylinder with planar joints and thrust, grip and yaw velocity servos."""
 
   def _build(self, name, radius=0.12, marker_rgba=(1, 1, 1, 1), max_speed=2.0,
@@ -105,25 +125,9 @@ class Agent(composer.Entity):
     self.yaw.forcerange = (-torque, torque)
     self._radius = radius
 
-  @property
-  def mjcf_model(self):
-    return self._mjcf_root
-
-  @property
-  def radius(self):
-    return self._radius
-
-  @composer.cached_property
-  def body(self):
-    return self._mjcf_root.find('body', names.BODY)
-
   @composer.cached_property
   def joints(self):
     return [self._mjcf_root.find('joint', n) for n in names.JOINTS]
-
-  @composer.cached_property
-  def collision_geom(self):
-    return self._mjcf_root.find('geom', names.COLLISION_GEOM)
 
   @composer.cached_property
   def marker_geom(self):
@@ -142,7 +146,7 @@ class Agent(composer.Entity):
     return self._mjcf_root.find('actuator', names.YAW)
 
 
-class Disc(composer.Entity):
+class Disc(_DiscShaped):
   """A disc of some kind and colour; fixed discs have no joints."""
 
   def _build(self, name, kind, colour=None, radius=0.08, fixed=False,
@@ -168,29 +172,13 @@ class Disc(composer.Entity):
     self._radius = radius
 
   @property
-  def mjcf_model(self):
-    return self._mjcf_root
-
-  @property
-  def radius(self):
-    return self._radius
-
-  @property
   def sense_type(self):
     """What vision and touch call this disc: its colour, or its kind."""
     return self.colour if self.kind in vocabulary.COLOURED_KINDS else self.kind
 
   @composer.cached_property
-  def body(self):
-    return self._mjcf_root.find('body', names.BODY)
-
-  @composer.cached_property
   def joints(self):
     return [j for j in (self._mjcf_root.find('joint', n) for n in names.JOINTS) if j]
-
-  @composer.cached_property
-  def collision_geom(self):
-    return self._mjcf_root.find('geom', names.COLLISION_GEOM)
 
   @composer.cached_property
   def visual_geom(self):

@@ -38,30 +38,11 @@ from vimaxson_mj.brain import weights as weights_lib
 UNKNOWN = -1
 
 
-class Sequence:
+class Sequence(weights_lib.DetectionNetwork):
   """First-order Sequence Network: weights S[detection node, goal node]."""
 
-  def __init__(self, nodes, weights=None):
-    """Zero (or given) weights from the detection nodes to the goal nodes."""
-    self.nodes = nodes
-    self.table = weights_lib.WeightTable(nodes.detection, nodes.goals, weights, 'Sequence')
-
-  @property
-  def weights(self):
-    """The weight array S[detection node, goal node]."""
-    return self.table.weights
-
-  def forward(self, detection_index):
-    """Goal activations the (one-hot) detection state drives (a view)."""
-    return self.table.weights[detection_index]
-
-  def nonzero(self):
-    """List of (detection node, goal node, weight) for non-zero weights."""
-    return self.table.nonzero()
-
-  def describe(self):
-    """Text listing of the non-zero weights."""
-    return self.table.describe()
+  COLUMNS = 'goals'
+  NAME = 'Sequence'
 
 
 class DetectionHistory:

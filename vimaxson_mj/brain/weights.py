@@ -51,3 +51,33 @@ class WeightTable:
     lines = [f'{self.name}:']
     lines += [f'  {r} -> {c}: {w:+.3f}' for r, c, w in self.nonzero()] or ['  (all zero)']
     return '\n'.join(lines)
+
+
+class DetectionNetwork:
+  """A learned first-order network from the detection nodes (Sequence, Interaction)."""
+
+  COLUMNS = None   # the name of the `nodes` bank the network drives
+  NAME = None
+
+  def __init__(self, nodes, weights=None):
+    """Zero (or given) weights from the detection nodes to the COLUMNS bank."""
+    self.nodes = nodes
+    self.table = WeightTable(nodes.detection, getattr(nodes, self.COLUMNS), weights,
+                             self.NAME)
+
+  @property
+  def weights(self):
+    """The weight array [detection node, column node]."""
+    return self.table.weights
+
+  def forward(self, detection_index):
+    """Column activations the (one-hot) detection state drives (a view)."""
+    return self.table.weights[detection_index]
+
+  def nonzero(self):
+    """List of (detection node, column node, weight) for non-zero weights."""
+    return self.table.nonzero()
+
+  def describe(self):
+    """Text listing of the non-zero weights."""
+    return self.table.describe()

@@ -1,0 +1,264 @@
+"""Fidelity studies: TOML checks, metrics, determinism, resume after a kill, Dask, report."""
+
+import vimaxson_mj  # noqa: F401
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import pytest
+
+from tasks import fidelity
+from vimaxson_mj import experiment
+from vimaxson_mj import metrics
+from vimaxson_mj import physics_params
+from vimaxson_mj import study
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.dirname(sys.executable)
+
+TINY = """
+name = "tiny"
+cases = ["A", "B"]
+seeds = {{start = 0, count = {count}}}
+output = "out"
+[settings]
+wall_length = 2
+max_steps = 1500
+[grid]
+floor_damping = [300, 600.0]
+"""
+
+
+def _write(tmp_path, text, name='study.toml'):
+  path = tmp_path / name
+  path.write_text(text)
+  return str(path)
+
+
+def _tiny(tmp_path, count=1, name='study.toml'):
+  return study.load(_write(tmp_path, TINY.format(count=count), name))
+
+
+# ---- the study file -----------------------------------------------------------------
+
+@pytest.mark.parametrize('text,message', [
+    ('[grid]\nfloor_friction = [1.0]', "unknown parameter 'floor_friction' in [grid]"),
+    ('cases = ["A", "D"]\n[grid]\nmode = ["ideal"]', "unknown case 'D'"),
+    ('[grid]', '[grid] is empty'),
+    ('[grid]\ndisc_mass = []', '[grid] disc_mass has no values'),
+    ('[grid]\ndisc_mass = [0.5, -1.0]', 'disc_mass must be > 0, got -1.0'),
+    ('[grid]\nmode = ["ideal", "exact"]', "unknown mode 'exact'"),
+    ('[grid]\nphysics_timestep = [0.003]', 'does not divide'),
+    ('[settings]\nwall_length = 0\n[grid]\nmode = ["ideal"]', 'wall_length must be >= 1'),
+    ('[settings]\nspeed = 1\n[grid]\nmode = ["ideal"]', "unknown parameter 'speed' in [settings]"),
+    ('cases = ["A"]', 'exactly one of [grid] and [sample]'),
+    ('seeds = 0\n[grid]\nmode = ["ideal"]', 'seeds needs count >= 1'),
+    ('colour = 1\n[grid]\nmode = ["ideal"]', "unknown key(s) ['colour']"),
+    ('[grid]\nmax_steps = [1.5]', 'max_steps must be an integer'),
+    ('[sample]\nn = 3', '[sample] is empty'),
+    ('[sample]\nn = 2\ndisc_mass = {low = 1.0, high = 0.5}', 'low < high'),
+    ('[grid\n', 'not valid TOML'),
+])
+def test_bad_study_fails_before_running(tmp_path, text, message):
+  with pytest.raises(ValueError) as e:
+    study.load(_write(tmp_path, text))
+  assert message in str(e.value)
+
+
+def test_cli_reports_a_bad_study_and_exits(tmp_path, capsys):
+  path = _write(tmp_path, '[grid]\ndrive_force = [0.0]')
+  with pytest.raises(SystemExit) as e:
+    fidelity.parse_args([path])
+  assert e.value.code == 2
+  assert 'drive_force must be > 0, got 0.0' in capsys.readouterr().err
+  with pytest.raises(SystemExit):
+    fidelity.parse_args([str(tmp_path / 'missing.toml')])
+  assert 'does not exist' in capsys.readouterr().err
+
+
+def test_grid_expands_every_combination_with_stable_ids(tmp_path):
+  s = study.load(_write(tmp_path, 'cases = ["A", "C"]\nseeds = [3, 5]\n[grid]\n'
+                        'mode = ["ideal", "dynamic"]\ndisc_mass = [0.25, 1]'))
+  assert len(s.points) == 4 and len(s.jobs) == 16
+  assert s.swept == ['mode', 'disc_mass']
+  assert s.output == str(tmp_path / 'study')
+  assert len({j.run_id for j in s.jobs}) == 16
+  # An int written for a float parameter is the same run as the float.
+  again = study.load(_write(tmp_path, 'cases = ["A", "C"]\nseeds = [3, 5]\n[grid]\n'
+                            'mode = ["ideal", "dynamic"]\ndisc_mass = [0.25, 1.0]', 'b.toml'))
+  assert [j.run_id for j in s.jobs] == [j.run_id for j in again.jobs]
+  job = s.jobs[0]
+  assert job.settings().physics == physics_params.PhysicsParams(mode='ideal', disc_mass=0.25)
+
+
+def test_sample_is_seeded_and_in_range(tmp_path):
+  text = ('[sample]\nn = 5\nseed = 7\nfloor_damping = {low = 100, high = 1000, log = true}'
+          '\nmode = ["ideal", "dynamic"]')
+  a = study.load(_write(tmp_path, text))
+  b = study.load(_write(tmp_path, text, 'b.toml'))
+  assert a.points == b.points and len(a.points) == 5
+  assert all(100 <= p['floor_damping'] <= 1000 for p in a.points)
+
+
+# ---- metrics ------------------------------------------------------------------------
+
+def test_metrics_of_a_run():
+  settings = experiment.Settings(wall_length=2, max_steps=1500)
+  run = experiment.Run('B', 0, settings)
+  result, m = metrics.measure(run)
+  plain = experiment.Run('B', 0, settings).run()
+  assert result.steps == plain.steps and result.wall_xy == plain.wall_xy  # observing is free
+  assert m['wall_damage'] >= 0 and m['grip_failures'] >= 0 and m['physics_warnings'] >= 0
+  assert 0 <= m['tracking_turn_deg'] < 4 and 0 <= m['tracking_forward_units'] < 4.8
+
+
+def test_ideal_mode_tracks_commands_better_than_dynamic():
+  errors = {}
+  for mode in physics_params.MODES:
+    settings = experiment.Settings(wall_length=1, max_steps=400,
+                                   physics=physics_params.PhysicsParams(mode=mode))
+    _, m = metrics.measure(experiment.Run('A', 1, settings))
+    errors[mode] = m['tracking_turn_deg']
+  assert errors['ideal'] < errors['dynamic']
+
+
+def test_a_crashing_run_is_recorded_and_the_study_goes_on(tmp_path, monkeypatch):
+  s = _tiny(tmp_path, count=1)
+  real = metrics.measure
+
+  def crash_case_b(run):
+    if run.case == 'B':
+      raise FloatingPointError('physics diverged (test)')
+    return real(run)
+  monkeypatch.setattr(metrics, 'measure', crash_case_b)
+  _, rows = study.run(s, workers=1)
+  assert len(rows) == 4
+  failed = [r for r in rows if r['error']]
+  assert len(failed) == 2 and all(r['case'] == 'B' for r in failed)
+  assert 'FloatingPointError: physics diverged (test)' in failed[0]['error']
+  assert all(r['steps'] is not None for r in rows if r['case'] == 'A')
+  # Started again, crashed runs stay recorded unless retried.
+  monkeypatch.setattr(metrics, 'measure', real)
+  _, rows = study.run(s, workers=1)
+  assert sum(bool(r['error']) for r in rows) == 2
+  _, rows = study.run(s, workers=1, retry_failed=True)
+  assert len(rows) == 4 and not any(r['error'] for r in rows)
+
+
+# ---- determinism, resume ------------------------------------------------------------
+
+@pytest.fixture(scope='module')
+def reference(tmp_path_factory):
+  """The rows of the tiny study (2 seeds) run in this process."""
+  s = _tiny(tmp_path_factory.mktemp('ref'), count=2)
+  _, rows = study.run(s, workers=1)
+  return study.comparable(rows)
+
+
+def test_rows_are_identical_with_two_local_workers(tmp_path, reference):
+  _, rows = study.run(_tiny(tmp_path, count=2), workers=2)
+  assert study.comparable(rows) == reference
+  table = study.Table(str(tmp_path / 'out'))     # read back from the CSV, typed
+  assert study.comparable(table.rows) == reference
+
+
+def test_a_row_cut_short_and_duplicates_are_repaired(tmp_path, reference):
+  s = _tiny(tmp_path, count=2)
+  study.run(s, workers=1)
+  path = tmp_path / 'out' / study.RESULTS_CSV
+  lines = path.read_text().splitlines(keepends=True)
+  path.write_text(''.join(lines[:3] + lines[2:4]) + lines[4][:20])   # dup + cut
+  assert len(study.Table(str(tmp_path / 'out')).rows) == 3
+  _, rows = study.run(s, workers=1)
+  assert study.comparable(rows) == reference
+
+
+def test_killed_study_resumes_with_one_row_per_run(tmp_path):
+  path = _write(tmp_path, TINY.format(count=4))
+  csv_path = tmp_path / 'out' / study.RESULTS_CSV
+  cmd = [sys.executable, '-m', 'tasks.fidelity', path, '--workers', '1', '--quiet',
+         '--no-report']
+  proc = subprocess.Popen(cmd, cwd=ROOT, start_new_session=True,
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+  deadline = time.time() + 60
+  while time.time() < deadline:
+    if csv_path.exists() and len(csv_path.read_text().splitlines()) >= 3:   # 2 rows
+      break
+    assert proc.poll() is None, proc.stderr.read().decode()
+    time.sleep(0.02)
+  os.killpg(proc.pid, signal.SIGKILL)
+  proc.wait()
+  n_killed = len(study.Table(str(tmp_path / 'out')).rows)
+  assert 2 <= n_killed < 16
+  done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=120)
+  assert done.returncode == 0, done.stderr
+  rows = study.Table(str(tmp_path / 'out')).rows
+  ids = [r['run_id'] for r in rows]
+  assert len(ids) == len(set(ids)) == 16
+  assert {j.run_id for j in study.load(path).jobs} == set(ids)
+
+
+# ---- Dask ---------------------------------------------------------------------------
+
+def _free_port():
+  with socket.socket() as s:
+    s.bind(('127.0.0.1', 0))
+    return s.getsockname()[1]
+
+
+def test_dask_cluster_gives_the_same_table(tmp_path, reference):
+  pytest.importorskip('dask.distributed')
+  from dask import distributed
+  port = _free_port()
+  address = f'tcp://127.0.0.1:{port}'
+  logs = open(tmp_path / 'dask.log', 'w')
+  scheduler = subprocess.Popen(
+      [os.path.join(BIN, 'dask'), 'scheduler', '--host', '127.0.0.1', '--port', str(port),
+       '--no-dashboard'], stdout=logs, stderr=logs, cwd=str(tmp_path))
+  worker = None
+  try:
+    worker = subprocess.Popen(
+        [os.path.join(BIN, 'dask'), 'worker', address, '--nworkers', '2', '--nthreads',
+         '1', '--no-dashboard'], stdout=logs, stderr=logs, cwd=ROOT)
+    deadline = time.time() + 60
+    while True:
+      try:
+        with distributed.Client(address, timeout=5) as client:
+          client.wait_for_workers(2, timeout=max(1, deadline - time.time()))
+        break
+      except (OSError, TimeoutError):
+        if time.time() > deadline:
+          raise
+        time.sleep(0.5)
+    _, rows = study.run(_tiny(tmp_path, count=2), scheduler=address)
+    assert study.comparable(rows) == reference
+  finally:
+    for proc in (worker, scheduler):
+      if proc is not None:
+        proc.terminate()
+    for proc in (worker, scheduler):
+      if proc is not None:
+        try:
+          proc.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+          proc.kill()
+    logs.close()
+
+
+# ---- report -------------------------------------------------------------------------
+
+def test_report_plots_and_parquet(tmp_path):
+  s = _tiny(tmp_path, count=2)
+  _, rows = study.run(s, workers=1)
+  text = fidelity.finish(s, rows)
+  assert '# Study: tiny' in text and 'B/A = ' in text
+  assert (tmp_path / 'out' / 'report.md').read_text() == text
+  assert (tmp_path / 'out' / 'floor_damping-steps.png').stat().st_size > 1000
+  assert (tmp_path / 'out' / 'floor_damping-wall_damage.png').exists()
+  pq = pytest.importorskip('pyarrow.parquet')
+  table = pq.read_table(str(tmp_path / 'out' / 'results.parquet')).to_pylist()
+  assert study.comparable(table) == study.comparable(rows)

@@ -148,6 +148,13 @@ def _ci(values, digits=1):
   return f'{_fmt(mean, digits)} [{_fmt(lo, digits)}, {_fmt(hi, digits)}]'
 
 
+def _order(value):
+  """A sort key putting numbers in numeric order, then None, then strings."""
+  if isinstance(value, (int, float)) and not isinstance(value, bool):
+    return (0, float(value), '')
+  return (1 if value is None else 2, 0.0, str(value))
+
+
 def _point_key(row, swept):
   """The values of the swept parameters in `row`."""
   return tuple(row[n] for n in swept)
@@ -174,7 +181,7 @@ def summary_table(study, rows):
       'straightness', 'grip failures', 'turn err (deg)', 'fwd err (units)',
       'warnings', 'Fig. 7 first pass']
   lines = ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
-  order = sorted(groups, key=lambda k: (tuple(str(v) for v in k[0]), k[1]))
+  order = sorted(groups, key=lambda k: (tuple(_order(v) for v in k[0]), k[1]))
   for key, case in order:
     g = groups[(key, case)]
     ok = _ok(g)
@@ -199,7 +206,7 @@ def ratio_lines(study, rows):
   for r in _ok(rows):
     by_point[_point_key(r, swept)][r['case']].append(r['steps'])
   lines = []
-  for key in sorted(by_point, key=lambda k: tuple(str(v) for v in k)):
+  for key in sorted(by_point, key=lambda k: tuple(_order(v) for v in k)):
     steps = by_point[key]
     if 'A' not in steps:
       continue
@@ -235,8 +242,7 @@ def plot(study, rows, folder):
   for name in study.swept:
     for metric, (label, kind) in PLOTTED.items():
       groups = _group_values(rows, name, metric, kind)
-      keys = sorted(groups, key=lambda k: (k[0], str(k[1]) if isinstance(k[1], str)
-                                           else f'{k[1]:020.6f}'))
+      keys = sorted(groups, key=lambda k: (k[0], _order(k[1])))
       labels, values, errors = [], [], []
       for case, value in keys:
         mean, lo, hi = stats.mean_ci(groups[(case, value)])

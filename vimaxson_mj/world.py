@@ -309,12 +309,15 @@ class World:
     mujoco.mj_fwdVelocity(physics.model.ptr, data.ptr)
 
   def _touched_discs(self, agent, current, kind=None):
-    """Discs `agent` touches (not the one it holds), closest first, optionally of `kind`."""
+    """Discs `agent` touches (not the one it holds), optionally of `kind`, in the order
+    of the Detection rule: by sense type (vocabulary order), then closest first."""
     row = current.touch[self.n_discs + agent, :self.n_discs]
     if kind is not None:
       row = row & self._kind_mask[kind]
     touched = [d for d in np.flatnonzero(row) if d != self.held[agent]]
-    return sorted(touched, key=lambda d: current.gap[agent, d])
+    # The detection rule's order: the first sense type in vocabulary order, then the
+    # closest; so "Touching_Red -> Pick_Up" takes the red disc, not a green beside it.
+    return sorted(touched, key=lambda d: (self.types[d], current.gap[agent, d]))
 
   def _interact(self, physics, a, triggers, current, random_state):
     """Performs agent `a`'s triggered interactions and emotes, in vocabulary order."""

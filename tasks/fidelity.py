@@ -199,28 +199,50 @@ def summary_table(study, rows):
   return '\n'.join(lines)
 
 
+def _ordering(means):
+  """'holds' or 'does not hold' for B < A < C on `means` {case: mean}."""
+  return 'holds' if means['B'] < means['A'] < means['C'] else 'does not hold'
+
+
 def ratio_lines(study, rows):
-  """B/A and C/A time-to-build ratios per point, and whether B < A < C holds."""
+  """B/A and C/A time-to-build ratios per point, and whether B < A < C holds.
+
+  Ratios are given over the runs that finished and, as a bound when some did not, with
+  an unfinished run's time counted as the steps it ran (max_steps): a lower bound.
+  """
   swept = study.swept
   by_point = collections.defaultdict(lambda: collections.defaultdict(list))
   for r in _ok(rows):
-    by_point[_point_key(r, swept)][r['case']].append(r['steps'])
+    by_point[_point_key(r, swept)][r['case']].append(r)
   lines = []
   for key in sorted(by_point, key=lambda k: tuple(_order(v) for v in k)):
-    steps = by_point[key]
-    if 'A' not in steps:
+    runs = by_point[key]
+    if 'A' not in runs:
       continue
-    parts = []
-    for case in ('B', 'C'):
-      if case in steps:
-        ratio, lo, hi = stats.ratio_ci(steps[case], steps['A'])
-        parts.append(f'{case}/A = {_fmt(ratio, 2)} (95% CI {_fmt(lo, 2)}-{_fmt(hi, 2)})')
-    means = {c: stats.mean_ci(v)[0] for c, v in steps.items()}
-    order = ''
-    if all(c in means for c in 'ABC'):
-      holds = means['B'] < means['A'] < means['C']
-      order = f'; B < A < C {"holds" if holds else "does not hold"} (finished runs)'
-    lines.append(f'- {_point_text(key, swept)}: ' + '; '.join(parts) + order)
+    fin = {c: [r['steps'] for r in v] for c, v in runs.items()}
+    cens = {c: [r['steps'] if r['steps'] is not None else r['steps_run'] for r in v]
+            for c, v in runs.items()}
+    counts = ', '.join(f'{c} {sum(x is not None for x in v)}/{len(v)}'
+                       for c, v in sorted(fin.items()))
+    lines.append(f'- {_point_text(key, swept)} (finished: {counts}):')
+    censored = any(None in v for v in fin.values())
+    for label, data in (('finished runs', fin), ('unfinished counted as max_steps, a '
+                                                 'lower bound', cens))[:1 + censored]:
+      parts = []
+      for case in ('B', 'C'):
+        if case in data:
+          ratio, lo, hi = stats.ratio_ci(data[case], data['A'])
+          one = ', includes 1' if lo <= 1 <= hi else ''
+          parts.append(f'{case}/A = {_fmt(ratio, 2)} (95% CI {_fmt(lo, 2)}-{_fmt(hi, 2)}'
+                       f'{one})')
+      if all(c in data for c in 'ABC'):
+        n_fin = {c: sum(x is not None for x in v) for c, v in data.items()}
+        if min(n_fin.values()) < 2:
+          parts.append('B < A < C undetermined (a case has < 2 finished runs)')
+        else:
+          means = {c: stats.mean_ci(v)[0] for c, v in data.items()}
+          parts.append(f'B < A < C {_ordering(means)}')
+      lines.append(f'  - {label}: ' + '; '.join(parts))
   return lines
 
 
@@ -290,6 +312,8 @@ def report(study, rows, plots, elapsed=None):
     lines += ['## Plots', '']
     lines += [f'- [{os.path.basename(p)}]({os.path.basename(p)})' for p in plots]
     lines.append('')
+  compute = sum(r['wall_clock_s'] or 0 for r in rows)
+  lines.append(f'Compute: {compute:.0f} s of runs in all (sum of wall_clock_s).')
   if elapsed is not None:
     lines.append(f'Wall clock of the last session: {elapsed:.0f} s.')
   return '\n'.join(lines) + '\n'

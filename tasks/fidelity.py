@@ -52,6 +52,8 @@ def build_parser():
                  help='run on this Dask distributed scheduler instead of local processes')
   p.add_argument('--retry-failed', action='store_true',
                  help='run again the runs recorded with an error')
+  p.add_argument('--prune', action='store_true',
+                 help='drop rows of runs that are no longer in the study (changed grid)')
   p.add_argument('--no-report', action='store_true', help='no plots and no report.md')
   p.add_argument('--quiet', action='store_true', help='no progress bar')
   return p
@@ -337,6 +339,8 @@ def main(argv=None):
   table = study_lib.Table(study.output)
   if args.retry_failed:
     table.drop_failed()
+  if args.prune:
+    table.keep_only({j.run_id for j in study.jobs})
   ids = {j.run_id for j in study.jobs}
   skipped = len(ids & table.done_ids)
   where = args.scheduler or f'{args.workers} local worker(s)'

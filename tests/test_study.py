@@ -262,3 +262,15 @@ def test_report_plots_and_parquet(tmp_path):
   pq = pytest.importorskip('pyarrow.parquet')
   table = pq.read_table(str(tmp_path / 'out' / 'results.parquet')).to_pylist()
   assert study.comparable(table) == study.comparable(rows)
+
+
+def test_prune_drops_runs_no_longer_in_the_study(tmp_path):
+  s = _tiny(tmp_path, count=2)
+  study.run(s, workers=1)
+  smaller = _tiny(tmp_path, count=1, name='b.toml')
+  smaller.output = s.output
+  table, rows = study.run(smaller, workers=1)
+  assert len(rows) == 4 and len(table.rows) == 8
+  table, rows = study.run(smaller, workers=1, prune=True)
+  assert len(rows) == 4 and len(table.rows) == 4
+  assert len(study.Table(s.output).rows) == 4

@@ -412,6 +412,11 @@ class Table:
     self.rows = [r for r in self.rows if not r['error']]
     self._rewrite()
 
+  def keep_only(self, run_ids):
+    """Removes the rows of runs not in `run_ids` (runs no longer in the study)."""
+    self.rows = [r for r in self.rows if r['run_id'] in run_ids]
+    self._rewrite()
+
   def append(self, row):
     """Adds one row and makes it durable before returning."""
     with open(self.path, 'a', newline='') as f:
@@ -480,11 +485,16 @@ def dask_results(jobs, address):
       client.cancel(list(futures))
 
 
-def run(study, workers=1, scheduler=None, retry_failed=False, on_row=None):
-  """Runs the study's jobs that have no row yet; returns (Table, rows of this study)."""
+def run(study, workers=1, scheduler=None, retry_failed=False, prune=False, on_row=None):
+  """Runs the study's jobs that have no row yet; returns (Table, rows of this study).
+
+  `retry_failed` runs crashed runs again; `prune` drops rows of runs not in the study.
+  """
   table = Table(study.output)
   if retry_failed:
     table.drop_failed()
+  if prune:
+    table.keep_only({j.run_id for j in study.jobs})
   done = table.done_ids
   todo = [j for j in study.jobs if j.run_id not in done]
   results = dask_results(todo, scheduler) if scheduler else local_results(todo, workers)

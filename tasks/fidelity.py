@@ -52,6 +52,8 @@ def build_parser():
                  help='run on this Dask distributed scheduler instead of local processes')
   p.add_argument('--retry-failed', action='store_true',
                  help='run again the runs recorded with an error')
+  p.add_argument('--rerun-stale', action='store_true',
+                 help='run again the runs whose rows other simulation code made')
   p.add_argument('--prune', action='store_true',
                  help='drop rows of runs that are no longer in the study (changed grid)')
   p.add_argument('--no-report', action='store_true', help='no plots and no report.md')
@@ -314,6 +316,9 @@ def report(study, rows, plots, elapsed=None):
     lines += ['## Plots', '']
     lines += [f'- [{os.path.basename(p)}]({os.path.basename(p)})' for p in plots]
     lines.append('')
+  versions = sorted({r['code_version'] for r in rows})
+  lines.append(f'Simulation code version(s) of the rows: {", ".join(versions)}' +
+               (' - MIXED: rerun with --rerun-stale' if len(versions) > 1 else '') + '.')
   compute = sum(r['wall_clock_s'] or 0 for r in rows)
   lines.append(f'Compute: {compute:.0f} s of runs in all (sum of wall_clock_s).')
   if elapsed is not None:
@@ -341,7 +346,14 @@ def main(argv=None):
     table.drop_failed()
   if args.prune:
     table.keep_only({j.run_id for j in study.jobs})
+  if args.rerun_stale:
+    table.drop_stale(study_lib.code_version())
   ids = {j.run_id for j in study.jobs}
+  stale = sum(r['code_version'] != study_lib.code_version() for r in table.rows
+              if r['run_id'] in ids)
+  if stale and not args.quiet:
+    sys.stderr.write(f'warning: {stale} row(s) were made by other simulation code '
+                     f'(--rerun-stale runs them again)\n')
   skipped = len(ids & table.done_ids)
   where = args.scheduler or f'{args.workers} local worker(s)'
   if not args.quiet:

@@ -50,7 +50,7 @@ METRIC_TYPES = {
 #: Columns that vary from machine to machine: left out when tables are compared.
 TIMING_COLUMNS = ('wall_clock_s',)
 COLUMN_TYPES = dict({'run_id': 'str', 'case': 'str', 'seed': 'int'}, **PARAMETER_TYPES,
-                    **METRIC_TYPES, wall_clock_s='float?')
+                    **METRIC_TYPES, code_version='str', wall_clock_s='float?')
 COLUMNS = tuple(COLUMN_TYPES)
 STUDY_KEYS = ('name', 'description', 'cases', 'seeds', 'output', 'workers', 'settings',
               'grid', 'sample')
@@ -298,6 +298,33 @@ def load(path):
 
 # ---- one run ------------------------------------------------------------------------
 
+_CODE_VERSION = None
+
+
+def code_version():
+  """A hash of the simulation's sources (package .py files but this one, and the MJCF).
+
+  Rows record it, so rows made by other code are seen (`run(rerun_stale=True)`).
+  """
+  global _CODE_VERSION
+  if _CODE_VERSION is None:
+    package = os.path.dirname(os.path.abspath(__file__))
+    roots = [package, os.path.join(os.path.dirname(package), 'assets')]
+    digest = hashlib.sha1()
+    for root in roots:
+      for folder, dirs, files in sorted(os.walk(root)):
+        dirs.sort()
+        for name in sorted(files):
+          path = os.path.join(folder, name)
+          if not name.endswith(('.py', '.xml')) or path == os.path.abspath(__file__):
+            continue
+          digest.update(os.path.relpath(path, root).encode())
+          with open(path, 'rb') as f:
+            digest.update(f.read())
+    _CODE_VERSION = digest.hexdigest()[:12]
+  return _CODE_VERSION
+
+
 def run_job(job):
   """Runs one Job; returns its row (a crash is recorded in 'error', never raised)."""
   start = time.perf_counter()
@@ -316,6 +343,7 @@ def run_job(job):
     last = traceback.extract_tb(e.__traceback__)[-1]
     row['error'] = (f'{type(e).__name__}: {e} '
                     f'({os.path.basename(last.filename)}:{last.lineno})')
+  row['code_version'] = code_version()
   row['wall_clock_s'] = round(time.perf_counter() - start, 3)
   return row
 
@@ -324,7 +352,7 @@ def failed_row(job, message):
   """The row of a job whose worker died before returning."""
   row = {'run_id': job.run_id, 'case': job.case, 'seed': job.seed, **job.param_dict}
   row.update({k: None for k in METRIC_TYPES}, finished=False, error=message,
-             wall_clock_s=None)
+             code_version=code_version(), wall_clock_s=None)
   return row
 
 
@@ -412,6 +440,11 @@ class Table:
     self.rows = [r for r in self.rows if not r['error']]
     self._rewrite()
 
+  def drop_stale(self, version):
+    """Removes the rows made by another code version (so they run again)."""
+    self.rows = [r for r in self.rows if r['code_version'] == version]
+    self._rewrite()
+
   def keep_only(self, run_ids):
     """Removes the rows of runs not in `run_ids` (runs no longer in the study)."""
     self.rows = [r for r in self.rows if r['run_id'] in run_ids]
@@ -485,14 +518,18 @@ def dask_results(jobs, address):
       client.cancel(list(futures))
 
 
-def run(study, workers=1, scheduler=None, retry_failed=False, prune=False, on_row=None):
+def run(study, workers=1, scheduler=None, retry_failed=False, prune=False,
+        rerun_stale=False, on_row=None):
   """Runs the study's jobs that have no row yet; returns (Table, rows of this study).
 
-  `retry_failed` runs crashed runs again; `prune` drops rows of runs not in the study.
+  `retry_failed` runs crashed runs again; `prune` drops rows of runs not in the study;
+  `rerun_stale` runs again the runs whose rows another code version made.
   """
   table = Table(study.output)
   if retry_failed:
     table.drop_failed()
+  if rerun_stale:
+    table.drop_stale(code_version())
   if prune:
     table.keep_only({j.run_id for j in study.jobs})
   done = table.done_ids

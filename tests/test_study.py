@@ -274,3 +274,16 @@ def test_prune_drops_runs_no_longer_in_the_study(tmp_path):
   table, rows = study.run(smaller, workers=1, prune=True)
   assert len(rows) == 4 and len(table.rows) == 4
   assert len(study.Table(s.output).rows) == 4
+
+
+def test_rows_of_other_code_are_seen_and_rerun(tmp_path):
+  s = _tiny(tmp_path, count=1)
+  table, _ = study.run(s, workers=1)
+  assert {r['code_version'] for r in table.rows} == {study.code_version()}
+  for r in table.rows:
+    r['code_version'] = 'old'
+  table._rewrite()
+  _, rows = study.run(s, workers=1)
+  assert {r['code_version'] for r in rows} == {'old'}        # kept unless asked
+  _, rows = study.run(s, workers=1, rerun_stale=True)
+  assert len(rows) == 4 and {r['code_version'] for r in rows} == {study.code_version()}

@@ -236,6 +236,9 @@ def ratio_lines(study, rows):
       for case in ('B', 'C'):
         if case in data:
           ratio, lo, hi = stats.ratio_ci(data[case], data['A'])
+          if np.isnan(ratio):
+            parts.append(f'{case}/A: no finished runs of {case} or A')
+            continue
           one = ', includes 1' if lo <= 1 <= hi else ''
           parts.append(f'{case}/A = {_fmt(ratio, 2)} (95% CI {_fmt(lo, 2)}-{_fmt(hi, 2)}'
                        f'{one})')

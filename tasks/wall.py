@@ -323,8 +323,8 @@ def table(doc):
            'straightness (agent diameters) | misplaced drops |',
            '|---|---|---|---|---|---|---|']
   for case, e in doc['cases'].items():
-    lines.append(f'| {case} | {_fmt(e["mean_steps"], 1)} | {_fmt(e["ci95"][0])}-'
-                 f'{_fmt(e["ci95"][1])} | {e["paper_mean_steps"]} | '
+    ci = '-' if np.isnan(e['ci95'][0]) else f'{_fmt(e["ci95"][0])}-{_fmt(e["ci95"][1])}'
+    lines.append(f'| {case} | {_fmt(e["mean_steps"], 1)} | {ci} | {e["paper_mean_steps"]} | '
                  f'{e["finished"]}/{e["runs"]} | {_fmt(e["mean_straightness"], 2)} | '
                  f'{sum(e["misplaced_drops"])} |')
   for name, r in doc.get('ratios', {}).items():

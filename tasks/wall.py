@@ -278,6 +278,11 @@ def run_all(args, progress):
 
 # ---- results ------------------------------------------------------------------------
 
+def _finite(x):
+  """`x`, or None where it is NaN (JSON has no NaN)."""
+  return None if isinstance(x, float) and np.isnan(x) else x
+
+
 def summarize(args, results):
   """The JSON document: per-case steps in seed order and their statistics."""
   cases = {}
@@ -287,7 +292,8 @@ def summarize(args, results):
     straight = stats.finished([r['straightness'] for r in runs])
     entry = {
         'steps': steps, 'finished': sum(s is not None for s in steps), 'runs': len(runs),
-        'mean_steps': mean, 'ci95': [lo, hi], 'paper_mean_steps': PAPER[case],
+        'mean_steps': _finite(mean), 'ci95': [_finite(lo), _finite(hi)],
+        'paper_mean_steps': PAPER[case],
         'straightness': [r['straightness'] for r in runs],
         'mean_straightness': float(straight.mean()) if len(straight) else None,
         'misplaced_drops': [r['misplaced_drops'] for r in runs],
@@ -305,7 +311,7 @@ def summarize(args, results):
       if case in results:
         r, lo, hi = stats.ratio_ci([x['steps'] for x in results[case]],
                                    [x['steps'] for x in results['A']])
-        doc['ratios'][f'{case}/A'] = {'ratio': r, 'ci95': [lo, hi],
+        doc['ratios'][f'{case}/A'] = {'ratio': _finite(r), 'ci95': [_finite(lo), _finite(hi)],
                                       'paper': PAPER[case] / PAPER['A']}
   return doc
 
@@ -323,7 +329,7 @@ def table(doc):
            'straightness (agent diameters) | misplaced drops |',
            '|---|---|---|---|---|---|---|']
   for case, e in doc['cases'].items():
-    ci = '-' if np.isnan(e['ci95'][0]) else f'{_fmt(e["ci95"][0])}-{_fmt(e["ci95"][1])}'
+    ci = '-' if e['ci95'][0] is None else f'{_fmt(e["ci95"][0])}-{_fmt(e["ci95"][1])}'
     lines.append(f'| {case} | {_fmt(e["mean_steps"], 1)} | {ci} | {e["paper_mean_steps"]} | '
                  f'{e["finished"]}/{e["runs"]} | {_fmt(e["mean_straightness"], 2)} | '
                  f'{sum(e["misplaced_drops"])} |')

@@ -84,3 +84,10 @@ def test_runs_in_workers_match_runs_in_process(tmp_path):
   wall.main(argv + ['--workers', '1', '--json', str(a)])
   wall.main(argv + ['--workers', '2', '--json', str(b)])
   assert json.loads(a.read_text())['cases'] == json.loads(b.read_text())['cases']
+
+
+def test_json_is_strict_for_a_single_run(tmp_path):
+  path = tmp_path / 'r.json'
+  wall.main(['--case', 'A', '--wall-length', '1', '--quiet', '--json', str(path)])
+  doc = json.loads(path.read_text(), parse_constant=lambda c: pytest.fail(f'JSON has {c}'))
+  assert doc['cases']['A']['ci95'] == [None, None]

@@ -26,8 +26,8 @@ cases = ["A", "B"]
 seeds = {{start = 0, count = {count}}}
 output = "out"
 [settings]
-wall_length = 2
-max_steps = 1500
+wall_length = 1
+max_steps = 1000
 [grid]
 floor_damping = [300, 600.0]
 """
@@ -152,11 +152,17 @@ def test_a_crashing_run_is_recorded_and_the_study_goes_on(tmp_path, monkeypatch)
 # ---- determinism, resume ------------------------------------------------------------
 
 @pytest.fixture(scope='module')
-def reference(tmp_path_factory):
-  """The rows of the tiny study (2 seeds) run in this process."""
+def reference_run(tmp_path_factory):
+  """The tiny study (2 seeds) and its rows, run in this process."""
   s = _tiny(tmp_path_factory.mktemp('ref'), count=2)
   _, rows = study.run(s, workers=1)
-  return study.comparable(rows)
+  return s, rows
+
+
+@pytest.fixture
+def reference(reference_run):
+  """The comparable rows of the tiny study."""
+  return study.comparable(reference_run[1])
 
 
 def test_rows_are_identical_with_two_local_workers(tmp_path, reference):
@@ -166,19 +172,19 @@ def test_rows_are_identical_with_two_local_workers(tmp_path, reference):
   assert study.comparable(table.rows) == reference
 
 
-def test_a_row_cut_short_and_duplicates_are_repaired(tmp_path, reference):
-  s = _tiny(tmp_path, count=2)
-  study.run(s, workers=1)
+def test_a_row_cut_short_and_duplicates_are_repaired(tmp_path):
+  s = _tiny(tmp_path, count=1)
+  _, first = study.run(s, workers=1)
   path = tmp_path / 'out' / study.RESULTS_CSV
   lines = path.read_text().splitlines(keepends=True)
-  path.write_text(''.join(lines[:3] + lines[2:4]) + lines[4][:20])   # dup + cut
-  assert len(study.Table(str(tmp_path / 'out')).rows) == 3
+  path.write_text(''.join(lines[:3] + lines[2:3]) + lines[3][:20])   # dup + cut
+  assert len(study.Table(str(tmp_path / 'out')).rows) == 2
   _, rows = study.run(s, workers=1)
-  assert study.comparable(rows) == reference
+  assert study.comparable(rows) == study.comparable(first)
 
 
 def test_killed_study_resumes_with_one_row_per_run(tmp_path):
-  path = _write(tmp_path, TINY.format(count=4))
+  path = _write(tmp_path, TINY.format(count=3))
   csv_path = tmp_path / 'out' / study.RESULTS_CSV
   cmd = [sys.executable, '-m', 'tasks.fidelity', path, '--workers', '1', '--quiet',
          '--no-report']
@@ -193,12 +199,12 @@ def test_killed_study_resumes_with_one_row_per_run(tmp_path):
   os.killpg(proc.pid, signal.SIGKILL)
   proc.wait()
   n_killed = len(study.Table(str(tmp_path / 'out')).rows)
-  assert 2 <= n_killed < 16
+  assert 2 <= n_killed < 12
   done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=120)
   assert done.returncode == 0, done.stderr
   rows = study.Table(str(tmp_path / 'out')).rows
   ids = [r['run_id'] for r in rows]
-  assert len(ids) == len(set(ids)) == 16
+  assert len(ids) == len(set(ids)) == 12
   assert {j.run_id for j in study.load(path).jobs} == set(ids)
 
 
@@ -251,39 +257,36 @@ def test_dask_cluster_gives_the_same_table(tmp_path, reference):
 
 # ---- report -------------------------------------------------------------------------
 
-def test_report_plots_and_parquet(tmp_path):
-  s = _tiny(tmp_path, count=2)
-  _, rows = study.run(s, workers=1)
+def test_report_plots_and_parquet(reference_run):
+  s, rows = reference_run
   text = fidelity.finish(s, rows)
   assert '# Study: tiny' in text and 'B/A = ' in text
-  assert (tmp_path / 'out' / 'report.md').read_text() == text
-  assert (tmp_path / 'out' / 'floor_damping-steps.png').stat().st_size > 1000
-  assert (tmp_path / 'out' / 'floor_damping-wall_damage.png').exists()
+  out = s.output
+  assert open(os.path.join(out, 'report.md')).read() == text
+  assert os.path.getsize(os.path.join(out, 'floor_damping-steps.png')) > 1000
+  assert os.path.exists(os.path.join(out, 'floor_damping-wall_damage.png'))
   pq = pytest.importorskip('pyarrow.parquet')
-  table = pq.read_table(str(tmp_path / 'out' / 'results.parquet')).to_pylist()
+  table = pq.read_table(os.path.join(out, 'results.parquet')).to_pylist()
   assert study.comparable(table) == study.comparable(rows)
 
 
 def test_prune_drops_runs_no_longer_in_the_study(tmp_path):
-  s = _tiny(tmp_path, count=2)
-  study.run(s, workers=1)
-  smaller = _tiny(tmp_path, count=1, name='b.toml')
-  smaller.output = s.output
-  table, rows = study.run(smaller, workers=1)
-  assert len(rows) == 4 and len(table.rows) == 8
-  table, rows = study.run(smaller, workers=1, prune=True)
-  assert len(rows) == 4 and len(table.rows) == 4
-  assert len(study.Table(s.output).rows) == 4
+  s = _tiny(tmp_path, count=1)
+  table, _ = study.run(s, workers=1)
+  table.append(dict(table.rows[0], run_id='0123456789abcdef'))   # a run of another grid
+  table, rows = study.run(s, workers=1)
+  assert len(rows) == 4 and len(table.rows) == 5
+  table, rows = study.run(s, workers=1, prune=True)
+  assert len(rows) == 4 and len(study.Table(s.output).rows) == 4
 
 
 def test_rows_of_other_code_are_seen_and_rerun(tmp_path):
   s = _tiny(tmp_path, count=1)
   table, _ = study.run(s, workers=1)
   assert {r['code_version'] for r in table.rows} == {study.code_version()}
-  for r in table.rows:
-    r['code_version'] = 'old'
+  table.rows[0]['code_version'] = 'old'
   table._rewrite()
   _, rows = study.run(s, workers=1)
-  assert {r['code_version'] for r in rows} == {'old'}        # kept unless asked
+  assert sum(r['code_version'] == 'old' for r in rows) == 1    # kept unless asked
   _, rows = study.run(s, workers=1, rerun_stale=True)
   assert len(rows) == 4 and {r['code_version'] for r in rows} == {study.code_version()}

@@ -365,8 +365,15 @@ def main(argv=None):
   progress = Progress(len(study.jobs), skipped, args.quiet)
   progress.update(force=True)
   del table
-  _, rows = study_lib.run(study, workers=args.workers, scheduler=args.scheduler,
-                          on_row=progress.add)
+  try:
+    _, rows = study_lib.run(study, workers=args.workers, scheduler=args.scheduler,
+                            on_row=progress.add)
+  except (OSError, TimeoutError) as e:
+    if not args.scheduler:
+      raise
+    progress.close()
+    sys.exit(f'cannot reach the Dask scheduler {args.scheduler}: {e} (finished runs are '
+             f'kept; start the study again to resume)')
   progress.close()
   if not args.no_report:
     text = finish(study, rows, time.time() - start)

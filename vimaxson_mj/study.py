@@ -534,7 +534,12 @@ def run(study, workers=1, scheduler=None, retry_failed=False, prune=False,
     table.keep_only({j.run_id for j in study.jobs})
   done = table.done_ids
   todo = [j for j in study.jobs if j.run_id not in done]
-  results = dask_results(todo, scheduler) if scheduler else local_results(todo, workers)
+  if not todo:
+    results = []
+  elif scheduler:
+    results = dask_results(todo, scheduler)
+  else:
+    results = local_results(todo, workers)
   for row in results:
     table.append(row)
     if on_row is not None:

@@ -324,8 +324,6 @@ def report(study, rows, plots, elapsed=None):
                (' - MIXED: rerun with --rerun-stale' if len(versions) > 1 else '') + '.')
   compute = sum(r['wall_clock_s'] or 0 for r in rows)
   lines.append(f'Compute: {compute:.0f} s of runs in all (sum of wall_clock_s).')
-  if elapsed is not None:
-    lines.append(f'Wall clock of the last session: {elapsed:.0f} s.')
   return '\n'.join(lines) + '\n'
 
 

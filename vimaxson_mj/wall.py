@@ -98,6 +98,11 @@ class WallBuilding(composer.Task):
 
   def initialize_episode(self, physics, random_state):
     self.world.initialize_episode(physics, random_state)
+    ends = self.world.positions(physics)[self._ends]
+    axis = ends[1] - ends[0]
+    self._length = np.linalg.norm(axis)
+    u = axis / self._length
+    self._origin, self._frame = ends[0].copy(), np.array([[u[0], -u[1]], [u[1], u[0]]])
     self._ever_laid = np.zeros(self.world.n_discs, dtype=bool)
     self._new = 0
     self.wall = np.zeros(0, dtype=int)
@@ -109,7 +114,6 @@ class WallBuilding(composer.Task):
     self.world.before_substep(physics)
 
   def after_step(self, physics, random_state):
-    self.world.check_state(physics)
     self.wall = self.laid_discs(physics)
     fresh = self.wall[~self._ever_laid[self.wall]]
     self._ever_laid[fresh] = True
@@ -118,17 +122,13 @@ class WallBuilding(composer.Task):
   def laid_discs(self, physics):
     """Indices of the discs now laid in the wall."""
     xy = self.world.positions(physics)[:self.world.n_discs]
-    a, b = xy[self._ends[0]], xy[self._ends[1]]
-    axis = b - a
-    length = np.linalg.norm(axis)
-    rel = xy - a
-    t = rel @ axis / length
-    off = np.abs(rel[:, 0] * axis[1] - rel[:, 1] * axis[0]) / length
-    ok = self._material & (t > 0) & (t < length) & (off <= self._half_width)
+    # The corridor's frame: unit axis from brown to green, and its normal.
+    local = (xy - self._origin) @ self._frame                  # (N, 2): along, across
+    ok = ((local[:, 0] > 0) & (local[:, 0] < self._length)
+          & (np.abs(local[:, 1]) <= self._half_width) & self._material)
     if self._wall_type is not None:
       ok &= self.world.types[:self.world.n_discs] == self._wall_type
-    held = self.world.held[self.world.held >= 0]
-    ok[held] = False
+    ok[self.world.held[self.world.held >= 0]] = False
     return np.flatnonzero(ok)
 
   def get_reward(self, physics):

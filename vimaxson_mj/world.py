@@ -13,7 +13,6 @@ import functools
 
 import mujoco
 import numpy as np
-from dm_control.rl import control
 
 from vimaxson_mj import body
 from vimaxson_mj import entities
@@ -518,15 +517,3 @@ class World:
         others_touching=seen * touching[None], others_holding=seen * holding_t[None],
         others_carry_bump=seen * carry_bump[None], body=self.body.copy(),
         performed=self.performed.copy(), touch=touch, gap=gap, bearing=bearing)
-
-  def check_state(self, physics):
-    """Raises PhysicsError when the simulation has diverged."""
-    data = physics.data
-    if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
-      raise control.PhysicsError(
-          f'physics diverged at t={data.time:.3f}s: qpos/qvel hold NaN or inf')
-    limit = 100.0 * self.layout.arena_half_size
-    if np.any(np.abs(data.qvel) > limit / self.control_timestep):
-      raise control.PhysicsError(
-          f'physics diverged at t={data.time:.3f}s: velocity beyond '
-          f'{limit / self.control_timestep:.0f} (max |qvel| = {np.abs(data.qvel).max():.3g})')

@@ -584,6 +584,17 @@ def _check_series(series):
   return result
 
 
+def _chart_canvas(width, height, aspect, reference, title_scale):
+  """A supersampled white canvas with fonts sized for a chart of width x height."""
+  s = _SUPERSAMPLE
+  image = Image.new('RGBA', (width * s, height * s), _WHITE + (255,))
+  draw = ImageDraw.Draw(image)
+  base = np.clip(min(width, height * aspect) / reference[0] * reference[1], 8, 16)
+  font = _font(base * s)
+  return (image, draw, base, font, _font(base * title_scale * s),
+          int(round(base * 0.8 * s)), _line_height(font))
+
+
 def line_plot(path, series, title, xlabel, ylabel, width=800, height=500, ylim=None):
   """Writes a PNG line chart of `series` [(name, x, y), ...] with a legend; returns path.
 
@@ -595,13 +606,8 @@ def line_plot(path, series, title, xlabel, ylabel, width=800, height=500, ylim=N
     ylim = _check_limits(ylim, 'ylim')
   s = _SUPERSAMPLE
   W, H = width * s, height * s
-  image = Image.new('RGBA', (W, H), _WHITE + (255,))
-  draw = ImageDraw.Draw(image)
-  base = np.clip(min(width, height * 1.6) / 800 * 13, 8, 16)
-  font = _font(base * s)
-  title_font = _font(base * 1.35 * s)
-  margin = int(round(base * 0.8 * s))
-  line_height = _line_height(font)
+  image, draw, base, font, title_font, margin, line_height = _chart_canvas(
+      width, height, aspect=1.6, reference=(800, 13), title_scale=1.35)
 
   xlim = _limits(np.concatenate([x for _, x, _ in series]), 0.0)
   if ylim is None:
@@ -709,13 +715,8 @@ def bar_chart(path, labels, values, errors=None, title='', ylabel='', width=600,
 
   s = _SUPERSAMPLE
   W, H = width * s, height * s
-  image = Image.new('RGBA', (W, H), _WHITE + (255,))
-  draw = ImageDraw.Draw(image)
-  base = np.clip(min(width, height * 1.5) / 600 * 12, 8, 16)
-  font = _font(base * s)
-  title_font = _font(base * 1.3 * s)
-  margin = int(round(base * 0.8 * s))
-  line_height = _line_height(font)
+  image, draw, base, font, title_font, margin, line_height = _chart_canvas(
+      width, height, aspect=1.5, reference=(600, 12), title_scale=1.3)
 
   spread = errors if errors is not None else np.zeros_like(values)
   extremes = list(values + spread) + list(values - spread) + [0.0]

@@ -62,10 +62,6 @@ class Arena(composer.Arena):
   def perspective_camera(self):
     return self._mjcf_root.find('camera', names.PERSPECTIVE_CAMERA)
 
-  @composer.cached_property
-  def boundary_walls(self):
-    return [self._mjcf_root.find('geom', n) for n in names.BOUNDARY_WALLS]
-
 
 class _DiscShaped(composer.Entity):
   """What agents and discs share: a model from file, a body, a spherical collision proxy."""

@@ -52,10 +52,6 @@ class Senses:
   gap: np.ndarray               # (A, M) surface gaps
   bearing: np.ndarray           # (A, M) bearings, radians CCW from each heading
 
-  def observation(self, agent):
-    """The observation dict of `agent` (the keys of the observation contract)."""
-    return {key: getattr(self, key)[agent] for key in OBSERVATION_KEYS}
-
 
 OBSERVATION_KEYS = ('vision', 'touching', 'holding', 'carry_bump', 'events', 'emotes',
                     'others_touching', 'others_holding', 'others_carry_bump',

@@ -17,8 +17,8 @@ class PhysicsParams:
 
   #: 'dynamic': actuators, inertia, drag. 'ideal': every control step each agent's
   #: commanded turn and forward motion is imposed exactly (its velocity is set at every
-  #: substep, as the paper's kinematic DiscoTech moves it); MuJoCo still resolves
-  #: collisions.
+  #: substep, as the paper's kinematic DiscoTech moves it) while it touches nothing;
+  #: in contact its force-bounded drive takes over and MuJoCo resolves the collision.
   mode: str = 'dynamic'
   floor_damping: float = 600.0      # N s/m, viscous drag on a resting disc
   disc_mass: float = 0.5            # kg

@@ -288,11 +288,24 @@ class World:
     self._cache_key = None
 
   def before_substep(self, physics):
-    """In 'ideal' mode, imposes each active agent's commanded velocity exactly."""
+    """In 'ideal' mode, imposes each free agent's commanded velocity exactly.
+
+    An agent in contact (its body, or the disc it holds, touches something) is left to
+    its force-bounded drive for that substep, so that an ideal agent pushes no harder
+    than a dynamic one: the paper's kinematic agents do not bulldoze discs either.
+    """
     if not self._ideal:
       return
     data = physics.data
-    active = np.flatnonzero(self.active)
+    in_contact = np.zeros(self.n_objects, dtype=bool)
+    objects = self._geom_object[np.asarray(data.contact.geom).reshape(-1)]
+    in_contact[objects[objects >= 0]] = True
+    held = self.held >= 0
+    blocked = in_contact[self.n_discs:].copy()
+    blocked[held] |= in_contact[self.held[held]]
+    active = np.flatnonzero(self.active & ~blocked)
+    if not active.size:
+      return
     xmat = data.xmat[self._body_ids[self.n_discs + active]]
     speed = data.ctrl[self._thrust[active]]
     dof = self._agent_dof[active]

@@ -81,15 +81,13 @@ def build_parser():
 
 def _check_file(parser, path, flag, suffix=None):
   """parser.error unless `path` can be written (and ends with `suffix`)."""
+  from vimaxson_mj import render
   if suffix and not path.lower().endswith(suffix):
     parser.error(f'{flag} must end in {suffix}, got {path!r}')
-  folder = os.path.dirname(os.path.abspath(path))
-  if os.path.isdir(path):
-    parser.error(f'{flag} {path!r} is a directory')
-  if not os.path.isdir(folder):
-    parser.error(f'{flag}: folder {folder} does not exist')
-  if not os.access(folder, os.W_OK):
-    parser.error(f'{flag}: folder {folder} is not writable')
+  try:
+    render.check_writable(path, what=flag)
+  except ValueError as e:
+    parser.error(str(e))
 
 
 def parse_args(argv=None):

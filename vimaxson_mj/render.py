@@ -108,16 +108,16 @@ class Renderer:
     self.close()
 
 
-def check_writable(path):
-  """Raises ValueError unless a file can be written at `path`."""
+def check_writable(path, what='video'):
+  """Raises ValueError unless a file (a `what`) can be written at `path`."""
   path = os.path.abspath(path)
   folder = os.path.dirname(path)
   if os.path.isdir(path):
-    raise ValueError(f'video path {path} is a directory')
+    raise ValueError(f'{what} path {path} is a directory')
   if not os.path.isdir(folder):
-    raise ValueError(f'cannot write video {path}: folder {folder} does not exist')
+    raise ValueError(f'cannot write {what} {path}: folder {folder} does not exist')
   if not os.access(folder, os.W_OK):
-    raise ValueError(f'cannot write video {path}: folder {folder} is not writable')
+    raise ValueError(f'cannot write {what} {path}: folder {folder} is not writable')
   return path
 
 

@@ -232,3 +232,53 @@ def test_a_sequence_goal_beats_a_saturated_drive():
   learner.networks.sequence.table.set('Null', 'g1', 0.0)
   learner.act(obs_for(body=[(0, 0.7)], vision=[(V.vision_slice('red'), 0.5)]))
   assert learner.state_summary()['goal'] == 'Hunger'
+
+
+def test_exploration_must_be_a_known_rule():
+  for bad in ('turn', 'ALL', None, 2):
+    with pytest.raises(ValueError, match=r"exploration.*\['all', 'turns', 'none'\]"):
+      brain.Params(exploration=bad)
+  params = brain.Params()
+  assert params.exploration == 'all'
+  params.exploration = 'sideways'           # a later change is caught on the next step
+  learner = brain.make_learner(V, np.random.default_rng(0), mode='imitate', params=params)
+  learner.networks.sequence.table.set('Null', 'g1', 1.0)
+  with pytest.raises(ValueError, match='sideways'):
+    learner.act(obs_for(vision=[(V.vision_slice('red'), 0.5)]))
+
+
+@pytest.mark.parametrize('exploration, noisy', [('all', (0, 1, 2)), ('turns', (0, 1)),
+                                                ('none', ())])
+def test_exploration_noise_goes_to_the_named_outputs(exploration, noisy):
+  from vimaxson_mj.brain import agent as agent_lib
+  params = brain.Params(noise=0.5, exploration=exploration)
+  rng = np.random.default_rng(3)
+  draws = np.array([agent_lib.explore(rng, np.zeros(3), params) for _ in range(500)])
+  quiet = [k for k in range(3) if k not in noisy]
+  assert np.all(draws[:, quiet] == 0.0)
+  for k in noisy:
+    assert 0.0 < draws[:, k].min() and draws[:, k].max() < 0.5
+    assert 0.2 < draws[:, k].mean() < 0.3              # U(0, 0.5) alike on every output
+  if not noisy:                                        # no noise draws no random numbers
+    assert rng.random() == np.random.default_rng(3).random()
+
+
+@pytest.mark.parametrize('exploration, credited', [('all', {0, 1, 2}), ('turns', {0, 1})])
+def test_any_explored_output_can_win_the_credit(exploration, credited):
+  """Which outputs the max-output rule credits: with 'turns' never Move_Forward."""
+  learner = brain.make_learner(V, np.random.default_rng(4), mode='imitate',
+                               params=brain.Params(exploration=exploration))
+  learner.networks.sequence.table.set('Null', 'g1', 1.0)
+  learner.networks.value.set_type('g1', 'red', 1.0)
+  learner.networks.policy.weights[:] = 0.05      # equal outputs: only the noise decides
+  seen = set()
+  for _ in range(60):
+    learner.act(obs_for(vision=[(V.vision_slice('red'), 0.5)]))
+    seen.add(learner._credit[1])
+  assert seen == credited
+
+
+def test_teacher_explores_all_outputs_by_default():
+  teacher = brain.make_teacher(brain.WALL_SEQUENCE, V, np.random.default_rng(0))
+  assert teacher.params.exploration == 'all'
+  assert teacher.params.noise == 0.05

@@ -1,62 +1,109 @@
-"""Policy learning in the kinematic test world (Figures 8 and 9) and the teacher's approach."""
+"""Policy learning in the kinematic test world (Figures 8 and 9) and the teacher's approach.
+
+The Figures 8-9 tests run the default exploration ('all': U(0, 1) on each of the three
+motion outputs) on seeds 0-19, the measurement of ``figures89.py`` (which prints the same
+figures for 'all', 'turns' and 'none'; vimaxson_mj/brain/README.md quotes them). The
+paper's claims (section 5) and what holds under 'all' in this world:
+
+* Figure 8, "BAL->TL and BAR->TR both rise quickly" (the two largest by 250 steps):
+  does NOT hold as stated. The largest weight at 250 is one of the two in 20 of 20 seeds,
+  but both are above 0.5 in only 9 and they are the two largest in only 7 (one side's
+  angle and distance weights are often learned before the other side's angle weight).
+* Figure 9, "the distance weights also rise to 1, but more slowly" (by 1800): holds in
+  most seeds: both BDL->TL and BDR->TR above 0.9 in 16 of 20 (medians 1.0, lowest 0.50),
+  and at 250 a distance weight is below the same side's angle weight in 35 of 40 sides.
+* Figure 9, "the weights to Move_Forward did not rise": does NOT hold. A Move_Forward
+  weight (mostly BDL->MF or BDR->MF) exceeds 0.5 by 1800 in 11 of 20 seeds (largest rise
+  0.99). With turn-only noise ('turns') it holds, but only because Move_Forward then never
+  wins the credit (test_turn_only_exploration_keeps_move_forward_flat).
+"""
 
 import numpy as np
 import pytest
 
+import figures89
 import kinematic
+from figures89 import ANGLE_TURN, DISTANCE_TURN, MOVE_FORWARD, TL_ANGLE, TR_ANGLE, V
+from figures89 import brown_learner, learn
 from vimaxson_mj import vocabulary
 from vimaxson_mj import brain
 
-V = vocabulary.Vocabulary(n_agents=1)
-TL_ANGLE, TR_ANGLE = 0, 10          # Figure 8: BAL->TL, BAR->TR
-DISTANCE_TURN = (1, 11)             # BDL->TL, BDR->TR
-MOVE_FORWARD = slice(4, 8)
+SEEDS = range(20)
 
 
-def brown_learner(seed):
-  """A fresh learner (random Policy < 0.1) whose goal g1 values brown and is on in Null."""
-  learner = brain.make_learner(V, np.random.default_rng(seed), index=0, teacher=None,
-                               mode='imitate')
-  learner.networks.sequence.table.set('Null', 'g1', 1.0)
-  learner.networks.value.set_type('g1', 'brown', 1.0)
-  return learner
+@pytest.fixture(scope='module')
+def runs():
+  """The 20 default-exploration runs of figures89.learn (weights at 250 and 1800)."""
+  return [learn(seed) for seed in SEEDS]
 
 
-def learn(seed, marks=(250, 1800)):
-  """Runs the learner; Figure 8 weights after each mark of steps with brown in view."""
-  learner = brown_learner(seed)
-  world = kinematic.KinematicWorld(V, np.random.default_rng(seed + 100), spawn=(50, 200))
-  start = learner.figure8('g1')
-  assert start.min() >= 0 and start.max() < 0.1
-  seen, out = 0, {}
-  for _ in range(20000):
-    visible = world.sees('brown')
-    world.step(learner.act(world.observation()))
-    if visible:
-      seen += 1
-      if seen in marks:
-        out[seen] = learner.figure8('g1')
-        if seen == max(marks):
-          return start, out, world.touches
-  raise AssertionError('brown was seen too rarely')
+@pytest.fixture(scope='module')
+def summary(runs):
+  """figures89.summarise of the 20 runs."""
+  return figures89.summarise(runs)
 
 
-@pytest.mark.parametrize('seed', range(4))
-def test_figures_8_and_9_pattern(seed):
-  start, w, touches = learn(seed)
-  early, late = w[250], w[1800]
-  # Figure 8: the angle -> same-side turn weights rise first and are the largest.
-  assert set(np.argsort(early)[-2:]) == {TL_ANGLE, TR_ANGLE}
-  assert early[TL_ANGLE] > 0.5 and early[TR_ANGLE] > 0.5
-  # Figure 9: the distance -> same-side turn weights rise more slowly, toward 1.
-  assert early[list(DISTANCE_TURN)].max() < 0.5
-  # (With the scanning wander one side is often learned first: by 1800 steps one
-  # distance weight has passed 0.6 and the other 0.45.)
-  assert late[list(DISTANCE_TURN)].max() > 0.6
-  assert late[list(DISTANCE_TURN)].min() > 0.45
-  # ... and the Move_Forward weights do not rise: it approaches by turning back and forth.
-  assert (late[MOVE_FORWARD] - start[MOVE_FORWARD]).max() < 0.2
-  assert touches >= 5                     # it does reach brown discs
+def test_runs_start_from_small_random_weights(runs):
+  for start, _, _ in runs:
+    assert start.min() >= 0 and start.max() < 0.1
+
+
+def test_figure_8_an_angle_weight_rises_first(summary):
+  """Holds: the largest of the 12 weights at 250 is BAL->TL or BAR->TR in every seed.
+
+  The paper's "BAL->TL and BAR->TR both rise quickly" (the two largest at 250) does not
+  hold under 'all': 7 of 20 seeds (both above 0.5: 9 of 20). With 'turns' it is 20 of 20.
+  """
+  assert summary['largest_is_angle_250'] == len(SEEDS)
+  # The paper's claim, measured: it fails in most seeds (update README if this changes).
+  assert summary['angle_first_250'] <= 10
+  assert summary['both_angle_above_0.5_250'] <= 12
+
+
+def test_figure_9_distance_weights_rise_to_1_more_slowly(runs, summary):
+  """Holds in most seeds: BDL->TL and BDR->TR near 1 by 1800, below the angle weights at 250.
+
+  Both above 0.9 in 16 of 20 seeds; the lowest is 0.50 (BDL->TL) and 0.62 (BDR->TR).
+  """
+  assert summary['dist_both_above_0.9'] >= 15
+  assert summary['bdl_tl_median'] > 0.95 and summary['bdr_tr_median'] > 0.95
+  assert summary['bdl_tl_min'] > 0.4 and summary['bdr_tr_min'] > 0.4
+  assert summary['dist_below_angle_250'] >= 32               # of 40 sides: more slowly
+  late = np.array([w[1800] for _, w, _ in runs])
+  assert late[:, list(ANGLE_TURN)].min() > 0.6               # the angle weights stay high
+
+
+def test_figure_9_move_forward_weights_rise_under_honest_exploration(runs, summary):
+  """Does NOT hold: the paper's "Move_Forward did not rise".
+
+  With noise on all three outputs a Move_Forward weight exceeds 0.5 by 1800 in 11 of 20
+  seeds (largest rise 0.99); the ones that rise are the distance -> Move_Forward weights
+  (moving forward brings the disc nearer), the angle -> Move_Forward weights fall.
+  """
+  assert summary['mf_above_0.5'] >= 8
+  assert summary['mf_max_rise'] > 0.8
+  late = np.array([w[1800] for _, w, _ in runs])
+  start = np.array([s for s, _, _ in runs])
+  rise = (late - start)[:, MOVE_FORWARD]                     # BAL, BDL, BAR, BDR -> MF
+  assert np.median(rise[:, [1, 3]]) > 0.1 > np.median(rise[:, [0, 2]])
+
+
+def test_learners_reach_brown_discs(runs):
+  assert min(t for _, _, t in runs) >= 5
+
+
+@pytest.mark.parametrize('seed', range(3))
+def test_turn_only_exploration_keeps_move_forward_flat(seed):
+  """'turns' (the earlier rule): Figure 8's order and a flat Move_Forward, built in."""
+  start, w, _ = learn(seed, exploration='turns')
+  assert figures89.angle_first(w[250])
+  assert np.abs(w[1800][MOVE_FORWARD] - start[MOVE_FORWARD]).max() < 0.01
+
+
+def test_without_exploration_learning_is_slow():
+  """'none': 1800 steps leave the distance weights low (20-seed median 0.15 and 0.26)."""
+  late = np.array([learn(seed, exploration='none')[1][1800] for seed in range(3)])
+  assert np.median(late[:, list(DISTANCE_TURN)]) < 0.5
 
 
 def test_policy_learning_is_reproducible_from_the_seed():
@@ -99,7 +146,12 @@ def test_hand_set_teacher_reaches_a_disc_in_view():
 
 
 def test_observed_goal_learns_to_approach_brown():
-  """End to end: one observed wall pass, then the goal of Holding_Red learns Figure 8."""
+  """End to end: one observed wall pass, then the goal of Holding_Red learns to turn to brown.
+
+  As in test_figure_8_an_angle_weight_rises_first, what holds under 'all' is that an
+  angle -> same-side turn weight is the largest at 250 steps: here BAR->TR is 1.0 while
+  BAL->TL is 0.29, below BDR->TR (0.32), so they are not the paper's two largest.
+  """
   import streams
   v2 = vocabulary.Vocabulary()
   learner = brain.make_learner(v2, np.random.default_rng(21))
@@ -117,4 +169,4 @@ def test_observed_goal_learns_to_approach_brown():
     assert learner.state_summary()['goal'] == goal
     seen += visible
   w = learner.figure8(goal)
-  assert set(np.argsort(w)[-2:]) == {TL_ANGLE, TR_ANGLE}
+  assert int(np.argmax(w)) in ANGLE_TURN and w.max() > 0.5

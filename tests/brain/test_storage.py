@@ -25,6 +25,12 @@ def trained_learner(seed=0):
 
 
 def test_round_trip_gives_identical_actions(tmp_path):
+  """Loaded weights act exactly as the saved ones, from the same (fresh) step state.
+
+  Only weights are stored, not an agent's step state (its wander direction, last
+  sensors), so the loaded copy is compared with a fresh agent given the learner's weights
+  directly, not with the learner, whose step state differs.
+  """
   learner = trained_learner()
   path = tmp_path / 'learner.npz'
   learner.save(path)
@@ -34,13 +40,16 @@ def test_round_trip_gives_identical_actions(tmp_path):
   for name in ('policy', 'value', 'interaction', 'sequence'):
     np.testing.assert_array_equal(getattr(copy.networks, name).weights,
                                   getattr(learner.networks, name).weights)
-  learner.mode = copy.mode = 'perform'
-  learner.rng, copy.rng = np.random.default_rng(5), np.random.default_rng(5)
+  direct = brain.make_learner(V, np.random.default_rng(6), mode='perform')
+  for name in ('policy', 'value', 'interaction', 'sequence'):
+    getattr(direct.networks, name).weights[...] = getattr(learner.networks, name).weights
+  copy.mode = 'perform'
+  direct.rng, copy.rng = np.random.default_rng(5), np.random.default_rng(5)
   world = kinematic.KinematicWorld(V, np.random.default_rng(2), disc_types=('red', 'brown'),
                                    index=1)
   for _ in range(100):
     obs = world.observation()
-    a, b = learner.act(obs), copy.act(obs)
+    a, b = direct.act(obs), copy.act(obs)
     np.testing.assert_array_equal(a, b)
     world.step(a)
 

@@ -25,13 +25,18 @@ Model choices (see brain/README.md): a goal node is *active* when its activation
 is not credited to the Policy. The maximally active goal is the one credited by Policy
 learning; on a tie the goal later in the bank wins, so a goal the Sequence Network drives
 (activation 1) beats a drive that has saturated at 1 (the world's hunger reaches 1 after
-8000 steps) — otherwise a learner stops learning its sequence goals once hungry. Exploration noise: Turn_Left and Turn_Right each get
-``noise`` x U(0, 1) added (learner 1.0, i.e. up to 4 degrees each way; teacher 0.05)
-before the maximally responding output is chosen and the outputs are clipped and scaled
-to the action. Move_Forward gets no noise: random forward steps make every approach
-sensor's change look like the credited turn's doing (the distance weights to the turns
-then rise as fast as the angle weights, against Figure 9), whereas random turns only
-sweep the view.
+8000 steps) — otherwise a learner stops learning its sequence goals once hungry.
+
+Exploration noise (model choice; the paper describes none): before the maximally
+responding output is chosen (the output credited by Policy learning) and the outputs are
+clipped and scaled to the action, ``noise`` x U(0, 1) is added to the motion outputs that
+``Params.exploration`` names: ``'all'`` (default) Turn_Left, Turn_Right and Move_Forward
+alike, so any of the three can win the credit and learning, not the noise, decides which
+rise (design.md); ``'turns'`` Turn_Left and Turn_Right only (the earlier rule, kept for
+comparison: Move_Forward then wins the credit only if its own output beats both noisy
+turns, which with small weights it almost never does, so its weights cannot rise and
+Figure 9's finding is built in); ``'none'`` no noise. Amplitude: learner 1.0 (up to 4
+degrees or 4 units), teacher 0.05.
 """
 
 import dataclasses
@@ -56,6 +61,8 @@ IDLE_OUTPUT = 0.01
 LEARNER_NOISE = 1.0
 TEACHER_NOISE = 0.05
 INITIAL_POLICY_MAX = 0.1
+#: Exploration rules: which motion outputs (TL, TR, MF) get exploration noise.
+EXPLORATION = {'all': (0, 1, 2), 'turns': (0, 1), 'none': ()}
 
 
 @dataclasses.dataclass
@@ -64,10 +71,14 @@ class Params:
 
   policy_rate: float = policy_lib.POLICY_RATE
   noise: float = LEARNER_NOISE
+  exploration: str = 'all'
   large_change: float = value_lib.LARGE_CHANGE
   goal_active: float = GOAL_ACTIVE
   idle_output: float = IDLE_OUTPUT
   follow_distance: float = follow_lib.FOLLOW_DISTANCE
+
+  def __post_init__(self):
+    explored_outputs(self.exploration)
 
 
 class Networks:
@@ -248,7 +259,7 @@ class Agent:
       return self._wander(), n.interaction.forward(d)
     motion = self._motion
     motion[:] = out
-    motion[:2] += self.params.noise * self.rng.random(2)
+    explore(self.rng, motion, self.params)
     self._credit = (best, int(motion.argmax()))
     self.motion_source = 'policy'
     return motion, n.interaction.forward(d)
@@ -297,6 +308,22 @@ class Agent:
     """Loads weights saved by `save`; ValueError says which names or shapes differ."""
     from vimaxson_mj.brain import storage
     storage.load(path, {'agent': self})
+
+
+def explored_outputs(exploration):
+  """Motion output indices that `exploration` adds noise to; ValueError if unknown."""
+  if not isinstance(exploration, str) or exploration not in EXPLORATION:
+    raise ValueError(f'unknown exploration {exploration!r}: valid values are '
+                     f'{list(EXPLORATION)}')
+  return EXPLORATION[exploration]
+
+
+def explore(rng, motion, params):
+  """Adds params.noise x U(0, 1) to the motion outputs params.exploration names."""
+  outputs = explored_outputs(params.exploration)
+  if outputs:
+    motion[list(outputs)] += params.noise * rng.random(len(outputs))
+  return motion
 
 
 def check_rng(rng):

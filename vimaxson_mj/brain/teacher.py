@@ -12,16 +12,20 @@ Hand-set approach weights (model choice) for goal ``Approach_X``, all others 0:
 * ``XAL -> Turn_Left`` = ``XAR -> Turn_Right`` = 1 (turn toward the side the disc is on);
 * ``XDL -> Turn_Left`` = ``XDR -> Turn_Right`` = 1 (turn harder when close, so a near disc
   seen at the side is not circled);
-* no ``Move_Forward`` weights: like the learner of Figures 8-9 the teacher approaches by
-  turning back and forth (each degree turned moves it 0.1 unit forward).
+* by default (``forward_drive=False``) no ``Move_Forward`` weights: like the learner of
+  Figures 8-9 the teacher approaches by turning back and forth (each degree turned moves
+  it 0.1 unit forward). This is the pattern the paper's learner ends with (angle and
+  distance weights to the same-side turn, Move_Forward not risen), so a trained learner
+  can rival its teacher, as the paper's conclusion says it does.
+* with ``make_teacher(..., forward_drive=True)`` also ``XAL -> Move_Forward`` = ``XAR ->
+  Move_Forward`` = 0.5 and ``XDL -> Move_Forward`` = ``XDR -> Move_Forward`` = 0.25
+  (drive forward, more when the disc is ahead and far). An earlier measurement (not
+  repeated since exploration changed) found this teacher 2.6 times faster in case A than
+  the default one, and no learner could catch up (case B took as long as case A).
 
-This is exactly the pattern the learner ends with in Figures 8-9 (angle and distance
-weights to the same-side turn, Move_Forward not risen), so a trained learner can rival
-its teacher, as the paper's conclusion says it does. (With forward drive added, 0.5 from
-the angle and 0.25 from the distance sensors, the teacher was 2.6 times faster in case A
-than without, and no learner could catch up: case B took as long as case A.) A teacher
-in the kinematic test world reaches a disc from any start in view. Value ``Approach_X
-<-> X sensors`` = +1.
+The teacher explores as ``agent.Params`` says (default ``'all'``: U(0, 0.05) on each of
+the three motion outputs). A teacher of either design in the kinematic test world
+reaches a disc from any start in view. Value ``Approach_X <-> X sensors`` = +1.
 """
 
 import dataclasses
@@ -35,6 +39,11 @@ from vimaxson_mj.brain import nodes as nodes_lib
 APPROACH_WEIGHTS = (
     (1, 0, 1.0), (3, 1, 1.0),        # angle -> same-side turn
     (0, 0, 1.0), (2, 1, 1.0),        # distance -> same-side turn
+)
+#: Added with ``forward_drive=True``: angle and distance -> Move_Forward (same order).
+FORWARD_WEIGHTS = (
+    (1, 2, 0.5), (3, 2, 0.5),        # angle -> Move_Forward
+    (0, 2, 0.25), (2, 2, 0.25),      # distance -> Move_Forward
 )
 
 
@@ -67,25 +76,31 @@ WALL_SEQUENCE = GoalSequence(
                   ('Carry_Bump_Green', 'colour_green'), ('Holding_Green', 'drop')))
 
 
-def set_approach_policy(policy, goal, sense_type):
-  """Writes the hand-set approach weights for `sense_type` through goal node `goal`."""
+def set_approach_policy(policy, goal, sense_type, forward_drive=False):
+  """Writes the hand-set approach weights (plus forward drive) for `sense_type` via `goal`."""
   g = policy.nodes.goal(goal)
   base = policy.nodes.sensors_of(sense_type).start
-  for offset, out, w in APPROACH_WEIGHTS:
+  weights = APPROACH_WEIGHTS + (FORWARD_WEIGHTS if forward_drive else ())
+  for offset, out, w in weights:
     policy.weights[base + offset, g, out] = w
 
 
-def make_teacher(sequence, vocabulary, rng, index=0, params=None):
-  """A teacher agent (mode 'perform') whose networks encode `sequence`."""
+def make_teacher(sequence, vocabulary, rng, index=0, params=None, forward_drive=False):
+  """A teacher agent (mode 'perform') whose networks encode `sequence`.
+
+  `forward_drive` adds the Move_Forward approach weights (module docstring).
+  """
   if not isinstance(sequence, GoalSequence):
     raise ValueError(f'sequence must be a GoalSequence, got {type(sequence).__name__}')
+  if not isinstance(forward_drive, (bool, np.bool_)):
+    raise ValueError(f'forward_drive must be True or False, got {forward_drive!r}')
   nodes = nodes_lib.Nodes(vocabulary, approach=sequence.targets(), n_unused=0)
   params = params or agent_lib.Params(noise=agent_lib.TEACHER_NOISE)
   teacher = agent_lib.Agent(nodes, index, rng, mode='perform', params=params)
   n = teacher.networks
   for target in sequence.targets():
     goal = nodes_lib.approach_goal(target)
-    set_approach_policy(n.policy, goal, target)
+    set_approach_policy(n.policy, goal, target, forward_drive)
     n.value.set_type(goal, target, 1.0)
   for state, target in sequence.goals:
     n.sequence.table.set(state, nodes_lib.approach_goal(target), 1.0)

@@ -123,12 +123,14 @@ def test_perform_mode_does_not_learn():
   np.testing.assert_array_equal(learner.networks.policy.weights, before)
 
 
-def test_hand_set_teacher_reaches_a_disc_in_view():
+def teacher_steps(forward_drive, n=40):
+  """Steps a brown teacher takes to reach a disc put 12-200 units away, in view, n times."""
   seq = brain.GoalSequence(goals=(('Null', 'brown'),), interactions=())
-  teacher = brain.make_teacher(seq, V, np.random.default_rng(1), index=0)
+  teacher = brain.make_teacher(seq, V, np.random.default_rng(1), index=0,
+                               forward_drive=forward_drive)
   rng = np.random.default_rng(0)
   steps = []
-  for _ in range(40):
+  for _ in range(n):
     world = kinematic.KinematicWorld(V, rng, spawn=(50, 200))
     r, bearing = rng.uniform(12, 200), np.radians(rng.uniform(-89, 89))
     world.discs[0] = r * np.array([np.cos(bearing), np.sin(bearing)])
@@ -140,9 +142,33 @@ def test_hand_set_teacher_reaches_a_disc_in_view():
       raise AssertionError(f'teacher did not reach a disc at {r:.0f} units, '
                            f'{np.degrees(bearing):.0f} deg')
     steps.append(step)
+  return np.array(steps)
+
+
+def test_hand_set_teacher_reaches_a_disc_in_view():
   # No Move_Forward weights: it closes in by turning back and forth (0.1 unit per
   # degree turned), about a unit a step, so a disc 12-200 units away takes a few hundred.
-  assert np.median(steps) < 400
+  assert np.median(teacher_steps(forward_drive=False)) < 400
+
+
+def test_forward_drive_teacher_is_faster():
+  """With the Move_Forward weights the teacher drives straight at the disc."""
+  plain, forward = teacher_steps(False), teacher_steps(True)
+  assert np.median(forward) < 0.5 * np.median(plain)
+
+
+def test_forward_drive_sets_the_move_forward_weights():
+  seq = brain.GoalSequence(goals=(('Null', 'brown'),), interactions=())
+  plain = brain.make_teacher(seq, V, np.random.default_rng(0))
+  drive = brain.make_teacher(seq, V, np.random.default_rng(0), forward_drive=True)
+  p, d = plain.networks.policy, drive.networks.policy
+  assert not [w for w in p.nonzero() if w[2] == 'Move_Forward']
+  assert sorted((s, w) for s, _, o, w in d.nonzero() if o == 'Move_Forward') == [
+      ('BAL', 0.5), ('BAR', 0.5), ('BDL', 0.25), ('BDR', 0.25)]
+  turns = lambda pol: sorted(w for w in pol.nonzero() if w[2] != 'Move_Forward')
+  assert turns(p) == turns(d)                  # the turn weights are the same
+  with pytest.raises(ValueError, match='forward_drive'):
+    brain.make_teacher(seq, V, np.random.default_rng(0), forward_drive='yes')
 
 
 def test_observed_goal_learns_to_approach_brown():

@@ -15,11 +15,12 @@ Model choices (see brain/README.md):
 
 * step size ``rate`` = ``POLICY_RATE`` = 1.5 per unit of activation change. A 4-degree
   turn changes an angle sensor by 4/90 = 0.044, so a turn onto a disc seen at bearing b
-  adds about 1.5 x b / 90 to the angle weight. With this rate (and the learner's
-  turn-only exploration noise, see ``agent``) the kinematic test world shows Figure 8's
-  pattern (BAL->TL and BAR->TR largest by 250 steps, in 19-20 of 20 seeds) and Figure
-  9's (BDL->TL and BDR->TR rising to ~1 by 1800 steps, Move_Forward weights staying near
-  their initial values); rates 1.0-2.0 give the same picture.
+  adds about 1.5 x b / 90 to the angle weight. What this gives in the kinematic test
+  world with the default exploration (noise on all three outputs, see ``agent``) is
+  measured on 20 seeds by ``tests/brain/figures89.py`` and quoted in brain/README.md:
+  Figure 9's distance weights reach ~1 by 1800 steps in most seeds, but Figure 8's
+  "BAL->TL and BAR->TR the two largest by 250" holds in only 7 of 20 seeds and the
+  Move_Forward weights do rise (above 0.5 in 11 of 20), against Figure 9.
 * the change is proportional to the reinforcement (not a fixed step), so the small
   distance improvements made while turning make the distance weights rise slowly, as
   the paper describes.

@@ -23,7 +23,7 @@ import pytest
 
 import figures89
 import kinematic
-from figures89 import ANGLE_TURN, DISTANCE_TURN, MOVE_FORWARD, TL_ANGLE, TR_ANGLE, V
+from figures89 import ANGLE_TURN, DISTANCE_TURN, MOVE_FORWARD, V
 from figures89 import brown_learner, learn
 from vimaxson_mj import vocabulary
 from vimaxson_mj import brain

@@ -146,8 +146,11 @@ class Disc(_DiscShaped):
   """A disc of some kind and colour; fixed discs have no joints."""
 
   def _build(self, name, kind, colour=None, radius=0.08, fixed=False,
-             damping=FLOOR_DAMPING, mass=0.5, xml_dir=None):
-    """Loads disc.xml, scales it to `radius` and removes the joints of a fixed disc."""
+             damping=FLOOR_DAMPING, mass=0.5, friction=0.0, xml_dir=None):
+    """Loads disc.xml, scales it to `radius` and removes the joints of a fixed disc.
+
+    `damping` (N s/m) and `friction` (N, dry friction) act on the slide joints: the floor.
+    """
     self._mjcf_root = mjcf_files.load(names.DISC_XML, xml_dir)
     self._mjcf_root.model = name
     self.kind, self.colour, self.fixed = kind, colour, fixed
@@ -155,8 +158,9 @@ class Disc(_DiscShaped):
     self.collision_geom.margin = TOUCH_MARGIN
     self.visual_geom.size = (radius, 0.04)
     self.visual_geom.rgba = rgba_of(kind, colour)
-    if not damping >= 0 or not mass > 0:
-      raise ValueError(f'disc damping must be >= 0 and mass > 0, got {damping}, {mass}')
+    if not damping >= 0 or not mass > 0 or not friction >= 0:
+      raise ValueError(f'disc damping and friction must be >= 0 and mass > 0, got '
+                       f'{damping}, {friction}, {mass}')
     if fixed:
       for joint_name in names.JOINTS:
         self._mjcf_root.find('joint', joint_name).remove()
@@ -165,6 +169,7 @@ class Disc(_DiscShaped):
       self.collision_geom.mass = mass
       for joint in self.joints[:2]:
         joint.damping = damping
+        joint.frictionloss = friction
     self._radius = radius
 
   @property

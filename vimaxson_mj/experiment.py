@@ -29,6 +29,7 @@ from typing import Optional
 import numpy as np
 
 from vimaxson_mj import brain
+from vimaxson_mj import chain
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import physics_params
 from vimaxson_mj import suite
@@ -48,32 +49,36 @@ FIGURE7 = (
     ('drop', 'Carry_Bump_Green', ('Holding_Green', 'Drop'), 'green'),
 )
 FIGURE8_STEPS = 1800  # learning steps of the brown goal that Figures 8 and 9 span
+#: Red discs in the default (complete-wall) arena: a complete wall takes 8-12 of them.
+WALL_RED = 40
 
 
 @dataclasses.dataclass(frozen=True)
 class Settings:
   """Everything a run depends on besides its case and seed."""
 
-  wall_length: int = 5
-  max_steps: int = 20000
-  n_red: Optional[int] = None    # default: 4 per wall disc, plus 4
+  wall_length: Optional[int] = None   # None: a complete wall (the ends joined)
+  max_steps: int = 40000
+  n_red: Optional[int] = None    # default: the layout's (40); 4 per disc + 4 with wall_length
   scenario: str = 'default'
   n_unused_goals: int = 8
   repeat_demonstration: bool = True
   physics: physics_params.PhysicsParams = physics_params.PhysicsParams()
 
   def __post_init__(self):
-    if self.wall_length < 1:
-      raise ValueError(f'wall_length must be >= 1, got {self.wall_length}')
+    if self.wall_length is not None and self.wall_length < 1:
+      raise ValueError(f'wall_length must be >= 1 (or None: a complete wall), got '
+                       f'{self.wall_length}')
     if self.max_steps < 1:
       raise ValueError(f'max_steps must be >= 1, got {self.max_steps}')
     if self.n_red is None:
-      object.__setattr__(self, 'n_red', 4 * self.wall_length + 4)
-    if self.n_red < self.wall_length:
-      raise ValueError(f'n_red ({self.n_red}) must be at least wall_length '
-                       f'({self.wall_length})')
+      n_red = (WALL_RED if self.wall_length is None else 4 * self.wall_length + 4)
+      object.__setattr__(self, 'n_red', n_red)
+    if self.n_red < 0:
+      raise ValueError(f'n_red must be >= 0, got {self.n_red}')
     if self.scenario not in SCENARIOS:
       raise ValueError(f'unknown scenario {self.scenario!r}: valid are {list(SCENARIOS)}')
+    layout_lib.check_wall(scene_layout(self, 1), self.wall_length)
 
 
 def scene_layout(settings, n_agents):
@@ -98,14 +103,21 @@ class RunResult:
   steps: Optional[int]            # time to build; None when not finished in max_steps
   steps_run: int
   wall_discs: int
-  straightness: Optional[float]   # RMS distance of laid discs from the line, agent diameters
+  complete: bool                  # the wall joins the two ends
+  straightness: Optional[float]   # RMS distance of wall discs from the line, agent diameters
   misplaced_drops: int            # drops of a disc that did not join the wall
   figure7: Optional[bool]         # learner's networks after observation == design.md table
   networks: Optional[str]         # the learner's Sequence/Interaction/Value, as text
   observe_steps: Optional[int]    # steps until the learner stopped observing
   demonstrations: Optional[int]   # passes shown until one was seen whole
   figure7_first_pass: Optional[bool]  # the first pass alone gave design.md's networks
-  wall_xy: list = dataclasses.field(default_factory=list)
+  wall_xy: list = dataclasses.field(default_factory=list)    # chain order, green end first
+  ends: list = dataclasses.field(default_factory=list)       # brown, green (x, y)
+  misplaced_xy: list = dataclasses.field(default_factory=list)  # where misplaced drops fell
+  final_discs: list = dataclasses.field(default_factory=list)   # [x, y, colour, kind]
+  arena_half_size: float = 0.0
+  disc_radius: float = 0.0
+  agent_radius: float = 0.0
 
   def as_dict(self):
     """A JSON-ready dict."""
@@ -174,6 +186,7 @@ class Run:
     self.figure7 = None
     self.networks_text = None
     self.misplaced_drops = 0
+    self.misplaced_xy = []
     self.demonstrations = 0
     self.figure7_first_pass = None
     self._pass_events = 0
@@ -217,6 +230,7 @@ class Run:
     for e in drops:
       if e.disc not in self.task.wall:
         self.misplaced_drops += 1
+        self.misplaced_xy.append(self.world.positions(self.env.physics)[e.disc].copy())
     if self.phase == 'observe':
       if self._restart_pending and self.learner.state_summary()['detection'] == 'Null':
         self._restart_pending = False
@@ -227,7 +241,7 @@ class Run:
         self._pass_ended = True
     if self.learner is not None and self.phase == 'build':
       self._record_brown_learning()
-    if self.finished_at is None and len(self.task.wall) >= self.settings.wall_length:
+    if self.finished_at is None and self.task.done():
       self.finished_at = self.step_count
 
   def _end_pass(self):
@@ -280,25 +294,33 @@ class Run:
 
   def result(self):
     """The RunResult of the run so far."""
-    xy = self.world.positions(self.env.physics)[self.task.wall]
+    physics, world, lay = self.env.physics, self.world, self.task.layout
+    xy = world.positions(physics)
+    ends = self.task.ends_xy(physics)
+    wall_xy = xy[self.task.wall]
+    final = [[_round(x), _round(y), lay.palette[t] if t < len(lay.palette) else None,
+              d.kind] for d, (x, y), t in zip(world.discs, xy, world.types)]
     return RunResult(
         case=self.case, seed=self.seed, steps=self.finished_at, steps_run=self.step_count,
-        wall_discs=len(self.task.wall), straightness=self.straightness(xy),
+        wall_discs=len(self.task.wall), complete=bool(self.task.complete),
+        straightness=chain.straightness(wall_xy, ends, 2 * lay.agent_radius),
         misplaced_drops=self.misplaced_drops, figure7=self.figure7,
         networks=self.networks_text, observe_steps=self.observe_steps,
         demonstrations=self.demonstrations or None,
         figure7_first_pass=self.figure7_first_pass,
-        wall_xy=[[round(float(a), 4), round(float(b), 4)] for a, b in xy])
+        wall_xy=_points(wall_xy), ends=_points(ends), misplaced_xy=_points(self.misplaced_xy),
+        final_discs=final, arena_half_size=lay.arena_half_size,
+        disc_radius=lay.disc_radius, agent_radius=lay.agent_radius)
 
-  def straightness(self, xy):
-    """RMS distance (agent diameters) of the laid discs from the brown-green line."""
-    if not len(xy):
-      return None
-    ends = self.world.positions(self.env.physics)[self.task.ends]
-    axis = ends[1] - ends[0]
-    rel = xy - ends[0]
-    off = (rel[:, 0] * axis[1] - rel[:, 1] * axis[0]) / np.linalg.norm(axis)
-    return float(np.sqrt(np.mean(off ** 2)) / (2 * self.task.layout.agent_radius))
+
+def _round(x):
+  """A coordinate for JSON: a float rounded to 0.1 mm."""
+  return round(float(x), 4)
+
+
+def _points(xy):
+  """A list of [x, y] rounded for JSON."""
+  return [[_round(a), _round(b)] for a, b in np.reshape(np.asarray(xy, dtype=float), (-1, 2))]
 
 
 def figure8_trace(seed, settings=Settings(), max_steps=60000):

@@ -121,20 +121,71 @@ class Layout:
     return group.radius or self.disc_radius
 
 
-def wall_layout(n_red=20, brown=(-1.0, 1.2), green=(1.0, 1.2), n_agents=2,
-                palette=vocabulary.DEFAULT_PALETTE, arena_half_size=2.0, **kwargs):
+#: The default wall (model choice, README "The experiment"): ends 1.8 m apart on a
+#: north-south line, the brown end towards the south where the red material lies, so an
+#: agent carrying red meets the brown end from beyond it and then heads along the line.
+WALL_BROWN, WALL_GREEN = (0.0, -0.2), (0.0, 1.6)
+#: Where the red discs and the agents start: the arena's southern part.
+WALL_MATERIAL_REGION = (-1.9, -1.9, 1.9, -0.7)
+
+
+def wall_layout(n_red=40, brown=WALL_BROWN, green=WALL_GREEN, n_agents=2,
+                palette=vocabulary.DEFAULT_PALETTE, arena_half_size=2.0,
+                material_region=WALL_MATERIAL_REGION, agent_region=WALL_MATERIAL_REGION,
+                **kwargs):
   """The wall-building scene of section 5: fixed brown and green ends, scattered red discs.
 
-  Red discs and agents keep out of the corridor between the two ends.
+  Red discs lie in `material_region` and agents start in `agent_region` (None: anywhere);
+  both keep out of the corridor between the two ends.
   """
   margin = 0.3
   corridor = (min(brown[0], green[0]) - margin, min(brown[1], green[1]) - margin,
               max(brown[0], green[0]) + margin, max(brown[1], green[1]) + margin)
   groups = (DiscGroup('marker', colour='brown', positions=(brown,), fixed=True),
             DiscGroup('marker', colour='green', positions=(green,), fixed=True),
-            DiscGroup('material', count=n_red, colour='red'))
+            DiscGroup('material', count=n_red, colour='red', region=material_region))
   return Layout(groups=groups, palette=palette, n_agents=n_agents,
-                arena_half_size=arena_half_size, keep_out=(corridor,), **kwargs)
+                arena_half_size=arena_half_size, keep_out=(corridor,),
+                agent_region=agent_region, **kwargs)
+
+
+def _fixed_xy(group):
+  """The (x, y) of a one-disc group's fixed position, or None if it is a distribution."""
+  value = group.positions[0] if group.positions else None
+  try:
+    xy = np.asarray(value, dtype=float)
+  except (TypeError, ValueError):
+    return None
+  return xy if xy.shape == (2,) else None
+
+
+def check_wall(layout, wall_length=None):
+  """Raises ValueError unless a complete wall (or one of `wall_length` discs) can be
+  built in `layout`: both end markers inside the arena, apart, and enough material."""
+  from vimaxson_mj import chain
+  markers = {g.colour: g for g in layout.groups if g.kind == 'marker'}
+  material = sum(g.count for g in layout.groups if g.kind == 'material')
+  if wall_length is not None:
+    if material < wall_length:
+      raise ValueError(f'a wall of {wall_length} discs needs as many material discs; the '
+                       f'layout has {material}')
+    return
+  ends = [_fixed_xy(markers[c]) for c in ('brown', 'green')]
+  if any(e is None for e in ends):
+    return                      # drawn per episode: checked when placed
+  radii = [layout.disc_radius_of(markers[c]) for c in ('brown', 'green')]
+  for colour, xy, r in zip(('brown', 'green'), ends, radii):
+    if not np.all(np.isfinite(xy)) or np.any(np.abs(xy) > layout.arena_half_size - r):
+      raise ValueError(f'the {colour} end at {tuple(xy)} is not inside the arena '
+                       f'(half size {layout.arena_half_size} m): the ends cannot be joined '
+                       f'within it')
+  distance = float(np.linalg.norm(ends[1] - ends[0]))
+  if distance < sum(radii):
+    raise ValueError(f'the brown and green ends overlap ({distance:.3f} m apart)')
+  need = chain.min_discs(distance, sum(radii) / 2, layout.disc_radius)
+  if material < need:
+    raise ValueError(f'a complete wall between ends {distance:.2f} m apart needs at least '
+                     f'{need} material discs; the layout has {material}')
 
 
 def _inside(point, region):

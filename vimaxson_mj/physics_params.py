@@ -21,6 +21,9 @@ class PhysicsParams:
   #: in contact its force-bounded drive takes over and MuJoCo resolves the collision.
   mode: str = 'dynamic'
   floor_damping: float = 600.0      # N s/m, viscous drag on a resting disc
+  #: N, dry (Coulomb) floor friction on each slide axis of a resting disc; above the
+  #: drive force an agent cannot shove a resting disc, only carry it.
+  floor_friction: float = 80.0
   disc_mass: float = 0.5            # kg
   drive_force: float = 60.0         # N, bound of an agent's thrust and grip servos
   physics_timestep: float = 0.005   # s, must divide the 0.05 s control step
@@ -38,7 +41,7 @@ class PhysicsParams:
     for name in positive:
       if not getattr(self, name) > 0:
         raise ValueError(f'{name} must be > 0, got {getattr(self, name)}')
-    for name in ('floor_damping', 'sensor_noise', 'actuator_noise'):
+    for name in ('floor_damping', 'floor_friction', 'sensor_noise', 'actuator_noise'):
       if not getattr(self, name) >= 0:
         raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
     ratio = CONTROL_TIMESTEP / self.physics_timestep

@@ -42,6 +42,7 @@ class Scene:
       disc = entities.Disc(names.disc_name(i), group.kind, group.colour,
                            radius=layout.disc_radius_of(group), fixed=group.fixed,
                            damping=physics.floor_damping, mass=physics.disc_mass,
+                           friction=physics.floor_friction,
                            xml_dir=xml_dir)
       self.arena.attach(disc)
       self.discs.append(disc)

@@ -3,10 +3,13 @@
 Brown and green fixed discs mark the ends of the wall; red discs lie scattered. A disc is
 *laid* when it rests, held by no agent, inside the corridor between the ends (its centre
 projects between them and lies within ``corridor_half_width`` of their line; default
-1.25 agent diameters, for a physical agent's approach is never exactly on the line) and has
-the wall colour (green by default: the sequence colours a disc green before dropping it
-at the wall's tip). Every agent is rewarded 1 for each disc newly laid; the episode ends
-when the wall holds ``wall_length`` discs, or at the environment's time limit.
+1.25 agent diameters) and has the wall colour (green by default: the sequence colours a
+disc green before dropping it at the wall's tip). The *wall* is the laid discs linked,
+disc to disc, to an end marker (`chain.Wall`: surfaces at most ``chain.JOIN_TOLERANCE``
+apart); it is *complete* when the links join the green end to the brown one. Every agent
+is rewarded 1 for each disc newly joining the wall; the episode ends when the wall is
+complete (or, with ``wall_length`` set, holds that many discs: short runs), or at the
+environment's time limit.
 """
 
 import numpy as np
@@ -14,6 +17,7 @@ from dm_control import composer
 from dm_env import specs
 
 from vimaxson_mj import body
+from vimaxson_mj import chain as chain_lib
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import motion
 from vimaxson_mj import physics_params
@@ -26,21 +30,23 @@ WALL_BODY = body.BodyParams(initial=(0.0, 0.0, 0.0), hunger_rate=0.0, thirst_rat
 
 
 class WallBuilding(composer.Task):
-  """Build a wall of `wall_length` discs between the brown and the green marker."""
+  """Build a wall that joins the green marker to the brown one (or of `wall_length` discs)."""
 
-  def __init__(self, layout=None, wall_length=5, wall_colour='green',
+  def __init__(self, layout=None, wall_length=None, wall_colour='green',
                corridor_half_width=None, physics=physics_params.PhysicsParams(),
                body_params=WALL_BODY, xml_dir=None):
     """Builds the scene; `layout` defaults to `layout.wall_layout()`."""
     layout = layout or layout_lib.wall_layout()
-    if wall_length < 1:
-      raise ValueError(f'wall_length must be >= 1, got {wall_length}')
+    if wall_length is not None and wall_length < 1:
+      raise ValueError(f'wall_length must be >= 1 (or None: a complete wall), got '
+                       f'{wall_length}')
     ends = [d for d in layout.groups if d.kind == 'marker']
     colours = [g.colour for g in ends]
     if 'brown' not in colours or 'green' not in colours:
       raise ValueError(f'the wall layout needs a brown and a green marker, has {colours}')
     if wall_colour is not None:
       vocabulary.check_colour(wall_colour, layout.palette)
+    layout_lib.check_wall(layout, wall_length)
     self.layout = layout
     self.wall_length = wall_length
     self.wall_colour = wall_colour
@@ -57,6 +63,7 @@ class WallBuilding(composer.Task):
     self._wall_type = None if wall_colour is None else v.sense_type_index(wall_colour)
     self._material = np.array([d.kind == 'material' for d in self.scene.discs])
     self._ends = [self._marker_index(c) for c in ('brown', 'green')]
+    self._radius = np.array([d.radius for d in self.scene.discs])
     self._action_spec = specs.BoundedArray(
         shape=(len(v.actions),), dtype=np.float64, name='action',
         minimum=np.zeros(len(v.actions)),
@@ -106,6 +113,7 @@ class WallBuilding(composer.Task):
     self._ever_laid = np.zeros(self.world.n_discs, dtype=bool)
     self._new = 0
     self.wall = np.zeros(0, dtype=int)
+    self.complete = False
 
   def before_step(self, physics, action, random_state):
     self.world.apply_actions(physics, action, random_state)
@@ -114,10 +122,20 @@ class WallBuilding(composer.Task):
     self.world.before_substep(physics)
 
   def after_step(self, physics, random_state):
-    self.wall = self.laid_discs(physics)
+    found = self.find_wall(physics)
+    self.wall, self.complete = found.discs, found.complete
     fresh = self.wall[~self._ever_laid[self.wall]]
     self._ever_laid[fresh] = True
     self._new = len(fresh)
+
+  def find_wall(self, physics):
+    """The `chain.Wall` of the discs laid now, listed from the green end."""
+    xy = self.world.positions(physics)[:self.world.n_discs]
+    return chain_lib.Wall(self.laid_discs(physics), xy, self._radius, self._ends[::-1])
+
+  def ends_xy(self, physics):
+    """(2, 2) positions of the brown and the green end markers."""
+    return self.world.positions(physics)[self._ends].copy()
 
   def laid_discs(self, physics):
     """Indices of the discs now laid in the wall."""
@@ -134,8 +152,14 @@ class WallBuilding(composer.Task):
   def get_reward(self, physics):
     return [np.float64(self._new) for _ in self.scene.agents]
 
-  def should_terminate_episode(self, physics):
+  def done(self):
+    """Whether the wall is finished: complete, or (`wall_length` set) that long."""
+    if self.wall_length is None:
+      return self.complete
     return len(self.wall) >= self.wall_length
+
+  def should_terminate_episode(self, physics):
+    return self.done()
 
   def get_discount(self, physics):
     return np.float64(0.0 if self.should_terminate_episode(physics) else 1.0)

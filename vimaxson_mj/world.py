@@ -154,8 +154,10 @@ class World:
         if self._welds[a][d] is not None:
           self._weld_ids[a, d] = bind(self._welds[a][d]).element_id
     self._floor_damping = np.zeros((self.n_discs, 3))
+    self._floor_friction = np.zeros((self.n_discs, 3))
     movable = np.flatnonzero(self.movable)
     self._floor_damping[movable] = physics.model.dof_damping[self._disc_dof[movable]]
+    self._floor_friction[movable] = physics.model.dof_frictionloss[self._disc_dof[movable]]
     self._cache_key = None
 
   # ---- episodes -------------------------------------------------------------------
@@ -191,6 +193,7 @@ class World:
     self._set_bits(physics, np.arange(self.n_discs), RESTING_BITS)
     movable = np.flatnonzero(self.movable)
     physics.model.dof_damping[self._disc_dof[movable]] = self._floor_damping[movable]
+    physics.model.dof_frictionloss[self._disc_dof[movable]] = self._floor_friction[movable]
     self._reset_state()
     physics.model.geom_rgba[self._visual_geoms] = [
         entities.rgba_of(d.kind, d.colour) for d in self.discs]
@@ -356,6 +359,7 @@ class World:
         self._set_weld(physics, a, d)
         # Lifted: off the floor's drag, clear of walls and agents.
         physics.model.dof_damping[self._disc_dof[d]] = 0.0
+        physics.model.dof_frictionloss[self._disc_dof[d]] = 0.0
         self._set_bits(physics, [d], LIFTED_BITS)
         self.held[a] = d
         if self._kinds[d] == 'sharp':
@@ -401,6 +405,7 @@ class World:
     d = self.held[a]
     physics.data.eq_active[self._weld_ids[a, d]] = 0
     physics.model.dof_damping[self._disc_dof[d]] = self._floor_damping[d]
+    physics.model.dof_frictionloss[self._disc_dof[d]] = self._floor_friction[d]
     self._set_bits(physics, [d], RESTING_BITS)
     self.held[a] = -1
     return d

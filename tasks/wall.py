@@ -62,8 +62,17 @@ def build_parser():
   p.add_argument('--max-steps', type=_positive('--max-steps'),
                  default=experiment.Settings.max_steps,
                  help='control steps before a run is cut short (default %(default)s)')
-  p.add_argument('--wall-length', type=_positive('--wall-length'),
-                 default=experiment.Settings.wall_length, help='discs in a complete wall')
+  p.add_argument('--wall-length', type=_positive('--wall-length'), default=None,
+                 help='stop when the wall holds this many discs (short runs; default: '
+                      'when the wall is complete, joining the two ends)')
+  p.add_argument('--exploration', default=experiment.Settings.exploration,
+                 choices=('turns', 'all', 'none'),
+                 help="exploration noise on the turns only, on all three motion outputs, "
+                      "or none (default %(default)s)")
+  p.add_argument('--teacher-forward', action='store_true',
+                 help='give the teacher Move_Forward approach weights')
+  p.add_argument('--arena', default=experiment.Settings.arena,
+                 choices=tuple(experiment.ARENAS), help='the arena (default %(default)s)')
   p.add_argument('--scenario', default='default', choices=experiment.SCENARIOS,
                  help="'stray-green' puts a green disc on the way to brown (section 6.1)")
   p.add_argument('--render', metavar='PATH.mp4',
@@ -108,8 +117,10 @@ def parse_args(argv=None):
   args.cases = list(experiment.CASES) if args.case == 'ALL' else [args.case]
   args.seeds = list(range(args.seed, args.seed + args.runs))
   try:
-    args.settings = experiment.Settings(wall_length=args.wall_length,
-                                        max_steps=args.max_steps, scenario=args.scenario)
+    args.settings = experiment.Settings(
+        wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
+        exploration=args.exploration, teacher_forward=args.teacher_forward,
+        arena=args.arena)
   except ValueError as e:
     parser.error(str(e))
   return args
@@ -161,6 +172,7 @@ class Recorder:
     self.writer = render.VideoWriter(path, fps=25)
     self.every = every
     self._renderer = None
+    self._panel_key, self._panel = None, None
 
   def watch(self, run):
     """Starts recording `run` (a new renderer for its physics)."""
@@ -187,10 +199,14 @@ class Recorder:
         image = drawing.label(image, names[a], (int(col), int(row) - 16))
     brain = run.learner or run.teacher
     net = brain.networks
-    panel = drawing.network_panel(
-        net.sequence.nonzero(), net.interaction.nonzero(), PANEL_WIDTH,
-        VIDEO_SIZE - STATUS_HEIGHT,
-        title='Learner networks' if run.learner else 'Teacher networks')
+    key = (run.learner is not None, tuple(net.sequence.nonzero()),
+           tuple(net.interaction.nonzero()))
+    if key != self._panel_key:         # the networks change a few times a run
+      self._panel_key, self._panel = key, drawing.network_panel(
+          net.sequence.nonzero(), net.interaction.nonzero(), PANEL_WIDTH,
+          VIDEO_SIZE - STATUS_HEIGHT,
+          title='Learner networks' if run.learner else 'Teacher networks')
+    panel = self._panel
     status = np.full((STATUS_HEIGHT, PANEL_WIDTH, 3), 255, np.uint8)
     status = drawing.text_block(status, overlay_lines(run), xy=(4, 4), size=12,
                                 colour=(255, 255, 255), background=(40, 40, 60, 255))
@@ -205,8 +221,10 @@ class Recorder:
 
 def overlay_lines(run):
   """The overlay text: case, step, wall, and each agent's state and goal."""
+  goal = ('complete' if run.task.complete else 'open') if run.settings.wall_length is None \
+      else f'of {run.settings.wall_length}'
   lines = [f'case {run.case}  seed {run.seed}  step {run.step_count}',
-           f'wall {len(run.task.wall)}/{run.settings.wall_length} discs']
+           f'wall {len(run.task.wall)} discs ({goal})']
   t = run.teacher.state_summary()
   if run.world.active[experiment.TEACHER]:
     lines.append(f'teacher: {t["own_detection"]} -> {t["goal"] or "wander"}')
@@ -281,21 +299,35 @@ def _finite(x):
   return None if isinstance(x, float) and np.isnan(x) else x
 
 
+def _mean(values):
+  """Mean of the values that are not None, or None."""
+  values = [v for v in values if v is not None]
+  return float(np.mean(values)) if values else None
+
+
 def summarize(args, results):
-  """The JSON document: per-case steps in seed order and their statistics."""
-  cases = {}
+  """The JSON document: per-case steps in seed order, their statistics, every run's wall.
+
+  The Figures 8-9 traces are taken out of the runs (``traces``: {case: [trace per seed]})
+  and returned beside the document, which stays small.
+  """
+  cases, traces = {}, {}
   for case, runs in results.items():
+    traces[case] = [r.pop('brown_trace', []) for r in runs]
     steps = [r['steps'] for r in runs]
     mean, lo, hi = stats.mean_ci(steps)
-    straight = stats.finished([r['straightness'] for r in runs])
     entry = {
         'steps': steps, 'finished': sum(s is not None for s in steps), 'runs': len(runs),
+        'complete': sum(bool(r['complete']) for r in runs),
         'mean_steps': _finite(mean), 'ci95': [_finite(lo), _finite(hi)],
         'paper_mean_steps': PAPER[case],
         'straightness': [r['straightness'] for r in runs],
-        'mean_straightness': float(straight.mean()) if len(straight) else None,
+        'mean_straightness': _mean(r['straightness'] for r in runs),
         'misplaced_drops': [r['misplaced_drops'] for r in runs],
-        'wall_discs': [r['wall_discs'] for r in runs]}
+        'attracted_drops': [r['attracted_drops'] for r in runs],
+        'largest_stray_chain': [r['largest_stray_chain'] for r in runs],
+        'wall_discs': [r['wall_discs'] for r in runs],
+        'runs_detail': runs}
     if case != 'A':
       entry['figure7_first_pass'] = [r['figure7_first_pass'] for r in runs]
       entry['figure7'] = [r['figure7'] for r in runs]
@@ -311,7 +343,7 @@ def summarize(args, results):
                                    [x['steps'] for x in results['A']])
         doc['ratios'][f'{case}/A'] = {'ratio': _finite(r), 'ci95': [_finite(lo), _finite(hi)],
                                       'paper': PAPER[case] / PAPER['A']}
-  return doc
+  return doc, traces
 
 
 def _fmt(x, digits=0):
@@ -323,14 +355,19 @@ def _fmt(x, digits=0):
 
 def table(doc):
   """Figure 10's table as markdown."""
-  lines = ['| case | mean time to build (steps) | 95% CI | paper | finished | '
-           'straightness (agent diameters) | misplaced drops |',
-           '|---|---|---|---|---|---|---|']
+  goal = 'complete walls' if doc['settings']['wall_length'] is None else \
+      f'walls of {doc["settings"]["wall_length"]} discs'
+  lines = [f'| case | mean time to build (steps) | 95% CI | paper | finished ({goal}) | '
+           'straightness (agent diameters) | wall discs | misplaced drops | '
+           'of them next to a misplaced disc | longest stray chain |',
+           '|---|---|---|---|---|---|---|---|---|---|']
   for case, e in doc['cases'].items():
     ci = '-' if e['ci95'][0] is None else f'{_fmt(e["ci95"][0])}-{_fmt(e["ci95"][1])}'
-    lines.append(f'| {case} | {_fmt(e["mean_steps"], 1)} | {ci} | {e["paper_mean_steps"]} | '
-                 f'{e["finished"]}/{e["runs"]} | {_fmt(e["mean_straightness"], 2)} | '
-                 f'{sum(e["misplaced_drops"])} |')
+    lines.append(
+        f'| {case} | {_fmt(e["mean_steps"], 1)} | {ci} | {e["paper_mean_steps"]} | '
+        f'{e["finished"]}/{e["runs"]} | {_fmt(e["mean_straightness"], 2)} | '
+        f'{_fmt(float(np.mean(e["wall_discs"])), 1)} | {sum(e["misplaced_drops"])} | '
+        f'{sum(e["attracted_drops"])} | {max(e["largest_stray_chain"])} |')
   for name, r in doc.get('ratios', {}).items():
     lines.append(f'\n{name}: {_fmt(r["ratio"], 2)} (95% CI {_fmt(r["ci95"][0], 2)}-'
                  f'{_fmt(r["ci95"][1], 2)}; paper {r["paper"]:.2f})')
@@ -344,29 +381,44 @@ def table(doc):
   return '\n'.join(lines)
 
 
-def write_figures(args, doc, progress_quiet):
-  """Figures 7-10 and the table into args.out."""
-  from vimaxson_mj import drawing
-  from vimaxson_mj import render
+def figure10_runs(doc):
+  """One run per case for Figure 10: the first seed whose wall is complete, else the first."""
+  chosen = []
+  for e in doc['cases'].values():
+    runs = e['runs_detail']
+    chosen.append(next((r for r in runs if r['complete']), runs[0]))
+  return chosen
+
+
+def write_figures(args, doc, traces):
+  """Figures 7-10, the table and the Figures 8-9 CSV into args.out (no re-simulation
+  but Figure 7's observed pass)."""
+  from vimaxson_mj import figures
   os.makedirs(args.out, exist_ok=True)
   with open(os.path.join(args.out, 'table.md'), 'w') as f:
     f.write(table(doc) + '\n')
-  seed = args.seeds[0]
-  # Figure 10: the final wall of the first seed of each case, rendered top-down.
-  walls, captions = [], []
-  for case in args.cases:
-    run = experiment.Run(case, seed, args.settings)
-    run.run()
-    with render.Renderer(run.env.physics, VIDEO_SIZE, VIDEO_SIZE) as r:
-      walls.append(r.render(run.env.physics))
-    steps = run.finished_at
-    captions.append(f'{case}: ' + (f'{steps} steps' if steps else 'not finished'))
-    if case in ('B', 'C') and not os.path.exists(os.path.join(args.out, 'figure7.png')):
-      _figure7(args.out, case, seed, args.settings)
-  imageio.imwrite(os.path.join(args.out, 'figure10.png'),
-                  drawing.side_by_side(walls, captions=captions))
-  if any(c in args.cases for c in ('B', 'C')):
-    _figures8_9(args.out, seed, args.settings)
+  figures.figure10(os.path.join(args.out, 'figure10.png'), figure10_runs(doc))
+  learner_cases = [c for c in args.cases if c in ('B', 'C')]
+  if not learner_cases:
+    return
+  _figure7(args.out, learner_cases[0], args.seeds[0], args.settings)
+  # Figures 8-9 from the learner-alone runs (C) if there are any, else from B.
+  case = 'C' if 'C' in learner_cases else learner_cases[0]
+  runs = doc['cases'][case]['runs_detail']
+  kept = [(r['seed'], r['brown_goal'], np.array(t)) for r, t in zip(runs, traces[case])
+          if len(t)]
+  if not kept:
+    return
+  with open(os.path.join(args.out, 'figure8_9.csv'), 'w', newline='') as f:
+    w = csv.writer(f)
+    w.writerow(['case', 'seed', 'goal', 'learning_step'] + list(FIGURE8_LABELS))
+    for seed, goal, trace in kept:
+      for i, row in enumerate(trace):
+        w.writerow([case, seed, goal, i + 1] + [f'{x:.5f}' for x in row])
+  figures.figures8_9(os.path.join(args.out, 'figure8.png'),
+                     os.path.join(args.out, 'figure9.png'),
+                     [t for _, _, t in kept], goal_names=[g for _, g, _ in kept],
+                     seeds=[s for s, _, _ in kept])
 
 
 def _figure7(out, case, seed, settings):
@@ -385,28 +437,6 @@ def _figure7(out, case, seed, settings):
       title=f'Figure 7: learner after observing (seed {seed})'))
 
 
-def _figures8_9(out, seed, settings):
-  """The brown goal's 12 Policy weights against learning time, plots and CSV."""
-  from vimaxson_mj import drawing
-  trace, goal, _ = experiment.figure8_trace(seed, settings)
-  if not len(trace):
-    return
-  with open(os.path.join(out, 'figure8_9.csv'), 'w', newline='') as f:
-    w = csv.writer(f)
-    w.writerow(['learning_step'] + list(FIGURE8_LABELS))
-    for i, row in enumerate(trace):
-      w.writerow([i + 1] + [f'{x:.5f}' for x in row])
-  for name, lo, hi in (('figure8.png', 0, 250), ('figure9.png', 250, len(trace))):
-    x = np.arange(lo + 1, min(hi, len(trace)) + 1)
-    if len(x) < 2:
-      continue
-    series = [(f'{k}: {lab}', x, trace[lo:hi, k]) for k, lab in enumerate(FIGURE8_LABELS)]
-    drawing.line_plot(os.path.join(out, name), series,
-                      title=f'Policy weights, brown sensors through {goal} (seed {seed})',
-                      xlabel='learning steps (goal active, brown in view)',
-                      ylabel='weight', ylim=(-1.05, 1.05))
-
-
 def main(argv=None):
   """Runs the experiment and writes what the flags ask for."""
   args = parse_args(argv)
@@ -415,19 +445,20 @@ def main(argv=None):
   progress.update(force=True)
   results = run_all(args, progress)
   progress.close()
-  doc = summarize(args, results)
+  doc, traces = summarize(args, results)
   doc['wall_clock_seconds'] = round(time.time() - start, 1)
   print(table(doc))
+  goal = 'complete' if args.wall_length is None else f'{args.wall_length} discs long'
   for case, e in doc['cases'].items():
     for seed, steps, discs in zip(args.seeds, e['steps'], e['wall_discs']):
       if steps is None:
-        print(f'case {case} seed {seed}: the wall was not finished within --max-steps '
-              f'{args.max_steps} ({discs}/{args.wall_length} discs laid)')
+        print(f'case {case} seed {seed}: the wall was not {goal} within --max-steps '
+              f'{args.max_steps} ({discs} discs joined to an end)')
   if args.json:
     with open(args.json, 'w') as f:
       json.dump(doc, f, indent=1)
   if args.out:
-    write_figures(args, doc, args.quiet)
+    write_figures(args, doc, traces)
     print(f'figures and table written to {args.out}/')
   if args.render:
     print(f'video written to {args.render}')

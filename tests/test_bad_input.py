@@ -48,7 +48,8 @@ def test_unknown_kind_in_layout():
 
 def test_crowded_layout_fails_not_hangs():
   lay = layout_lib.wall_layout(n_red=40, brown=(-0.3, 0.3), green=(0.3, 0.3),
-                               arena_half_size=0.7)
+                               arena_half_size=0.7, material_region=None,
+                               agent_region=None)
   env = suite.load('discotech', 'wall', task_kwargs={'layout': lay, 'random': 0})
   with pytest.raises(ValueError, match='too crowded'):
     env.reset()

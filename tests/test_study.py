@@ -46,7 +46,7 @@ def _tiny(tmp_path, count=1, name='study.toml'):
 # ---- the study file -----------------------------------------------------------------
 
 @pytest.mark.parametrize('text,message', [
-    ('[grid]\nfloor_friction = [1.0]', "unknown parameter 'floor_friction' in [grid]"),
+    ('[grid]\nfloor_slipperiness = [1.0]', "unknown parameter 'floor_slipperiness' in [grid]"),
     ('cases = ["A", "D"]\n[grid]\nmode = ["ideal"]', "unknown case 'D'"),
     ('[grid]', '[grid] is empty'),
     ('[grid]\ndisc_mass = []', '[grid] disc_mass has no values'),

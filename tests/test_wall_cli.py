@@ -74,7 +74,7 @@ def test_cut_short_run_still_writes_video_and_results(tmp_path, capsys):
   assert all(f.std() > 10 for f in frames)
   doc = json.loads(result.read_text())
   assert doc['cases']['B']['steps'] == [None]
-  assert 'the wall was not finished' in capsys.readouterr().out
+  assert 'the wall was not complete' in capsys.readouterr().out
 
 
 def test_runs_in_workers_match_runs_in_process(tmp_path):

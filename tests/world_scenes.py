@@ -9,7 +9,7 @@ from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import wall
 
 
-def small_layout(extra=(), n_agents=1, n_red=1, **kwargs):
+def small_layout(extra=(), n_agents=1, n_red=2, **kwargs):
   """Brown and green ends in a corner, `n_red` red discs far away, plus `extra` groups."""
   groups = (layout_lib.DiscGroup('marker', colour='brown', positions=((-1.6, 1.6),),
                                  fixed=True),

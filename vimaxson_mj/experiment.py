@@ -36,6 +36,15 @@ from vimaxson_mj import suite
 
 CASES = ('A', 'B', 'C')
 SCENARIOS = ('default', 'stray-green')
+#: Arenas (wall_layout arguments). 'north-south' (default): the ends on a north-south
+#: line, red discs and agents in the south, beyond the brown end. 'east-west': the ends
+#: near the north wall, red discs and agents anywhere outside the corridor (the arena of
+#: the project's earlier releases).
+ARENAS = {
+    'north-south': {},
+    'east-west': dict(brown=(-0.9, 1.2), green=(0.9, 1.2), material_region=None,
+                      agent_region=None),
+}
 TEACHER, LEARNER = 0, 1
 #: The learner starts this far (m) behind the teacher, facing the same way, so that it
 #: watches the teacher's first pass from the first step (Figure 7's opening shot).
@@ -49,8 +58,9 @@ FIGURE7 = (
     ('drop', 'Carry_Bump_Green', ('Holding_Green', 'Drop'), 'green'),
 )
 FIGURE8_STEPS = 1800  # learning steps of the brown goal that Figures 8 and 9 span
-#: Red discs in the default (complete-wall) arena: a complete wall takes 8-12 of them.
-WALL_RED = 40
+#: Red discs in the default (complete-wall) arena: a complete wall takes at least 8 of
+#: them, in practice 15-25 (two staggered rows near the brown end).
+WALL_RED = 32
 
 
 @dataclasses.dataclass(frozen=True)
@@ -59,10 +69,17 @@ class Settings:
 
   wall_length: Optional[int] = None   # None: a complete wall (the ends joined)
   max_steps: int = 40000
-  n_red: Optional[int] = None    # default: the layout's (40); 4 per disc + 4 with wall_length
+  n_red: Optional[int] = None    # default: WALL_RED; 4 per disc + 4 with wall_length
   scenario: str = 'default'
+  arena: str = 'north-south'
   n_unused_goals: int = 8
   repeat_demonstration: bool = True
+  #: Exploration noise (brain.agent.Params): which motion outputs get it, and how much
+  #: (learner; the teacher keeps brain.agent.TEACHER_NOISE under the same rule).
+  exploration: str = 'turns'
+  learner_noise: float = brain.agent.LEARNER_NOISE
+  #: The teacher's hand-set Policy: with Move_Forward approach weights, or turning only.
+  teacher_forward: bool = False
   physics: physics_params.PhysicsParams = physics_params.PhysicsParams()
 
   def __post_init__(self):
@@ -78,6 +95,11 @@ class Settings:
       raise ValueError(f'n_red must be >= 0, got {self.n_red}')
     if self.scenario not in SCENARIOS:
       raise ValueError(f'unknown scenario {self.scenario!r}: valid are {list(SCENARIOS)}')
+    if self.arena not in ARENAS:
+      raise ValueError(f'unknown arena {self.arena!r}: valid are {list(ARENAS)}')
+    brain.agent.explored_outputs(self.exploration)
+    if not self.learner_noise >= 0:
+      raise ValueError(f'learner_noise must be >= 0, got {self.learner_noise}')
     layout_lib.check_wall(scene_layout(self, 1), self.wall_length)
 
 
@@ -85,6 +107,7 @@ def scene_layout(settings, n_agents):
   """The wall layout of `settings`; 'stray-green' adds a green disc before brown."""
   follow = LEARNER_START_BEHIND if n_agents > 1 else None
   lay = layout_lib.wall_layout(n_red=settings.n_red, n_agents=n_agents,
+                               **ARENAS[settings.arena],
                                follow_distance=follow)
   if settings.scenario == 'stray-green':
     brown = next(g for g in lay.groups if g.colour == 'brown').positions[0]
@@ -106,6 +129,8 @@ class RunResult:
   complete: bool                  # the wall joins the two ends
   straightness: Optional[float]   # RMS distance of wall discs from the line, agent diameters
   misplaced_drops: int            # drops of a disc that did not join the wall
+  attracted_drops: int            # misplaced drops that landed linked to a misplaced disc
+  largest_stray_chain: int        # most misplaced green discs linked together at the end
   figure7: Optional[bool]         # learner's networks after observation == design.md table
   networks: Optional[str]         # the learner's Sequence/Interaction/Value, as text
   observe_steps: Optional[int]    # steps until the learner stopped observing
@@ -118,6 +143,9 @@ class RunResult:
   arena_half_size: float = 0.0
   disc_radius: float = 0.0
   agent_radius: float = 0.0
+  brown_goal: Optional[str] = None   # the learner's goal that learned to approach brown
+  #: Figures 8-9: the 12 weights at each of its first FIGURE8_STEPS learning steps.
+  brown_trace: list = dataclasses.field(default_factory=list)
 
   def as_dict(self):
     """A JSON-ready dict."""
@@ -174,10 +202,17 @@ class Run:
     self.task = self.env.task
     self.world = self.task.world
     vocab = self.task.layout.vocabulary
-    self.teacher = brain.make_teacher(brain.WALL_SEQUENCE, vocab, rngs[1], index=TEACHER)
+    self.teacher = brain.make_teacher(
+        brain.WALL_SEQUENCE, vocab, rngs[1], index=TEACHER,
+        params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
+                                  exploration=settings.exploration),
+        forward_drive=settings.teacher_forward)
     self.learner = None
     if n_agents == 2:
       self.learner = brain.make_learner(vocab, rngs[2], index=LEARNER, teacher=TEACHER,
+                                        params=brain.agent.Params(
+                                            noise=settings.learner_noise,
+                                            exploration=settings.exploration),
                                         n_unused=settings.n_unused_goals, mode='observe')
     self.timestep = self.env.reset()
     self.step_count = 0
@@ -186,6 +221,7 @@ class Run:
     self.figure7 = None
     self.networks_text = None
     self.misplaced_drops = 0
+    self.attracted_drops = 0
     self.misplaced_xy = []
     self.demonstrations = 0
     self.figure7_first_pass = None
@@ -231,6 +267,8 @@ class Run:
       if e.disc not in self.task.wall:
         self.misplaced_drops += 1
         self.misplaced_xy.append(self.world.positions(self.env.physics)[e.disc].copy())
+        strays = self._strays()
+        self.attracted_drops += bool(self._linked(strays, [e.disc])[strays != e.disc].any())
     if self.phase == 'observe':
       if self._restart_pending and self.learner.state_summary()['detection'] == 'Null':
         self._restart_pending = False
@@ -276,8 +314,41 @@ class Run:
     if self._brown_goal is None or summary['goal'] != self._brown_goal:
       return
     vocab = self.task.layout.vocabulary
-    if self.timestep.observation[LEARNER]['vision'][vocab.vision_slice('brown')].any():
+    if (len(self.brown_trace) < FIGURE8_STEPS
+        and self.timestep.observation[LEARNER]['vision'][vocab.vision_slice('brown')].any()):
       self.brown_trace.append(self.learner.figure8(self._brown_goal, 'brown'))
+
+  def _strays(self):
+    """Indices of the resting green material discs that are not in the wall."""
+    world, v = self.world, self.world.vocabulary
+    green = v.sense_type_index('green')
+    material = np.array([d.kind == 'material' for d in world.discs])
+    ok = material & (world.types[:world.n_discs] == green)
+    ok[self.task.wall] = False
+    ok[world.held[world.held >= 0]] = False
+    return np.flatnonzero(ok)
+
+  def _linked(self, discs, of):
+    """(len(discs),) bool: which of `discs` are linked (chain.links) to any disc of `of`."""
+    xy = self.world.positions(self.env.physics)
+    both = np.concatenate([discs, of]).astype(int)
+    linked = chain.links(xy[both], self.world.radius[both])
+    return linked[:len(discs), len(discs):].any(axis=1)
+
+  def largest_stray_chain(self):
+    """The most misplaced green discs linked together now (a runaway chain if large)."""
+    strays = self._strays()
+    if not len(strays):
+      return 0
+    xy = self.world.positions(self.env.physics)[strays]
+    linked = chain.links(xy, self.world.radius[strays])
+    sizes, seen = [], np.zeros(len(strays), dtype=bool)
+    for k in range(len(strays)):
+      if not seen[k]:
+        group = chain.hops_from(linked, k) >= 0
+        seen |= group
+        sizes.append(int(group.sum()))
+    return max(sizes)
 
   def run(self, on_step=None, stop_at_wall=True):
     """Steps until done (or, with `stop_at_wall` false, until max_steps); returns the result.
@@ -304,13 +375,16 @@ class Run:
         case=self.case, seed=self.seed, steps=self.finished_at, steps_run=self.step_count,
         wall_discs=len(self.task.wall), complete=bool(self.task.complete),
         straightness=chain.straightness(wall_xy, ends, 2 * lay.agent_radius),
-        misplaced_drops=self.misplaced_drops, figure7=self.figure7,
+        misplaced_drops=self.misplaced_drops, attracted_drops=self.attracted_drops,
+        largest_stray_chain=self.largest_stray_chain(), figure7=self.figure7,
         networks=self.networks_text, observe_steps=self.observe_steps,
         demonstrations=self.demonstrations or None,
         figure7_first_pass=self.figure7_first_pass,
         wall_xy=_points(wall_xy), ends=_points(ends), misplaced_xy=_points(self.misplaced_xy),
         final_discs=final, arena_half_size=lay.arena_half_size,
-        disc_radius=lay.disc_radius, agent_radius=lay.agent_radius)
+        disc_radius=lay.disc_radius, agent_radius=lay.agent_radius,
+        brown_goal=self._brown_goal,
+        brown_trace=np.round(self.brown_trace[:FIGURE8_STEPS], 5).tolist())
 
 
 def _round(x):

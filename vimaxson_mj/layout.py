@@ -126,10 +126,10 @@ class Layout:
 #: agent carrying red meets the brown end from beyond it and then heads along the line.
 WALL_BROWN, WALL_GREEN = (0.0, -0.2), (0.0, 1.6)
 #: Where the red discs and the agents start: the arena's southern part.
-WALL_MATERIAL_REGION = (-1.9, -1.9, 1.9, -0.7)
+WALL_MATERIAL_REGION = (-1.9, -1.9, 1.9, -0.6)
 
 
-def wall_layout(n_red=40, brown=WALL_BROWN, green=WALL_GREEN, n_agents=2,
+def wall_layout(n_red=32, brown=WALL_BROWN, green=WALL_GREEN, n_agents=2,
                 palette=vocabulary.DEFAULT_PALETTE, arena_half_size=2.0,
                 material_region=WALL_MATERIAL_REGION, agent_region=WALL_MATERIAL_REGION,
                 **kwargs):

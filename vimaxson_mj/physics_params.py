@@ -23,7 +23,7 @@ class PhysicsParams:
   floor_damping: float = 600.0      # N s/m, viscous drag on a resting disc
   #: N, dry (Coulomb) floor friction on each slide axis of a resting disc; above the
   #: drive force an agent cannot shove a resting disc, only carry it.
-  floor_friction: float = 80.0
+  floor_friction: float = 0.0
   disc_mass: float = 0.5            # kg
   drive_force: float = 60.0         # N, bound of an agent's thrust and grip servos
   physics_timestep: float = 0.005   # s, must divide the 0.05 s control step

@@ -33,15 +33,17 @@ PARAMETERS = SETTINGS_FIELDS + PHYSICS_FIELDS
 
 #: Type of every parameter (a str type name; 'float?' may be None).
 PARAMETER_TYPES = {
-    'wall_length': 'int', 'max_steps': 'int', 'n_red': 'int?', 'scenario': 'str',
-    'n_unused_goals': 'int', 'repeat_demonstration': 'bool', 'mode': 'str',
-    'floor_damping': 'float', 'disc_mass': 'float', 'drive_force': 'float',
+    'wall_length': 'int?', 'max_steps': 'int', 'n_red': 'int?', 'scenario': 'str',
+    'arena': 'str', 'n_unused_goals': 'int', 'repeat_demonstration': 'bool',
+    'exploration': 'str', 'learner_noise': 'float', 'teacher_forward': 'bool',
+    'mode': 'str', 'floor_damping': 'float', 'floor_friction': 'float', 'disc_mass': 'float', 'drive_force': 'float',
     'physics_timestep': 'float', 'grip_time_constant': 'float', 'sensor_noise': 'float',
     'actuator_noise': 'float', 'disc_radius': 'float?'}
 
 #: The metric columns and their types.
 METRIC_TYPES = {
     'finished': 'bool', 'steps': 'int?', 'steps_run': 'int?', 'wall_discs': 'int?',
+    'complete': 'bool?',
     'straightness': 'float?', 'wall_damage': 'int?', 'grip_failures': 'int?',
     'tracking_turn_deg': 'float?', 'tracking_forward_units': 'float?',
     'physics_warnings': 'int?', 'misplaced_drops': 'int?', 'figure7': 'bool?',
@@ -334,6 +336,7 @@ def run_job(job):
     result, measured = metrics.measure(experiment.Run(job.case, job.seed, job.settings()))
     row.update(finished=result.steps is not None, steps=result.steps,
                steps_run=result.steps_run, wall_discs=result.wall_discs,
+               complete=result.complete,
                straightness=result.straightness, misplaced_drops=result.misplaced_drops,
                figure7=result.figure7, figure7_first_pass=result.figure7_first_pass,
                demonstrations=result.demonstrations, observe_steps=result.observe_steps,

@@ -25,9 +25,9 @@ from vimaxson_mj import vocabulary
 _N_MOTION = len(vocabulary.MOTION_ACTIONS)
 #: Collision bits (contype, conaffinity): walls (2, 0); agents (4, 7): resting discs,
 #: walls, agents; resting discs (1, 15): discs, walls, agents, held discs; a held disc is
-#: lifted to (8, 1): it meets resting discs only (its carry-bumps), and clears walls and
-#: agents, so no carried disc can lock an agent against a wall or another agent.
-RESTING_BITS, LIFTED_BITS = (1, 15), (8, 1)
+#: lifted to (8, 3): it meets resting discs (its carry-bumps) and the boundary walls (it
+#: stays in the arena), and clears agents, so no carried disc locks two agents together.
+RESTING_BITS, LIFTED_BITS = (1, 15), (8, 3)
 #: Largest turn (degrees) of a held disc around its agent per control step.
 GRASP_SWING_DEG = 12.0
 

@@ -5,7 +5,10 @@
   <compiler angle="radian"/>
   <default>
     <default class="disc_joint">
-      <joint damping="600" armature="0.001" limited="false"/>
+      <!-- solimpfriction/solreffriction: a stiff dry friction (frictionloss, set from
+           PhysicsParams.floor_friction), so a resting disc pushed below it does not creep. -->
+      <joint damping="600" armature="0.001" limited="false" solimpfriction="0.999 0.9999 0.001"
+             solreffriction="0.01 1"/>
     </default>
   </default>
   <worldbody>

@@ -44,6 +44,10 @@ ARENAS = {
     'north-south': {},
     'east-west': dict(brown=(-0.9, 1.2), green=(0.9, 1.2), material_region=None,
                       agent_region=None),
+    # A 2 m square with the north-south plan, ends 0.8 m apart (3 discs at least): for
+    # tests and quick looks; give it n_red of about 8-12.
+    'small': dict(arena_half_size=1.0, brown=(0.0, -0.15), green=(0.0, 0.65),
+                  material_region=(-0.9, -0.9, 0.9, -0.5), agent_region=None),
 }
 TEACHER, LEARNER = 0, 1
 #: The learner starts this far (m) behind the teacher, facing the same way, so that it
@@ -130,6 +134,7 @@ class RunResult:
   straightness: Optional[float]   # RMS distance of wall discs from the line, agent diameters
   misplaced_drops: int            # drops of a disc that did not join the wall
   attracted_drops: int            # misplaced drops that landed linked to a misplaced disc
+  laid_by: list                   # drops that joined the wall, per agent (teacher, learner)
   largest_stray_chain: int        # most misplaced green discs linked together at the end
   figure7: Optional[bool]         # learner's networks after observation == design.md table
   networks: Optional[str]         # the learner's Sequence/Interaction/Value, as text
@@ -222,6 +227,7 @@ class Run:
     self.networks_text = None
     self.misplaced_drops = 0
     self.attracted_drops = 0
+    self.laid_by = [0] * self.world.n_agents
     self.misplaced_xy = []
     self.demonstrations = 0
     self.figure7_first_pass = None
@@ -264,7 +270,9 @@ class Run:
     world = self.world
     drops = [e for e in world.events if world.vocabulary.interactions[e.interaction] == 'drop']
     for e in drops:
-      if e.disc not in self.task.wall:
+      if e.disc in self.task.wall:
+        self.laid_by[e.actor] += 1
+      else:
         self.misplaced_drops += 1
         self.misplaced_xy.append(self.world.positions(self.env.physics)[e.disc].copy())
         strays = self._strays()
@@ -376,6 +384,7 @@ class Run:
         wall_discs=len(self.task.wall), complete=bool(self.task.complete),
         straightness=chain.straightness(wall_xy, ends, 2 * lay.agent_radius),
         misplaced_drops=self.misplaced_drops, attracted_drops=self.attracted_drops,
+        laid_by=list(self.laid_by),
         largest_stray_chain=self.largest_stray_chain(), figure7=self.figure7,
         networks=self.networks_text, observe_steps=self.observe_steps,
         demonstrations=self.demonstrations or None,

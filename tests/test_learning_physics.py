@@ -1,0 +1,48 @@
+"""Learning where it happens: VI-MAXSON agents in the physical world, small arena, fixed seeds.
+
+The paper's claims tested here: one observed pass of the teacher gives the learner the
+Sequence and Interaction networks of Figure 7 (design.md's table), and a learner that
+then builds alone (case C) lays discs into the wall with the Policy it learns itself.
+"""
+
+import vimaxson_mj  # noqa: F401
+
+import pytest
+
+from vimaxson_mj import experiment
+
+SMALL = experiment.Settings(arena='small', n_red=10, max_steps=8000)
+
+
+@pytest.fixture(scope='module')
+def observed():
+  """Case C runs of seeds 0-2 stepped until the learner stops observing."""
+  runs = []
+  for seed in range(3):
+    run = experiment.Run('C', seed, SMALL)
+    while run.phase == 'observe' and run.step_count < 3000:
+      run.step()
+    runs.append(run)
+  return runs
+
+
+def test_one_observed_pass_gives_figure7(observed):
+  for run in observed:
+    assert run.phase == 'build', f'seed {run.seed}: the learner never stopped observing'
+    assert run.demonstrations == 1
+    assert run.figure7_first_pass and experiment.matches_figure7(run.learner)
+    # The teacher laid exactly one disc in the pass, and the learner saw its four events.
+    assert int(run.learner.learner.consumed.sum()) == 4
+
+
+def test_the_learner_alone_lays_discs_into_the_wall(observed):
+  run = observed[0]                     # seed 0: the learner lays 2 discs by step 8000
+  assert not run.world.active[experiment.TEACHER]
+  laid_by_teacher = run.laid_by[experiment.TEACHER]
+  run.run()
+  assert run.laid_by[experiment.TEACHER] == laid_by_teacher    # the teacher was removed
+  assert run.laid_by[experiment.LEARNER] >= 1
+  # It learned its own Policy: an angle weight of the brown goal rose well above its start.
+  goal = experiment.goal_valuing(run.learner, 'brown')
+  weights = run.learner.figure8(goal, 'brown')
+  assert max(weights[0], weights[10]) > 0.3      # BAL->TL or BAR->TR; they start < 0.1

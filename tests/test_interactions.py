@@ -97,7 +97,11 @@ def test_eat_lowers_hunger_and_food_reappears(scene):
   ts = scene.step(scene.action(eat=1))
   assert _performed(ts, scene, 'eat') == 1
   assert ts.observation[0]['body'][body.HUNGER] < hunger - 0.1
-  assert np.linalg.norm(w.positions(p)[food] - where) > 0.2
+  # It reappeared at a random free place: moved, and clear of every other object.
+  xy = w.positions(p)
+  assert np.linalg.norm(xy[food] - where) > 0.05
+  gaps = np.linalg.norm(xy - xy[food], axis=1) - w.radius - w.radius[food]
+  assert np.delete(gaps, food).min() > 0
 
 
 def test_drink_lowers_thirst(scene):

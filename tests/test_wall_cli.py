@@ -61,7 +61,7 @@ def test_short_run_per_case_and_json_schema(tmp_path, case, capsys):
   out = capsys.readouterr().out
   assert f'| {case} |' in out
   if steps is None:
-    assert 'not finished within --max-steps' in out
+    assert 'within --max-steps 2500' in out
 
 
 def test_cut_short_run_still_writes_video_and_results(tmp_path, capsys):

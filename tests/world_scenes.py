@@ -53,9 +53,11 @@ class Scene:
     p.forward()
 
   def park_all(self):
-    """Moves every movable disc to a row along the south wall, out of the way."""
+    """Moves every movable disc to a row along the south reach wall, out of the way."""
+    lay = self.task.layout
+    edge = lay.arena_half_size - lay.reach_inset - lay.disc_radius - 0.01
     for i, d in enumerate(np.flatnonzero(self.world.movable)):
-      self.place_disc(d, -1.8 + 0.2 * i, -1.85)
+      self.place_disc(d, -edge + 0.2 * i, -edge)
 
   def action(self, **triggers):
     """An action vector with the named entries set (e.g. move_forward=4, pick_up=1)."""

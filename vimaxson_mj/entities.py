@@ -27,8 +27,13 @@ TOUCH_MARGIN = 0.003  # the top-down camera frames the arena with this slack.
 class Arena(composer.Arena):
   """A square floor with four boundary walls, sized from a layout."""
 
-  def _build(self, half_size=2.0, name='discotech', xml_dir=None):
-    """Loads arena.xml and sizes floor, walls and cameras for `half_size` metres."""
+  def _build(self, half_size=2.0, name='discotech', xml_dir=None, reach_inset=0.16):
+    """Loads arena.xml and sizes floor, walls and cameras for `half_size` metres.
+
+    The reach walls, which agents and resting discs meet (carried discs do not), stand
+    `reach_inset` metres inside the boundary (a carried disc's width), so a carried disc
+    never crosses the boundary and no resting disc lies out of an agent's reach.
+    """
     self._mjcf_root = mjcf_files.load(names.ARENA_XML, xml_dir)
     self._mjcf_root.model = name
     self._half_size = half_size
@@ -36,14 +41,16 @@ class Arena(composer.Arena):
     floor.size = (half_size, half_size, 0.1)
     offset = half_size + _WALL_THICKNESS
     span = half_size + 2 * _WALL_THICKNESS
-    for wall_name, pos, size in (
-        ('wall_north', (0, offset), (span, _WALL_THICKNESS)),
-        ('wall_south', (0, -offset), (span, _WALL_THICKNESS)),
-        ('wall_east', (offset, 0), (_WALL_THICKNESS, span)),
-        ('wall_west', (-offset, 0), (_WALL_THICKNESS, span))):
-      wall = self._mjcf_root.find('geom', wall_name)
-      wall.pos = (pos[0], pos[1], _WALL_HALF_HEIGHT)
-      wall.size = (size[0], size[1], _WALL_HALF_HEIGHT)
+    if not 0 <= reach_inset < half_size:
+      raise ValueError(f'reach_inset must be in [0, {half_size}), got {reach_inset}')
+    inner = offset - reach_inset
+    for walls, at in ((names.BOUNDARY_WALLS, offset), (names.REACH_WALLS, inner)):
+      for wall_name, pos, size in zip(walls, ((0, at), (0, -at), (at, 0), (-at, 0)),
+                                      ((span, _WALL_THICKNESS), (span, _WALL_THICKNESS),
+                                       (_WALL_THICKNESS, span), (_WALL_THICKNESS, span))):
+        wall = self._mjcf_root.find('geom', wall_name)
+        wall.pos = (pos[0], pos[1], _WALL_HALF_HEIGHT)
+        wall.size = (size[0], size[1], _WALL_HALF_HEIGHT)
     top = self.top_down_camera
     # fovy 45 deg: the camera height that frames the arena with a small margin.
     top.pos = (0, 0, _CAMERA_MARGIN * (half_size + _WALL_THICKNESS) / 0.41421356)

@@ -13,14 +13,26 @@ A physical follower cannot always keep the teacher in view (the teacher may turn
 and pass it closer than it can turn). With ``Settings.repeat_demonstration`` (the
 default) the experimenter therefore repeats the demonstration when the learner missed
 any of the teacher's events in a pass (fewer of its learning goals fell than the teacher
-performed events): at the teacher's drop the learner's sequence learning is cleared once the teacher is next seen in the Null state, and it observes
-the next pass afresh, until it has seen one pass whole. ``RunResult.demonstrations`` counts the passes shown; ``figure7_first_pass``
-says whether the first pass alone gave design.md's networks.
+performed events): at the teacher's drop the learner's sequence learning is cleared
+once the teacher is next seen in the Null state, and it observes the next pass afresh,
+until it has seen one pass whole. ``RunResult.demonstrations`` counts the passes shown;
+``figure7_first_pass`` says whether the first pass alone gave design.md's networks.
 
-Time to build counts control steps from the episode's start until the wall holds
-``wall_length`` discs. A `Run` owns one environment and the brains; `Run.step` advances
-one control step, so a recorder (``tasks.wall``'s video) can watch between steps
-without taking part in them.
+Time to build counts control steps from the episode's start until the wall is complete:
+its discs join the green end to the brown one (`chain.Wall`), or, with
+``Settings.wall_length``, until it holds that many discs (short runs). The run also
+measures the wall's geometry (straightness, chain order), misplaced drops (a drop that
+did not join the wall), how many of them landed linked to an earlier misplaced disc (a
+stray chain growing: section 6.1's second failure feeding itself), and the wall drops of
+each agent. A `Run` owns one environment and the brains; `Run.step` advances one control
+step, so a recorder (``tasks.wall``'s video) can watch between steps without taking part
+in them.
+
+Model choices recorded in `Settings` (README "The experiment"): the arena (``ARENAS``);
+exploration noise on the turns only (``exploration='turns'``), chosen over noise on all
+three motion outputs by the measured comparison of ``tasks/studies/exploration.toml``;
+the teacher without forward drive (``teacher_forward``), measured both ways in
+``tasks/studies/teacher.toml``.
 """
 
 import dataclasses
@@ -44,10 +56,10 @@ ARENAS = {
     'north-south': {},
     'east-west': dict(brown=(-0.9, 1.2), green=(0.9, 1.2), material_region=None,
                       agent_region=None),
-    # A 2 m square with the north-south plan, ends 0.8 m apart (3 discs at least): for
+    # A 2.4 m square with the north-south plan, ends 0.8 m apart (3 discs at least): for
     # tests and quick looks; give it n_red of about 8-12.
-    'small': dict(arena_half_size=1.0, brown=(0.0, -0.15), green=(0.0, 0.65),
-                  material_region=(-0.9, -0.9, 0.9, -0.5), agent_region=None),
+    'small': dict(arena_half_size=1.2, brown=(0.0, -0.2), green=(0.0, 0.6),
+                  material_region=(-1.1, -1.1, 1.1, -0.55), agent_region=None),
 }
 TEACHER, LEARNER = 0, 1
 #: The learner starts this far (m) behind the teacher, facing the same way, so that it

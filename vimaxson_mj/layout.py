@@ -107,6 +107,12 @@ class Layout:
     return vocabulary.Vocabulary(self.palette, self.n_agents)
 
   @property
+  def reach_inset(self):
+    """How far inside the boundary agents and resting discs stop (m): the widest disc an
+    agent can carry."""
+    return 2 * max([self.disc_radius] + [g.radius for g in self.groups if g.radius])
+
+  @property
   def range(self):
     """Vision range in metres: the arena's diagonal unless set."""
     return self.sensor_range or 2 * np.sqrt(2) * self.arena_half_size
@@ -216,8 +222,10 @@ class Spawner:
     return xy
 
   def _bounds(self, radius, region):
-    """The (lo, hi) corners inside which a disc of `radius` may be centred in `region`."""
-    half = self._layout.arena_half_size - radius - self._layout.spawn_clearance
+    """The (lo, hi) corners inside which a disc of `radius` may be centred in `region`,
+    inside the reach walls (``Layout.reach_inset`` inside the boundary)."""
+    half = (self._layout.arena_half_size - self._layout.reach_inset - radius
+            - self._layout.spawn_clearance)
     region = region or (-half, -half, half, half)
     return np.maximum(region[:2], -half), np.minimum(region[2:], half)
 

@@ -12,6 +12,8 @@ DISC_XML = 'disc.xml'
 # Arena.
 FLOOR = 'floor'
 BOUNDARY_WALLS = ('wall_north', 'wall_south', 'wall_east', 'wall_west')
+#: Invisible walls that only agents meet, inset from the boundary (see entities.Arena).
+REACH_WALLS = ('reach_north', 'reach_south', 'reach_east', 'reach_west')
 TOP_DOWN_CAMERA = 'top_down'
 PERSPECTIVE_CAMERA = 'perspective'
 CAMERAS = (TOP_DOWN_CAMERA, PERSPECTIVE_CAMERA)

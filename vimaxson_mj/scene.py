@@ -26,7 +26,8 @@ class Scene:
     self.layout = layout
     self.physics_params = physics
     control_timestep = physics_params.CONTROL_TIMESTEP
-    self.arena = entities.Arena(half_size=layout.arena_half_size, xml_dir=xml_dir)
+    self.arena = entities.Arena(half_size=layout.arena_half_size, xml_dir=xml_dir,
+                                reach_inset=layout.reach_inset)
     self.arena.mjcf_model.option.timestep = physics.physics_timestep
     max_speed, max_yaw = motion.max_speeds(layout.agent_radius, control_timestep)
     self.agents = []

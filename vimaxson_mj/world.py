@@ -23,11 +23,14 @@ from vimaxson_mj import senses as senses_lib
 from vimaxson_mj import vocabulary
 
 _N_MOTION = len(vocabulary.MOTION_ACTIONS)
-#: Collision bits (contype, conaffinity): walls (2, 0); agents (4, 7): resting discs,
-#: walls, agents; resting discs (1, 15): discs, walls, agents, held discs; a held disc is
-#: lifted to (8, 3): it meets resting discs (its carry-bumps) and the boundary walls (it
-#: stays in the arena), and clears agents, so no carried disc locks two agents together.
-RESTING_BITS, LIFTED_BITS = (1, 15), (8, 3)
+#: Collision bits (contype, conaffinity): walls (2, 0); reach walls (0, 5), a disc's
+#: width inside the walls, for agents and resting discs; agents (4, 7): resting discs,
+#: walls, agents;
+#: resting discs (1, 15): discs, walls, agents, held discs; a held disc is lifted to
+#: (8, 1): it meets resting discs only (its carry-bumps), and clears walls and agents, so
+#: no carried disc can lock an agent against a wall or another agent; the reach walls
+#: keep it inside the boundary and every resting disc within an agent's reach.
+RESTING_BITS, LIFTED_BITS = (1, 15), (8, 1)
 #: Largest turn (degrees) of a held disc around its agent per control step.
 GRASP_SWING_DEG = 12.0
 
@@ -416,11 +419,12 @@ class World:
     physics.model.geom_contype[geoms], physics.model.geom_conaffinity[geoms] = bits
 
   def _drop(self, physics, a, current, random_state):
-    """Sets the held disc down, unless it hangs over the boundary wall."""
+    """Sets the held disc down, unless it hangs beyond the reach walls (where no resting
+    disc may lie)."""
     if self.held[a] < 0:
       return None
     d = self.held[a]
-    limit = self.layout.arena_half_size - self.radius[d]
+    limit = self.layout.arena_half_size - self.layout.reach_inset - self.radius[d]
     if np.any(np.abs(self.positions(physics)[d]) > limit):
       return None
     return self._release(physics, a)

@@ -147,6 +147,10 @@ class RunResult:
   misplaced_drops: int            # drops of a disc that did not join the wall
   attracted_drops: int            # misplaced drops that landed linked to a misplaced disc
   laid_by: list                   # drops that joined the wall, per agent (teacher, learner)
+  #: Every drop: [step, actor, along the line from green (fraction), across it (agent
+  #: diameters, signed), joined the wall, the actor's offset from the line when it last
+  #: coloured its disc brown (agent diameters; None if it never did)].
+  drops: list
   largest_stray_chain: int        # most misplaced green discs linked together at the end
   figure7: Optional[bool]         # learner's networks after observation == design.md table
   networks: Optional[str]         # the learner's Sequence/Interaction/Value, as text
@@ -240,6 +244,8 @@ class Run:
     self.misplaced_drops = 0
     self.attracted_drops = 0
     self.laid_by = [0] * self.world.n_agents
+    self.drops = []                # [step, actor, along, offset, joined, coloured-at offset]
+    self._coloured_at = [None] * self.world.n_agents
     self.misplaced_xy = []
     self.demonstrations = 0
     self.figure7_first_pass = None
@@ -280,8 +286,15 @@ class Run:
   def _after_step(self):
     """Counts misplaced drops, ends the observed pass, records Figure 8, checks the wall."""
     world = self.world
-    drops = [e for e in world.events if world.vocabulary.interactions[e.interaction] == 'drop']
+    names = world.vocabulary.interactions
+    drops = [e for e in world.events if names[e.interaction] == 'drop']
+    for e in world.events:
+      if names[e.interaction] == 'colour_brown':
+        self._coloured_at[e.actor] = self._line_coordinates(world.n_discs + e.actor)[1]
     for e in drops:
+      along, off = self._line_coordinates(e.disc)
+      self.drops.append([self.step_count, e.actor, round(along, 3), round(off, 3),
+                         bool(e.disc in self.task.wall), self._coloured_at[e.actor]])
       if e.disc in self.task.wall:
         self.laid_by[e.actor] += 1
       else:
@@ -337,6 +350,16 @@ class Run:
     if (len(self.brown_trace) < FIGURE8_STEPS
         and self.timestep.observation[LEARNER]['vision'][vocab.vision_slice('brown')].any()):
       self.brown_trace.append(self.learner.figure8(self._brown_goal, 'brown'))
+
+  def _line_coordinates(self, obj):
+    """(along, across) of object `obj` on the end-to-end line: along as a fraction of the
+    ends' distance from the green end, across (signed) in agent diameters."""
+    ends = self.task.ends_xy(self.env.physics)[::-1]              # green, brown
+    axis = ends[1] - ends[0]
+    rel = self.world.positions(self.env.physics)[obj] - ends[0]
+    along = float(rel @ axis / (axis @ axis))
+    across = float(chain.offsets(rel[None] + ends[0], ends)[0])
+    return along, round(across / (2 * self.task.layout.agent_radius), 3)
 
   def _strays(self):
     """Indices of the resting green material discs that are not in the wall."""
@@ -396,7 +419,7 @@ class Run:
         wall_discs=len(self.task.wall), complete=bool(self.task.complete),
         straightness=chain.straightness(wall_xy, ends, 2 * lay.agent_radius),
         misplaced_drops=self.misplaced_drops, attracted_drops=self.attracted_drops,
-        laid_by=list(self.laid_by),
+        laid_by=list(self.laid_by), drops=[list(d) for d in self.drops],
         largest_stray_chain=self.largest_stray_chain(), figure7=self.figure7,
         networks=self.networks_text, observe_steps=self.observe_steps,
         demonstrations=self.demonstrations or None,

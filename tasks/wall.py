@@ -396,7 +396,7 @@ def write_figures(args, doc, traces):
   from vimaxson_mj import figures
   os.makedirs(args.out, exist_ok=True)
   with open(os.path.join(args.out, 'table.md'), 'w') as f:
-    f.write(table(doc) + '\n')
+    f.write(table(doc) + '\n\n' + '\n'.join(drop_geometry(doc)) + '\n')
   figures.figure10(os.path.join(args.out, 'figure10.png'), figure10_runs(doc))
   learner_cases = [c for c in args.cases if c in ('B', 'C')]
   if not learner_cases:
@@ -419,6 +419,75 @@ def write_figures(args, doc, traces):
                      os.path.join(args.out, 'figure9.png'),
                      [t for _, _, t in kept], goal_names=[g for _, g, _ in kept],
                      seeds=[s for s, _, _ in kept])
+  summary = '\n'.join(figure8_summary([t for _, _, t in kept]))
+  print(summary)
+  with open(os.path.join(args.out, 'table.md'), 'a') as f:
+    f.write(f'\n{summary}\n')
+
+
+def figure8_summary(traces):
+  """The paper's Figures 8-9 claims, measured over the seeds' traces, as markdown lines."""
+  traces = [np.asarray(t) for t in traces if len(t)]
+  k = {name: i for i, name in enumerate(FIGURE8_LABELS)}
+  end = experiment.FIGURE8_STEPS
+  early = [t[249] for t in traces if len(t) >= 250]
+  late = [t[end - 1] for t in traces if len(t) >= end]
+  lines = [f'Figures 8-9 over {len(traces)} seeds ({len(early)} reach learning step 250, '
+           f'{len(late)} reach step {end}):']
+  if early:
+    two = sum(set(np.argsort(w)[-2:]) == {k['BAL->TL'], k['BAR->TR']} for w in early)
+    lines.append(f'- step 250: BAL->TL and BAR->TR the two largest of the 12 in {two} of '
+                 f'{len(early)} (paper: both rise quickly); medians BAL->TL '
+                 f'{np.median([w[k["BAL->TL"]] for w in early]):.2f}, BAR->TR '
+                 f'{np.median([w[k["BAR->TR"]] for w in early]):.2f}')
+  if late:
+    dl, dr = ([w[k[n]] for w in late] for n in ('BDL->TL', 'BDR->TR'))
+    both = sum(a > 0.9 and b > 0.9 for a, b in zip(dl, dr))
+    lines.append(f'- step {end}: BDL->TL median {np.median(dl):.2f} (lowest '
+                 f'{min(dl):.2f}), BDR->TR median {np.median(dr):.2f} (lowest {min(dr):.2f}); '
+                 f'both above 0.9 in {both} of {len(late)} (paper: rise to 1, more slowly)')
+  mf = [k[n] for n in FIGURE8_LABELS if n.endswith('->MF')]
+  rise = [float((t[:, mf] - t[0, mf]).max()) for t in traces]
+  high = sum(float(t[-1, mf].max()) > 0.5 for t in traces)
+  lines.append(f'- Move_Forward: largest rise of a weight {max(rise):.2f}; a weight above 0.5 '
+               f'at the end in {high} of {len(traces)} seeds (paper: did not rise)')
+  return lines
+
+
+def drop_geometry(doc):
+  """Where the drops that joined the wall fell, and where their agents had coloured the
+  disc brown, per case: the measurements behind the wall's straightness (markdown)."""
+  lines = ['Drops that joined the wall, all runs (offsets in agent diameters):', '',
+           "| case | drops | the agent's offset from the line when it coloured the disc "
+           'brown (median of abs) | RMS offset of the drops in the half near green | in '
+           'the half near brown |', '|---|---|---|---|---|']
+  for case, e in doc['cases'].items():
+    joined = [d for r in e['runs_detail'] for d in r['drops'] if d[4]]
+    if not joined:
+      continue
+    coloured = [abs(d[5]) for d in joined if d[5] is not None]
+    rms = lambda ds: float(np.sqrt(np.mean([d[3] ** 2 for d in ds]))) if ds else None
+    lines.append(f'| {case} | {len(joined)} | '
+                 f'{_fmt(float(np.median(coloured)) if coloured else None, 2)} | '
+                 f'{_fmt(rms([d for d in joined if d[2] < 0.5]), 2)} | '
+                 f'{_fmt(rms([d for d in joined if d[2] >= 0.5]), 2)} |')
+  return lines
+
+
+def unfinished_lines(doc, max_steps, wall_length):
+  """One line per run that did not finish: what its wall and material came to."""
+  goal = 'complete' if wall_length is None else f'{wall_length} discs long'
+  lines = []
+  for case, e in doc['cases'].items():
+    for r in e['runs_detail']:
+      if r['steps'] is None:
+        red = sum(d[2] == 'red' and d[3] == 'material' for d in r['final_discs'])
+        lines.append(
+            f'case {case} seed {r["seed"]}: the wall was not {goal} within --max-steps '
+            f'{max_steps}: {r["wall_discs"]} discs joined to an end at the end, '
+            f'{sum(r["laid_by"])} drops had joined it; {r["misplaced_drops"]} misplaced '
+            f'drops, longest stray chain {r["largest_stray_chain"]}; {red} red left')
+  return lines
 
 
 def _figure7(out, case, seed, settings):
@@ -448,12 +517,8 @@ def main(argv=None):
   doc, traces = summarize(args, results)
   doc['wall_clock_seconds'] = round(time.time() - start, 1)
   print(table(doc))
-  goal = 'complete' if args.wall_length is None else f'{args.wall_length} discs long'
-  for case, e in doc['cases'].items():
-    for seed, steps, discs in zip(args.seeds, e['steps'], e['wall_discs']):
-      if steps is None:
-        print(f'case {case} seed {seed}: the wall was not {goal} within --max-steps '
-              f'{args.max_steps} ({discs} discs joined to an end)')
+  for line in unfinished_lines(doc, args.max_steps, args.wall_length):
+    print(line)
   if args.json:
     with open(args.json, 'w') as f:
       json.dump(doc, f, indent=1)

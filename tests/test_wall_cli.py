@@ -6,6 +6,7 @@ import json
 import os
 
 import imageio
+import numpy as np
 import pytest
 
 from tasks import wall
@@ -91,3 +92,18 @@ def test_json_is_strict_for_a_single_run(tmp_path):
   wall.main(['--case', 'A', '--wall-length', '1', '--quiet', '--json', str(path)])
   doc = json.loads(path.read_text(), parse_constant=lambda c: pytest.fail(f'JSON has {c}'))
   assert doc['cases']['A']['ci95'] == [None, None]
+
+
+def test_figure8_summary_counts_the_paper_claims():
+  ramp = np.linspace(0.05, 1.0, 1800)
+  trace = np.full((1800, 12), 0.05)
+  trace[:, 0] = trace[:, 10] = np.minimum(1.0, 4 * ramp)        # BAL->TL, BAR->TR fast
+  trace[:, 1] = trace[:, 11] = ramp                               # BDL->TL, BDR->TR slow
+  flat_mf = trace.copy()
+  rising_mf = trace.copy()
+  rising_mf[:, 5] = ramp                                          # BDL->MF rises
+  lines = wall.figure8_summary([flat_mf, rising_mf, trace[:100]])
+  assert lines[0].startswith('Figures 8-9 over 3 seeds (2 reach learning step 250, 2 reach')
+  assert 'two largest of the 12 in 2 of 2' in lines[1]
+  assert 'both above 0.9 in 2 of 2' in lines[2]
+  assert 'a weight above 0.5 at the end in 1 of 3 seeds' in lines[3]

@@ -4,8 +4,9 @@
 control step (and wraps the brains' ``act`` to see the commands they gave) without
 taking part in the run, so a measured run steps exactly as an unmeasured one.
 
-* **wall damage** - discs that were laid (in ``task.wall`` after some step) and later
-  are not, counted once per disc.
+* **wall damage** - discs that were in the wall (``task.wall``: linked to an end) after
+  some step and later are not, counted once per disc; a link broken near an end takes
+  every disc beyond it out of the wall.
 * **grip failures** - grasps whose disc drifted more than ``GRIP_STRETCH`` (m) farther
   from its holder than at pick-up (the weld stretched), counted once per grasp.
 * **command tracking** - per step and active agent, |achieved - commanded| net turn

@@ -77,8 +77,8 @@ def build_parser():
                  help="'stray-green' puts a green disc on the way to brown (section 6.1)")
   p.add_argument('--render', metavar='PATH.mp4',
                  help='video of the first seed of each case (top-down, with overlay)')
-  p.add_argument('--frame-every', type=_positive('--frame-every'), default=4,
-                 help='take a video frame every K control steps (default 4)')
+  p.add_argument('--frame-every', type=_positive('--frame-every'), default=20,
+                 help='take a video frame every K control steps (default 20)')
   p.add_argument('--json', metavar='PATH', help='write the results as JSON')
   p.add_argument('--out', metavar='DIR',
                  help="write the table, Figure 7, 8, 9 and 10 images and CSV into DIR")

@@ -499,7 +499,7 @@ def _figure7(out, case, seed, settings):
   net = run.learner.networks
   with open(os.path.join(out, 'figure7.txt'), 'w') as f:
     f.write(f'case {case}, seed {seed}, after {run.demonstrations} observed pass(es), '
-            f'{run.step_count} steps; matches design.md: '
+            f'{run.step_count} steps; matches docs/readings.md: '
             f'{experiment.matches_figure7(run.learner)}\n\n{net.describe()}\n')
   imageio.imwrite(os.path.join(out, 'figure7.png'), drawing.network_panel(
       net.sequence.nonzero(), net.interaction.nonzero(), 480, 400,

@@ -1,8 +1,9 @@
 """Learning where it happens: VI-MAXSON agents in the physical world, small arena, fixed seeds.
 
 The paper's claims tested here: one observed pass of the teacher gives the learner the
-Sequence and Interaction networks of Figure 7 (design.md's table), and a learner that
-then builds alone (case C) lays discs into the wall with the Policy it learns itself.
+Sequence and Interaction networks of Figure 7 (the table of docs/readings.md), and a
+learner that then builds alone (case C) lays discs into the wall with the Policy it
+learns itself.
 """
 
 import vimaxson_mj  # noqa: F401

@@ -1,6 +1,6 @@
 """The wall-building experiment of section 5: cases A, B and C, one run at a time.
 
-Protocol (design.md, "The experiment"):
+Protocol (docs/readings.md, "The experiment"):
 
 * **A** - the teacher alone builds the wall with its hand-set networks.
 * **B** - the learner follows the teacher and observes one pass (until the teacher's
@@ -16,7 +16,8 @@ any of the teacher's events in a pass (fewer of its learning goals fell than the
 performed events): at the teacher's drop the learner's sequence learning is cleared
 once the teacher is next seen in the Null state, and it observes the next pass afresh,
 until it has seen one pass whole. ``RunResult.demonstrations`` counts the passes shown;
-``figure7_first_pass`` says whether the first pass alone gave design.md's networks.
+``figure7_first_pass`` says whether the first pass alone gave the Figure 7 table of
+docs/readings.md.
 
 Time to build counts control steps from the episode's start until the wall is complete:
 its discs join the green end to the brown one (`chain.Wall`), or, with
@@ -66,7 +67,7 @@ TEACHER, LEARNER = 0, 1
 #: watches the teacher's first pass from the first step (Figure 7's opening shot).
 LEARNER_START_BEHIND = 0.6
 
-#: design.md's table: event -> (Sequence row, Interaction pair, valued colour).
+#: docs/readings.md's table: event -> (Sequence row, Interaction pair, valued colour).
 FIGURE7 = (
     ('pick_up', 'Null', ('Touching_Red', 'Pick_Up'), 'red'),
     ('colour_brown', 'Holding_Red', ('Carry_Bump_Brown', 'Colour_Brown'), 'brown'),
@@ -152,11 +153,11 @@ class RunResult:
   #: coloured its disc brown (agent diameters; None if it never did)].
   drops: list
   largest_stray_chain: int        # most misplaced green discs linked together at the end
-  figure7: Optional[bool]         # learner's networks after observation == design.md table
+  figure7: Optional[bool]         # learner's networks after observation == Figure 7 table
   networks: Optional[str]         # the learner's Sequence/Interaction/Value, as text
   observe_steps: Optional[int]    # steps until the learner stopped observing
   demonstrations: Optional[int]   # passes shown until one was seen whole
-  figure7_first_pass: Optional[bool]  # the first pass alone gave design.md's networks
+  figure7_first_pass: Optional[bool]  # the first pass alone gave the Figure 7 table
   wall_xy: list = dataclasses.field(default_factory=list)    # chain order, green end first
   ends: list = dataclasses.field(default_factory=list)       # brown, green (x, y)
   misplaced_xy: list = dataclasses.field(default_factory=list)  # where misplaced drops fell
@@ -184,13 +185,13 @@ def canonical_networks(learner):
 
 
 def figure7_networks():
-  """design.md's table in the form of `canonical_networks`."""
+  """docs/readings.md's table in the form of `canonical_networks`."""
   per_goal = sorted(((row,), (colour,)) for _, row, _, colour in FIGURE7)
   return per_goal, sorted(pair for _, _, pair, _ in FIGURE7)
 
 
 def matches_figure7(learner):
-  """Whether the learner's networks are exactly design.md's table (up to goal names)."""
+  """Whether the learner's networks are exactly the Figure 7 table (up to goal names)."""
   return canonical_networks(learner) == figure7_networks()
 
 

@@ -1,4 +1,4 @@
-"""Goal-sequence learning from one observed pass (Algorithm 1, design.md's table)."""
+"""Goal-sequence learning from one observed pass (Algorithm 1, docs/readings.md)."""
 
 import numpy as np
 
@@ -28,7 +28,7 @@ def feed(learner, frames):
 
 
 def assert_wall_table(learner, goals, initial_policy):
-  """The learner's networks are exactly design.md's table, with the given goal names."""
+  """The learner's networks are exactly the Figure 7 table, with the given goal names."""
   n = learner.networks
   assert sorted(n.sequence.nonzero()) == sorted(
       (row, g, 1.0) for (_, row, _, _), g in zip(WALL_TABLE, goals))

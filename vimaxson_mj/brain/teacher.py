@@ -1,4 +1,4 @@
-"""Teachers built from a goal sequence given as data (paper section 5, design.md).
+"""Teachers built from a goal sequence given as data (paper section 5, docs/readings.md).
 
 A ``GoalSequence`` is two tables over detection-node names: detection state -> the sense
 type to approach (a goal), and detection state -> the interaction to perform (vocabulary
@@ -69,7 +69,7 @@ class GoalSequence:
     return tuple(dict.fromkeys(t for _, t in self.goals))
 
 
-#: The wall sequence of section 5 (design.md).
+#: The wall sequence of section 5 (docs/readings.md).
 WALL_SEQUENCE = GoalSequence(
     goals=(('Null', 'red'), ('Holding_Red', 'brown'), ('Holding_Brown', 'green')),
     interactions=(('Touching_Red', 'pick_up'), ('Carry_Bump_Brown', 'colour_brown'),

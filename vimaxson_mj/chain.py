@@ -8,8 +8,6 @@ The wall is *complete* when such links join one end marker to the other. All fun
 are pure numpy over positions and radii, so constructed scenes test them exactly.
 """
 
-import collections
-
 import numpy as np
 
 #: Largest surface-to-surface gap (m) between two linked discs: a quarter of the default
@@ -29,27 +27,46 @@ def links(xy, radius, tolerance=JOIN_TOLERANCE):
 
 def hops_from(linked, start):
   """Hop count from node `start` to every node over `linked` (-1 where unreachable)."""
-  hops = np.full(len(linked), -1)
+  neighbours = [[] for _ in range(len(linked))]
+  for a, b in zip(*(axis.tolist() for axis in np.nonzero(linked))):
+    neighbours[a].append(b)
+  hops = [-1] * len(linked)
   hops[start] = 0
-  queue = collections.deque([start])
-  while queue:
-    node = queue.popleft()
-    for nxt in np.flatnonzero(linked[node] & (hops < 0)):
-      hops[nxt] = hops[node] + 1
-      queue.append(nxt)
-  return hops
+  frontier = [start]
+  while frontier:                              # breadth first, one level at a time
+    nxt = []
+    for node in frontier:
+      for other in neighbours[node]:
+        if hops[other] < 0:
+          hops[other] = hops[node] + 1
+          nxt.append(other)
+    frontier = nxt
+  return np.array(hops)
 
 
-def path(linked, start, goal):
-  """A shortest (fewest-hop) list of nodes from `start` to `goal`, or None if none."""
-  hops = hops_from(linked, start)
+def group_sizes(linked):
+  """Sizes of the groups of nodes linked to each other, directly or through others."""
+  sizes, seen = [], np.zeros(len(linked), dtype=bool)
+  for k in range(len(linked)):
+    if not seen[k]:
+      group = hops_from(linked, k) >= 0
+      seen |= group
+      sizes.append(int(group.sum()))
+  return sizes
+
+
+def path(linked, start, goal, hops=None):
+  """A shortest (fewest-hop) list of nodes from `start` to `goal`, or None if none.
+
+  `hops` may give `hops_from(linked, start)` when it is already known.
+  """
+  hops = hops_from(linked, start) if hops is None else hops
   if hops[goal] < 0:
     return None
   route = [goal]
   while route[-1] != start:
     here = route[-1]
-    route.append(int(next(n for n in np.flatnonzero(linked[here])
-                          if hops[n] == hops[here] - 1)))
+    route.append(int(np.flatnonzero(linked[here] & (hops == hops[here] - 1))[0]))
   return route[::-1]
 
 
@@ -62,23 +79,28 @@ class Wall:
     `xy` (M, 2) and `radius` (M,) cover every disc index used. The wall is listed from
     `ends[0]`, the end it grows from (green in section 5).
     """
-    candidates = [int(c) for c in candidates]
-    nodes = [int(ends[0]), int(ends[1])] + candidates
+    nodes = np.r_[int(ends[0]), int(ends[1]), np.asarray(candidates, dtype=int)]
     xy = np.asarray(xy, dtype=float)
     linked = links(xy[nodes], np.asarray(radius, dtype=float)[nodes], tolerance)
-    from_start, from_far = hops_from(linked, 0), hops_from(linked, 1)
-    joined = (from_start >= 0) | (from_far >= 0)
-    route = path(linked, 0, 1)
-    self.complete = route is not None
-    #: The chain that joins the ends (complete walls), end markers excluded.
-    self.chain = [nodes[k] for k in route[1:-1]] if route else []
-    # Wall order: by hops from the start end, then (discs linked only to the far end)
-    # by hops from the far end counted backwards.
-    order = sorted((k for k in range(2, len(nodes)) if joined[k]),
-                   key=lambda k: ((0, from_start[k]) if from_start[k] >= 0
-                                  else (1, -from_far[k])))
+    from_start = hops_from(linked, 0)
+    self.complete = bool(from_start[1] >= 0)
+    self._nodes, self._linked, self._from_start = nodes, linked, from_start
+    # Wall order: by hops from the start end, then (discs linked only to the far end,
+    # which a complete wall has none of) by hops from the far end counted backwards.
+    from_far = np.full(len(nodes), -1) if self.complete else hops_from(linked, 1)
+    near = from_start >= 0
+    k = np.flatnonzero(near | (from_far >= 0))
+    k = k[k >= 2]
+    order = k[np.lexsort((k, np.where(near[k], from_start[k], -from_far[k]), ~near[k]))]
     #: Disc indices of the wall (linked to an end), in chain order from the start end.
-    self.discs = np.array([nodes[k] for k in order], dtype=int)
+    self.discs = nodes[order].astype(int)
+
+  @property
+  def chain(self):
+    """The discs of a fewest-hop chain that joins the ends (end markers excluded); [] if
+    the wall is not complete."""
+    route = path(self._linked, 0, 1, self._from_start)
+    return [int(self._nodes[k]) for k in route[1:-1]] if route else []
 
 
 def offsets(xy, ends_xy):

@@ -356,10 +356,10 @@ class Run:
     """(along, across) of object `obj` on the end-to-end line: along as a fraction of the
     ends' distance from the green end, across (signed) in agent diameters."""
     ends = self.task.ends_xy(self.env.physics)[::-1]              # green, brown
+    xy = self.world.positions(self.env.physics)[obj]
     axis = ends[1] - ends[0]
-    rel = self.world.positions(self.env.physics)[obj] - ends[0]
-    along = float(rel @ axis / (axis @ axis))
-    across = float(chain.offsets(rel[None] + ends[0], ends)[0])
+    along = float((xy - ends[0]) @ axis / (axis @ axis))
+    across = float(chain.offsets(xy, ends)[0])
     return along, round(across / (2 * self.task.layout.agent_radius), 3)
 
   def _strays(self):
@@ -385,14 +385,7 @@ class Run:
     if not len(strays):
       return 0
     xy = self.world.positions(self.env.physics)[strays]
-    linked = chain.links(xy, self.world.radius[strays])
-    sizes, seen = [], np.zeros(len(strays), dtype=bool)
-    for k in range(len(strays)):
-      if not seen[k]:
-        group = chain.hops_from(linked, k) >= 0
-        seen |= group
-        sizes.append(int(group.sum()))
-    return max(sizes)
+    return max(chain.group_sizes(chain.links(xy, self.world.radius[strays])))
 
   def run(self, on_step=None, stop_at_wall=True):
     """Steps until done (or, with `stop_at_wall` false, until max_steps); returns the result.

@@ -12,6 +12,7 @@ from typing import Any, Optional, Tuple
 import numpy as np
 from dm_control.composer import variation
 
+from vimaxson_mj import chain
 from vimaxson_mj import vocabulary
 
 Region = Tuple[float, float, float, float]  # x_min, y_min, x_max, y_max
@@ -168,7 +169,6 @@ def _fixed_xy(group):
 def check_wall(layout, wall_length=None):
   """Raises ValueError unless a complete wall (or one of `wall_length` discs) can be
   built in `layout`: both end markers inside the arena, apart, and enough material."""
-  from vimaxson_mj import chain
   markers = {g.colour: g for g in layout.groups if g.kind == 'marker'}
   material = sum(g.count for g in layout.groups if g.kind == 'material')
   if wall_length is not None:

@@ -25,11 +25,11 @@ from vimaxson_mj import vocabulary
 _N_MOTION = len(vocabulary.MOTION_ACTIONS)
 #: Collision bits (contype, conaffinity): walls (2, 0); reach walls (0, 5), a disc's
 #: width inside the walls, for agents and resting discs; agents (4, 7): resting discs,
-#: walls, agents;
-#: resting discs (1, 15): discs, walls, agents, held discs; a held disc is lifted to
-#: (8, 1): it meets resting discs only (its carry-bumps), and clears walls and agents, so
-#: no carried disc can lock an agent against a wall or another agent; the reach walls
-#: keep it inside the boundary and every resting disc within an agent's reach.
+#: walls, agents; resting discs (1, 15): discs, walls, agents, held discs; a held disc is
+#: lifted to (8, 1): it meets resting discs only (its carry-bumps), and clears walls and
+#: agents, so no carried disc can lock an agent against a wall or another agent; the
+#: reach walls keep it inside the boundary and every resting disc within an agent's
+#: reach.
 RESTING_BITS, LIFTED_BITS = (1, 15), (8, 1)
 #: Largest turn (degrees) of a held disc around its agent per control step.
 GRASP_SWING_DEG = 12.0

@@ -24,6 +24,11 @@ class PhysicsParams:
   #: N, dry (Coulomb) floor friction on each slide axis of a resting disc; above the
   #: drive force an agent cannot shove a resting disc, only carry it.
   floor_friction: float = 0.0
+  #: N, dry floor friction on each slide axis of a disc once an agent has laid it
+  #: (dropped it; the larger of this and floor_friction), until it is picked up again:
+  #: a laid disc is set in place, so agents do not push a wall apart. 0 lays discs as
+  #: loose as the rest.
+  laid_friction: float = 0.0
   disc_mass: float = 0.5            # kg
   drive_force: float = 60.0         # N, bound of an agent's thrust and grip servos
   physics_timestep: float = 0.005   # s, must divide the 0.05 s control step
@@ -41,7 +46,7 @@ class PhysicsParams:
     for name in positive:
       if not getattr(self, name) > 0:
         raise ValueError(f'{name} must be > 0, got {getattr(self, name)}')
-    for name in ('floor_damping', 'floor_friction', 'sensor_noise', 'actuator_noise'):
+    for name in ('floor_damping', 'floor_friction', 'laid_friction', 'sensor_noise', 'actuator_noise'):
       if not getattr(self, name) >= 0:
         raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
     ratio = CONTROL_TIMESTEP / self.physics_timestep

@@ -36,7 +36,7 @@ PARAMETER_TYPES = {
     'wall_length': 'int?', 'max_steps': 'int', 'n_red': 'int?', 'scenario': 'str',
     'arena': 'str', 'n_unused_goals': 'int', 'repeat_demonstration': 'bool',
     'exploration': 'str', 'learner_noise': 'float', 'teacher_forward': 'bool',
-    'mode': 'str', 'floor_damping': 'float', 'floor_friction': 'float', 'disc_mass': 'float', 'drive_force': 'float',
+    'mode': 'str', 'floor_damping': 'float', 'floor_friction': 'float', 'laid_friction': 'float', 'disc_mass': 'float', 'drive_force': 'float',
     'physics_timestep': 'float', 'grip_time_constant': 'float', 'sensor_noise': 'float',
     'actuator_noise': 'float', 'disc_radius': 'float?'}
 

@@ -427,7 +427,10 @@ class World:
     limit = self.layout.arena_half_size - self.layout.reach_inset - self.radius[d]
     if np.any(np.abs(self.positions(physics)[d]) > limit):
       return None
-    return self._release(physics, a)
+    self._release(physics, a)
+    laid = max(self._floor_friction[d, 0], self.physics_params.laid_friction)
+    physics.model.dof_frictionloss[self._disc_dof[d, :2]] = laid
+    return d
 
   def _colour(self, colour, physics, a, current, random_state):
     """Colours the held disc, else the closest touched material disc."""

@@ -15,12 +15,17 @@ def _drive_into_disc(make_scene, friction):
   red = s.disc_of('material', 'red')
   s.place_agent(0, 0.0, 0.0, 0.0)
   s.place_disc(red, 0.25, 0.0)
+  return _pushed(s, red)
+
+
+def _pushed(s, disc):
+  """How far `disc` moves in the last 40 of 60 full-speed forward steps of agent 0."""
   for _ in range(20):
     s.step(s.action(move_forward=4))
-  start = s.world.positions(s.physics)[red].copy()
+  start = s.world.positions(s.physics)[disc].copy()
   for _ in range(40):
     s.step(s.action(move_forward=4))
-  return np.linalg.norm(s.world.positions(s.physics)[red] - start)
+  return np.linalg.norm(s.world.positions(s.physics)[disc] - start)
 
 
 def test_dry_floor_friction_above_the_drive_holds_a_resting_disc(make_scene):
@@ -69,12 +74,7 @@ def _push_laid_disc(make_scene, laid):
   s, red = _laying_scene(make_scene, laid)
   for _ in range(15):
     s.step(s.action(move_forward=-4))
-  for _ in range(20):
-    s.step(s.action(move_forward=4))
-  start = s.world.positions(s.physics)[red].copy()
-  for _ in range(40):
-    s.step(s.action(move_forward=4))
-  return np.linalg.norm(s.world.positions(s.physics)[red] - start)
+  return _pushed(s, red)
 
 
 def test_a_laid_disc_is_set_in_place(make_scene):

@@ -10,7 +10,8 @@ from world_scenes import small_layout
 def _drive_into_disc(make_scene, friction):
   """An agent drives at full speed into a resting red disc; how far the disc went in the
   last 40 of 60 steps (after the impact, which gives a little)."""
-  s = make_scene(small_layout(), physics=physics_params.PhysicsParams(floor_friction=friction))
+  s = make_scene(small_layout(),
+                 physics_params=physics_params.PhysicsParams(floor_friction=friction))
   s.park_all()
   red = s.disc_of('material', 'red')
   s.place_agent(0, 0.0, 0.0, 0.0)
@@ -55,7 +56,7 @@ def test_carried_disc_stays_inside_the_arena(make_scene):
 def _laying_scene(make_scene, laid):
   """A scene whose agent has picked up a red disc in front of it and laid it again."""
   s = make_scene(small_layout(),
-                 physics=physics_params.PhysicsParams(laid_friction=laid))
+                 physics_params=physics_params.PhysicsParams(laid_friction=laid))
   s.park_all()
   red = s.disc_of('material', 'red')
   s.place_agent(0, 0.0, 0.0, 0.0)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from vimaxson_mj import body
+from vimaxson_mj import drives
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import vocabulary
 from world_scenes import small_layout
@@ -15,7 +15,8 @@ EXTRA = (layout_lib.DiscGroup('food', count=1, region=(1.0, 1.0, 1.8, 1.8)),
 
 @pytest.fixture
 def scene(make_scene):
-  s = make_scene(small_layout(EXTRA, n_agents=2, n_red=2), body_params=body.BodyParams())
+  s = make_scene(small_layout(EXTRA, n_agents=2, n_red=2),
+                 drive_params=drives.DriveParams())
   s.park_all()
   s.place_agent(0, 0.0, 0.0, 0.0)
   s.place_agent(1, 0.0, -1.0, np.pi / 2)    # looking north at agent 0
@@ -62,7 +63,7 @@ def test_pick_up_welds_without_jump_and_carries(scene):
 
 def test_interactions_that_do_not_apply_change_nothing(scene):
   w, p = scene.world, scene.physics
-  state = p.data.qpos.copy(), w.types.copy(), w.body.copy()
+  state = p.data.qpos.copy(), w.types.copy(), w.drives.copy()
   ts = scene.step(scene.action(pick_up=1, drop=1, colour_green=1, eat=1, drink=1))
   for name in ('pick_up', 'drop', 'colour_green', 'eat', 'drink'):
     assert _performed(ts, scene, name) == 0, name
@@ -78,13 +79,13 @@ def test_colour_held_else_touched_disc_changes_rendering(scene):
   ts = scene.step(scene.action(colour_blue=1))   # touched, not held
   assert _performed(ts, scene, 'colour_blue') == 1
   assert w.types[red] == scene.vocabulary.sense_type_index('blue')
-  np.testing.assert_allclose(p.model.geom_rgba[w._visual_geoms[red]],
+  np.testing.assert_allclose(p.model.geom_rgba[w.binding.visual_geoms[red]],
                              vocabulary.COLOUR_RGBA['blue'])
   _touch(scene, red)
   assert _performed(scene.step(scene.action(pick_up=1)), scene, 'pick_up') == 1
   ts = scene.step(scene.action(colour_yellow=1))  # held
   assert ts.observation[0]['holding'][scene.vocabulary.sense_type_index('yellow')] == 1
-  np.testing.assert_allclose(p.model.geom_rgba[w._visual_geoms[red]],
+  np.testing.assert_allclose(p.model.geom_rgba[w.binding.visual_geoms[red]],
                              vocabulary.COLOUR_RGBA['yellow'])
 
 
@@ -92,11 +93,11 @@ def test_eat_lowers_hunger_and_food_reappears(scene):
   w, p = scene.world, scene.physics
   food = scene.disc_of('food')
   _touch(scene, food)
-  hunger = w.body[0, body.HUNGER]
+  hunger = w.drives[0, drives.HUNGER]
   where = w.positions(p)[food].copy()
   ts = scene.step(scene.action(eat=1))
   assert _performed(ts, scene, 'eat') == 1
-  assert ts.observation[0]['body'][body.HUNGER] < hunger - 0.1
+  assert ts.observation[0]['body'][drives.HUNGER] < hunger - 0.1
   # It reappeared at a random free place: moved, and clear of every other object.
   xy = w.positions(p)
   assert np.linalg.norm(xy[food] - where) > 0.05
@@ -106,10 +107,10 @@ def test_eat_lowers_hunger_and_food_reappears(scene):
 
 def test_drink_lowers_thirst(scene):
   _touch(scene, scene.disc_of('water'))
-  thirst = scene.world.body[0, body.THIRST]
+  thirst = scene.world.drives[0, drives.THIRST]
   ts = scene.step(scene.action(drink=1))
   assert _performed(ts, scene, 'drink') == 1
-  assert ts.observation[0]['body'][body.THIRST] < thirst - 0.1
+  assert ts.observation[0]['body'][drives.THIRST] < thirst - 0.1
 
 
 def test_needs_rise_over_time(scene):
@@ -117,20 +118,20 @@ def test_needs_rise_over_time(scene):
   for _ in range(10):
     scene.step()
   b1 = scene.obs()['body']
-  assert b1[body.HUNGER] > b0[body.HUNGER] and b1[body.THIRST] > b0[body.THIRST]
+  assert b1[drives.HUNGER] > b0[drives.HUNGER] and b1[drives.THIRST] > b0[drives.THIRST]
 
 
 def test_touching_and_picking_up_sharp_hurts(scene):
   sharp = scene.disc_of('sharp')
-  assert scene.obs()['body'][body.PAIN] == 0
+  assert scene.obs()['body'][drives.PAIN] == 0
   _touch(scene, sharp)
   ts = scene.step()
-  touching_pain = ts.observation[0]['body'][body.PAIN]
+  touching_pain = ts.observation[0]['body'][drives.PAIN]
   assert touching_pain > 0
   _touch(scene, sharp)
   ts = scene.step(scene.action(pick_up=1))
   assert _performed(ts, scene, 'pick_up') == 1
-  assert ts.observation[0]['body'][body.PAIN] > touching_pain + 0.3
+  assert ts.observation[0]['body'][drives.PAIN] > touching_pain + 0.3
 
 
 def test_events_seen_only_inside_field_of_view(scene):

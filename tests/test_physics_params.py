@@ -24,19 +24,19 @@ def test_invalid_values_fail_with_the_name(kwargs, message):
 def test_parameters_reach_the_compiled_model(make_scene):
   params = physics_params.PhysicsParams(disc_mass=0.8, drive_force=30.0, floor_damping=50.0,
                                         physics_timestep=0.01, disc_radius=0.1)
-  s = make_scene(small_layout(), physics=params)
+  s = make_scene(small_layout(), physics_params=params)
   m, w = s.physics.model, s.world
   red = s.disc_of('material', 'red')
   assert m.opt.timestep == 0.01
   assert s.task.physics_steps_per_control_step == 5
-  assert m.body_mass[w._body_ids[red]] == pytest.approx(0.8)
-  assert m.dof_damping[w._disc_dof[red][0]] == pytest.approx(50.0)
-  assert m.actuator_forcerange[w._thrust[0]][1] == pytest.approx(30.0)
+  assert m.body_mass[w.binding.body_ids[red]] == pytest.approx(0.8)
+  assert m.dof_damping[w.binding.disc_dof[red][0]] == pytest.approx(50.0)
+  assert m.actuator_forcerange[w.binding.thrust[0]][1] == pytest.approx(30.0)
   assert w.radius[red] == pytest.approx(0.1)
 
 
 def test_ideal_mode_imposes_the_command_from_the_first_step(make_scene):
-  s = make_scene(small_layout(), physics=physics_params.PhysicsParams(mode='ideal'))
+  s = make_scene(small_layout(), physics_params=physics_params.PhysicsParams(mode='ideal'))
   s.park_all()
   s.place_agent(0, 0.0, -0.5, 0.3)
   unit = motion.unit_length(s.task.layout.agent_radius)
@@ -49,8 +49,8 @@ def test_ideal_mode_imposes_the_command_from_the_first_step(make_scene):
 
 def test_sensor_noise_is_seeded(make_scene):
   params = physics_params.PhysicsParams(sensor_noise=0.05)
-  a = make_scene(small_layout(), seed=3, physics=params).obs()['vision']
-  b = make_scene(small_layout(), seed=3, physics=params).obs()['vision']
+  a = make_scene(small_layout(), seed=3, physics_params=params).obs()['vision']
+  b = make_scene(small_layout(), seed=3, physics_params=params).obs()['vision']
   clean = make_scene(small_layout(), seed=3).obs()['vision']
   np.testing.assert_array_equal(a, b)
   assert np.abs(a - clean).max() > 0

@@ -37,20 +37,11 @@ class Scene:
 
   def place_agent(self, agent, x, y, heading=0.0):
     """Teleports an agent, at rest."""
-    w, p = self.world, self.physics
-    p.data.qpos[w._agent_qpos[agent]] = (x, y, heading)
-    p.data.qvel[w._agent_dof[agent]] = 0
-    p.forward()
+    self.world.place_agent(self.physics, agent, x, y, heading)
 
   def place_disc(self, disc, x, y):
     """Teleports a movable disc (or moves a fixed one), at rest."""
-    w, p = self.world, self.physics
-    if w.movable[disc]:
-      p.data.qpos[w._disc_qpos[disc]] = (x, y, 0.0)
-      p.data.qvel[w._disc_dof[disc]] = 0
-    else:
-      p.model.body_pos[w._body_ids[disc], :2] = (x, y)
-    p.forward()
+    self.world.place_disc(self.physics, disc, x, y)
 
   def park_all(self):
     """Moves every movable disc to a row along the south reach wall, out of the way."""

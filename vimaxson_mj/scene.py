@@ -4,11 +4,11 @@ import dataclasses
 
 from dm_control.composer.observation import observable
 
-from vimaxson_mj import body
+from vimaxson_mj import drives
 from vimaxson_mj import entities
 from vimaxson_mj import motion
 from vimaxson_mj import names
-from vimaxson_mj import physics_params
+from vimaxson_mj import physics_params as physics_params_lib
 from vimaxson_mj import world as world_lib
 
 #: Marker colours that tell agents apart in a video (white, black, then others).
@@ -18,43 +18,45 @@ AGENT_MARKERS = ((1, 1, 1, 1), (0.1, 0.1, 0.1, 1), (1, 0.5, 0, 1), (0.6, 0.2, 0.
 class Scene:
   """The composer entities of one layout and the World that animates them."""
 
-  def __init__(self, layout, physics=physics_params.PhysicsParams(),
-               body_params=body.BodyParams(), xml_dir=None):
+  def __init__(self, layout, physics_params=physics_params_lib.PhysicsParams(),
+               drive_params=drives.DriveParams(), xml_dir=None):
     """Builds the MJCF: every disc and agent attached to the arena, welds inactive."""
-    if physics.disc_radius is not None:
-      layout = dataclasses.replace(layout, disc_radius=physics.disc_radius)
+    params = physics_params
+    if params.disc_radius is not None:
+      layout = dataclasses.replace(layout, disc_radius=params.disc_radius)
     self.layout = layout
-    self.physics_params = physics
-    control_timestep = physics_params.CONTROL_TIMESTEP
+    self.physics_params = params
+    control_timestep = physics_params_lib.CONTROL_TIMESTEP
     self.arena = entities.Arena(half_size=layout.arena_half_size, xml_dir=xml_dir,
                                 reach_inset=layout.reach_inset)
-    self.arena.mjcf_model.option.timestep = physics.physics_timestep
+    self.arena.mjcf_model.option.timestep = params.physics_timestep
     max_speed, max_yaw = motion.max_speeds(layout.agent_radius, control_timestep)
     self.agents = []
     for a in range(layout.n_agents):
       agent = entities.Agent(names.agent_name(a), radius=layout.agent_radius,
                              marker_rgba=AGENT_MARKERS[a % len(AGENT_MARKERS)],
                              max_speed=1.2 * max_speed, max_yaw_rate=1.2 * max_yaw,
-                             drive_force=physics.drive_force, xml_dir=xml_dir)
+                             drive_force=params.drive_force, xml_dir=xml_dir)
       self.arena.attach(agent)
       self.agents.append(agent)
     self.discs = []
     for i, (group, _) in enumerate(layout.discs):
       disc = entities.Disc(names.disc_name(i), group.kind, group.colour,
                            radius=layout.disc_radius_of(group), fixed=group.fixed,
-                           damping=physics.floor_damping, mass=physics.disc_mass,
-                           friction=physics.floor_friction,
+                           damping=params.floor_damping, mass=params.disc_mass,
+                           friction=params.floor_friction,
                            xml_dir=xml_dir)
       self.arena.attach(disc)
       self.discs.append(disc)
     equality = self.arena.mjcf_model.equality
     self.welds = [[None if d.fixed else equality.add(
         'weld', name=names.weld_name(a, i), body1=agent.body, body2=d.body,
-        active='false', solref=(physics.grip_time_constant, 1.0))
+        active='false', solref=(params.grip_time_constant, 1.0))
                    for i, d in enumerate(self.discs)]
                   for a, agent in enumerate(self.agents)]
     self.world = world_lib.World(layout, self.agents, self.discs, self.welds,
-                                 control_timestep, body_params, physics=physics)
+                                 control_timestep, drive_params,
+                                 physics_params=params)
     for a, agent in enumerate(self.agents):
       for key in world_lib.OBSERVATION_KEYS:
         agent.observables.add_observable(key, observable.Generic(self._sense(a, key)))

@@ -16,26 +16,33 @@ import numpy as np
 from dm_control import composer
 from dm_env import specs
 
-from vimaxson_mj import body
 from vimaxson_mj import chain as chain_lib
+from vimaxson_mj import drives
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import motion
-from vimaxson_mj import physics_params
+from vimaxson_mj import physics_params as physics_params_lib
 from vimaxson_mj import scene as scene_lib
 from vimaxson_mj import vocabulary
 
 #: The wall scene holds no food or water, so the drives rest at 0 (section 5 is about
-#: the construction sequence alone; other scenes use body.BodyParams()).
-WALL_BODY = body.BodyParams(initial=(0.0, 0.0, 0.0), hunger_rate=0.0, thirst_rate=0.0)
+#: the construction sequence alone; other scenes use drives.DriveParams()).
+WALL_DRIVES = drives.DriveParams(initial=(0.0, 0.0, 0.0), hunger_rate=0.0, thirst_rate=0.0)
 
 
 class WallBuilding(composer.Task):
   """Build a wall that joins the green marker to the brown one (or of `wall_length` discs)."""
 
   def __init__(self, layout=None, wall_length=None, wall_colour='green',
-               corridor_half_width=None, physics=physics_params.PhysicsParams(),
-               body_params=WALL_BODY, xml_dir=None):
-    """Builds the scene; `layout` defaults to `layout.wall_layout()`."""
+               corridor_half_width=None,
+               physics_params=physics_params_lib.PhysicsParams(),
+               drive_params=WALL_DRIVES, xml_dir=None, physics=None):
+    """Builds the scene; `layout` defaults to `layout.wall_layout()`.
+
+    `physics_params`: a `PhysicsParams`; `physics` is its deprecated former name (every
+    other ``physics`` in a task is a dm_control Physics).
+    """
+    if physics is not None:
+      physics_params = physics
     layout = layout or layout_lib.wall_layout()
     if wall_length is not None and wall_length < 1:
       raise ValueError(f'wall_length must be >= 1 (or None: a complete wall), got '
@@ -47,15 +54,14 @@ class WallBuilding(composer.Task):
     if wall_colour is not None:
       vocabulary.check_colour(wall_colour, layout.palette)
     layout_lib.check_wall(layout, wall_length)
-    self.layout = layout
     self.wall_length = wall_length
     self.wall_colour = wall_colour
     self._half_width = corridor_half_width or 2.5 * layout.agent_radius
-    self.scene = scene_lib.Scene(layout, physics, body_params, xml_dir)
+    self.scene = scene_lib.Scene(layout, physics_params, drive_params, xml_dir)
     self.layout = self.scene.layout
     self.world = self.scene.world
-    self.set_timesteps(control_timestep=physics_params.CONTROL_TIMESTEP,
-                       physics_timestep=physics.physics_timestep)
+    self.set_timesteps(control_timestep=physics_params_lib.CONTROL_TIMESTEP,
+                       physics_timestep=physics_params.physics_timestep)
     self.scene.enable_observables()
     v = layout.vocabulary
     self._brown = v.sense_type_index('brown')

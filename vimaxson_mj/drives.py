@@ -1,8 +1,9 @@
-"""The agents' bodies: hunger, thirst and pain, each in [0, 1].
+"""The agents' drives: hunger, thirst and pain, each in [0, 1] (the paper's body signals).
 
 Hunger and thirst rise a little every control step and fall when the agent eats or
 drinks; pain rises while the agent touches a sharp object and when it picks one up,
-and fades by itself. The goal nodes Hunger, Thirst and Pain read these values.
+and fades by itself. The goal nodes Hunger, Thirst and Pain read these values (the
+observation key ``body``).
 """
 
 import dataclasses
@@ -14,7 +15,7 @@ NAMES = ('hunger', 'thirst', 'pain')
 
 
 @dataclasses.dataclass(frozen=True)
-class BodyParams:
+class DriveParams:
   """Rates and amounts per control step; all in [0, 1] units of the drive."""
 
   initial: tuple = (0.2, 0.2, 0.0)
@@ -30,16 +31,26 @@ class BodyParams:
     for field in dataclasses.fields(self):
       value = np.asarray(getattr(self, field.name), dtype=float)
       if not np.all(np.isfinite(value)) or np.any(value < 0) or np.any(value > 1):
-        raise ValueError(f'body parameter {field.name} must lie in [0, 1], '
+        raise ValueError(f'drive parameter {field.name} must lie in [0, 1], '
                          f'got {getattr(self, field.name)}')
     if len(self.initial) != 3:
-      raise ValueError(f'initial body state needs (hunger, thirst, pain), got {self.initial}')
+      raise ValueError(f'initial drives need (hunger, thirst, pain), got {self.initial}')
 
 
 def drift(state, params, touching_sharp):
-  """One step of the body's own change: needs grow, pain from sharp touch, pain fades."""
+  """One step of the drives' own change: needs grow, pain from sharp touch, pain fades."""
   state[:, HUNGER] += params.hunger_rate
   state[:, THIRST] += params.thirst_rate
   state[:, PAIN] *= 1.0 - params.pain_decay
   state[:, PAIN] += params.touch_sharp_pain * touching_sharp
   np.clip(state, 0.0, 1.0, out=state)
+
+
+def relieve(state, agent, drive, amount):
+  """Lowers `agent`'s `drive` by `amount`, not below 0 (eating, drinking)."""
+  state[agent, drive] = max(0.0, state[agent, drive] - amount)
+
+
+def hurt(state, agent, amount):
+  """Raises `agent`'s pain by `amount`, not above 1 (picking up a sharp disc)."""
+  state[agent, PAIN] = min(1.0, state[agent, PAIN] + amount)

@@ -1,0 +1,136 @@
+"""Every agent's senses, synthesised once per control step from the MuJoCo state.
+
+The formulas are in `vimaxson_mj.senses`; this module gathers their inputs (positions,
+headings, contacts, the logical state), applies who-sees-whom (field of view, no one
+sees itself, the disc it holds or an agent taken out) and caches the result per state.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from vimaxson_mj import senses as senses_lib
+from vimaxson_mj import vocabulary as vocabulary_lib
+
+
+@dataclasses.dataclass
+class Senses:
+  """Every agent's senses at the end of one control step (leading axis: the agent)."""
+
+  vision: np.ndarray            # (A, 4T)
+  touching: np.ndarray          # (A, T)
+  holding: np.ndarray           # (A, T)
+  carry_bump: np.ndarray        # (A, T)
+  events: np.ndarray            # (A, A, I, T): observer, actor, interaction, type after
+  emotes: np.ndarray            # (A, A, 2): observer, actor, grin/grimace
+  others_visible: np.ndarray    # (A, A)
+  others_touching: np.ndarray   # (A, A, T)
+  others_holding: np.ndarray    # (A, A, T)
+  others_carry_bump: np.ndarray  # (A, A, T)
+  body: np.ndarray              # (A, 3) the drives: hunger, thirst, pain
+  performed: np.ndarray         # (A, I + 2)
+  touch: np.ndarray             # (M, M) bool object contacts
+  gap: np.ndarray               # (A, M) surface gaps
+  bearing: np.ndarray           # (A, M) bearings, radians CCW from each heading
+
+
+OBSERVATION_KEYS = ('vision', 'touching', 'holding', 'carry_bump', 'events', 'emotes',
+                    'others_touching', 'others_holding', 'others_carry_bump',
+                    'others_visible', 'body', 'performed')
+
+
+class Sensing:
+  """Synthesises and caches the senses of every agent."""
+
+  def __init__(self, world_state, objects, binding, layout, sensor_noise):
+    """`sensor_noise`: std of the Gaussian noise added to the vision activations."""
+    self._state, self._objects, self._binding = world_state, objects, binding
+    self._range = layout.range
+    self._n_interactions = len(layout.vocabulary.interactions)
+    self._n_types = len(layout.vocabulary.sense_types)
+    self._sensor_noise = sensor_noise
+    self._eye = np.eye(self._n_types)
+    na, nd = objects.n_agents, objects.n_discs
+    self._gap_offset = objects.radius[None, nd:].T + objects.radius[None, :]
+    self._not_self = np.ones((na, objects.n_objects), dtype=bool)
+    self._not_self[np.arange(na), nd + np.arange(na)] = False
+    self.invalidate()
+
+  def invalidate(self):
+    """Forgets the cached senses: the state changed within a control step."""
+    self._cache_key = None
+    self._cache = None
+
+  def senses(self, physics, noise):
+    """The senses of the current physics state (computed once per state).
+
+    `noise`: a numpy Generator for the sensor noise (drawn only when it is on).
+    """
+    key = (self._state.step_count, physics.data.time)
+    if self._cache_key != key:
+      self._cache = self._compute(physics, noise)
+      self._cache_key = key
+    return self._cache
+
+  def _compute(self, physics, noise):
+    """Synthesises vision, touch, events and body signals from the MuJoCo state."""
+    s, nd = self._state, self._objects.n_discs
+    xy = self._binding.positions(physics)
+    xmat = self._binding.agent_axes(physics)
+    distance, bearing = senses_lib.relative_geometry(xy[nd:], xmat[:, [0, 3]], xy)
+    gap = distance - self._gap_offset
+    seen, in_view = self._visibility(bearing)
+    vision = senses_lib.vision(gap, bearing, seen, s.types, self._n_types, self._range)
+    if self._sensor_noise:
+      vision += self._sensor_noise * noise.standard_normal(vision.shape)
+      np.clip(vision, 0.0, 1.0, out=vision)
+    touch = senses_lib.contact_matrix(physics.data.contact.geom,
+                                      self._binding.geom_object, self._objects.n_objects)
+    touching, holding, carry_bump = senses_lib.tactile(
+        touch, nd, s.held, s.types, self._eye[s.types])
+    agents_in_view = in_view[:, nd:].astype(float)                   # (A, A)
+    seen_agents = agents_in_view[:, :, None]
+    return Senses(
+        vision=vision, touching=touching, holding=holding, carry_bump=carry_bump,
+        events=self._events(in_view), emotes=self._emotes(in_view),
+        others_visible=agents_in_view, others_touching=seen_agents * touching[None],
+        others_holding=seen_agents * holding[None],
+        others_carry_bump=seen_agents * carry_bump[None], body=s.drives.copy(),
+        performed=s.performed.copy(), touch=touch, gap=gap, bearing=bearing)
+
+  def _visibility(self, bearing):
+    """(A, M) bool each: what each agent's vision sees, and what is in its view.
+
+    Vision sees what lies in the field of view, but not the agent itself, the disc it
+    holds or an inactive agent; "in view" (for others' events and emotes) includes the
+    agent itself and the disc it holds.
+    """
+    s, nd = self._state, self._objects.n_discs
+    in_view = senses_lib.in_field_of_view(bearing)                  # (A, M)
+    seen = in_view & self._not_self
+    if not s.active.all():
+      seen[:, nd:] &= s.active[None, :]
+      in_view[:, nd:] &= s.active[None, :]
+    holders = np.flatnonzero(s.held >= 0)
+    if holders.size:
+      seen[holders, s.held[holders]] = False
+    in_view |= ~self._not_self
+    return seen, in_view
+
+  def _events(self, in_view):
+    """(A, A, I, T): the last step's events as each observer saw them."""
+    na = self._objects.n_agents
+    events = np.zeros((na, na, self._n_interactions, self._n_types))
+    for ev in self._state.events:
+      seers = in_view[:, ev.disc].copy()
+      seers[ev.actor] = True
+      events[seers, ev.actor, ev.interaction, ev.sense_type] = 1.0
+    return events
+
+  def _emotes(self, in_view):
+    """(A, A, 2): the last step's emotes as each observer saw them."""
+    na, nd = self._objects.n_agents, self._objects.n_discs
+    emotes = np.zeros((na, na, len(vocabulary_lib.EMOTES)))
+    for actor, e in self._state.emote_events:
+      emotes[in_view[:, nd + actor], actor, e] = 1.0
+    return emotes

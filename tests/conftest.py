@@ -4,10 +4,10 @@ import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control load
 
 import pytest
 
-from world_scenes import Scene
+from world_scenes import Stage
 
 
 @pytest.fixture
 def make_scene():
-  """Builds a Scene from a layout."""
-  return Scene
+  """Builds a `world_scenes.Stage` from a layout."""
+  return Stage

@@ -8,7 +8,7 @@ import pytest
 from vimaxson_mj import chain
 from vimaxson_mj import experiment
 from vimaxson_mj import layout as layout_lib
-from world_scenes import Scene
+from world_scenes import Stage
 
 R = 0.08                      # disc radius
 ENDS = ((-0.6, 0.0), (0.6, 0.0))  # brown, green: surfaces 1.04 m apart
@@ -33,7 +33,7 @@ def _row(n=6, y=0.0):
 
 @pytest.fixture
 def scene():
-  return Scene(_layout())
+  return Stage(_layout())
 
 
 def _lay(scene, points, colour='green'):
@@ -116,7 +116,7 @@ def test_fewest_discs_of_the_default_arena():
 ])
 def test_impossible_walls_refused_before_simulating(kwargs, message):
   with pytest.raises(ValueError, match=message):
-    Scene(layout_lib.wall_layout(n_agents=1, **kwargs))
+    Stage(layout_lib.wall_layout(n_agents=1, **kwargs))
 
 
 def test_experiment_refuses_scarce_material():

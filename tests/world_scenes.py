@@ -20,8 +20,8 @@ def small_layout(extra=(), n_agents=1, n_red=2, **kwargs):
   return layout_lib.Layout(groups=groups, n_agents=n_agents, **kwargs)
 
 
-class Scene:
-  """An environment with helpers to place things and act."""
+class Stage:
+  """A wall environment with helpers to place things and act (not `scene.Scene`, the MJCF)."""
 
   def __init__(self, layout, seed=0, **task_kwargs):
     self.task = wall.WallBuilding(layout=layout, **task_kwargs)

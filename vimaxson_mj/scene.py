@@ -21,45 +21,61 @@ class Scene:
   def __init__(self, layout, physics_params=physics_params_lib.PhysicsParams(),
                drive_params=drives.DriveParams(), xml_dir=None):
     """Builds the MJCF: every disc and agent attached to the arena, welds inactive."""
-    params = physics_params
-    if params.disc_radius is not None:
-      layout = dataclasses.replace(layout, disc_radius=params.disc_radius)
+    if physics_params.disc_radius is not None:
+      layout = dataclasses.replace(layout, disc_radius=physics_params.disc_radius)
     self.layout = layout
-    self.physics_params = params
+    self.physics_params = physics_params
     control_timestep = physics_params_lib.CONTROL_TIMESTEP
     self.arena = entities.Arena(half_size=layout.arena_half_size, xml_dir=xml_dir,
                                 reach_inset=layout.reach_inset)
-    self.arena.mjcf_model.option.timestep = params.physics_timestep
+    self.arena.mjcf_model.option.timestep = physics_params.physics_timestep
+    self.agents = self._add_agents(control_timestep, xml_dir)
+    self.discs = self._add_discs(xml_dir)
+    self.welds = self._add_welds()
+    self.world = world_lib.World(layout, self.agents, self.discs, self.welds,
+                                 control_timestep, drive_params,
+                                 physics_params=physics_params)
+    for a, agent in enumerate(self.agents):
+      for key in world_lib.OBSERVATION_KEYS:
+        agent.observables.add_observable(key, observable.Generic(self._sense(a, key)))
+
+  def _add_agents(self, control_timestep, xml_dir):
+    """Attaches the layout's agents, their servos bounded a little above full speed."""
+    layout, params = self.layout, self.physics_params
     max_speed, max_yaw = motion.max_speeds(layout.agent_radius, control_timestep)
-    self.agents = []
+    agents = []
     for a in range(layout.n_agents):
       agent = entities.Agent(names.agent_name(a), radius=layout.agent_radius,
                              marker_rgba=AGENT_MARKERS[a % len(AGENT_MARKERS)],
                              max_speed=1.2 * max_speed, max_yaw_rate=1.2 * max_yaw,
                              drive_force=params.drive_force, xml_dir=xml_dir)
       self.arena.attach(agent)
-      self.agents.append(agent)
-    self.discs = []
-    for i, (group, _) in enumerate(layout.discs):
+      agents.append(agent)
+    return agents
+
+  def _add_discs(self, xml_dir):
+    """Attaches the layout's discs, in layout order."""
+    params = self.physics_params
+    discs = []
+    for i, (group, _) in enumerate(self.layout.discs):
       disc = entities.Disc(names.disc_name(i), group.kind, group.colour,
-                           radius=layout.disc_radius_of(group), fixed=group.fixed,
+                           radius=self.layout.disc_radius_of(group), fixed=group.fixed,
                            damping=params.floor_damping, mass=params.disc_mass,
                            friction=params.floor_friction,
                            xml_dir=xml_dir)
       self.arena.attach(disc)
-      self.discs.append(disc)
+      discs.append(disc)
+    return discs
+
+  def _add_welds(self):
+    """(A, N) inactive agent-disc welds (None for a fixed disc)."""
     equality = self.arena.mjcf_model.equality
-    self.welds = [[None if d.fixed else equality.add(
+    solref = (self.physics_params.grip_time_constant, 1.0)
+    return [[None if d.fixed else equality.add(
         'weld', name=names.weld_name(a, i), body1=agent.body, body2=d.body,
-        active='false', solref=(params.grip_time_constant, 1.0))
-                   for i, d in enumerate(self.discs)]
-                  for a, agent in enumerate(self.agents)]
-    self.world = world_lib.World(layout, self.agents, self.discs, self.welds,
-                                 control_timestep, drive_params,
-                                 physics_params=params)
-    for a, agent in enumerate(self.agents):
-      for key in world_lib.OBSERVATION_KEYS:
-        agent.observables.add_observable(key, observable.Generic(self._sense(a, key)))
+        active='false', solref=solref)
+             for i, d in enumerate(self.discs)]
+            for a, agent in enumerate(self.agents)]
 
   def _sense(self, agent, key):
     """An observable callable reading one of `agent`'s senses."""

@@ -57,6 +57,6 @@ class Environment(composer.Environment):
       return super().step(action)
     except control.PhysicsError as e:
       raise control.PhysicsError(
-          f'physics diverged at control step {self._task.world.step_count} '
+          f'physics diverged at control step {self.task.world.step_count} '
           f'(t={self.physics.data.time:.3f}s); the episode is over, call reset(). '
           f'Cause: {e}') from e

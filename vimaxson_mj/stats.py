@@ -1,22 +1,21 @@
-"""Summary statistics for the experiment's tables: means with 95% confidence intervals.
+"""Summary statistics for the experiment's tables: means, 95% intervals, and how they print.
 
-Intervals of a mean use Student's t (two-sided 95%); intervals of a ratio of two means
-use a percentile bootstrap over runs, seeded so tables are reproducible.
+Intervals of a mean use Student's t (two-sided 95%, `scipy.stats.t`); intervals of a
+ratio of two means use a percentile bootstrap over runs (`scipy.stats.bootstrap`),
+seeded so tables are reproducible.
 """
 
 import numpy as np
+from scipy import stats as scipy_stats
 
-# Two-sided 95% Student t critical values for 1..30 degrees of freedom.
-_T95 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201,
-        2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074,
-        2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042)
+CONFIDENCE = 0.95
 
 
 def t95(dof):
   """The two-sided 95% t critical value for `dof` degrees of freedom."""
   if dof < 1:
     raise ValueError(f'need at least 1 degree of freedom, got {dof}')
-  return _T95[dof - 1] if dof <= len(_T95) else 1.96
+  return float(scipy_stats.t.ppf(0.5 + CONFIDENCE / 2, dof))
 
 
 def finished(values):
@@ -31,17 +30,50 @@ def mean_ci(values):
     return (float('nan'),) * 3
   if len(x) == 1:
     return float(x[0]), float('nan'), float('nan')
-  half = t95(len(x) - 1) * x.std(ddof=1) / np.sqrt(len(x))
+  half = t95(len(x) - 1) * scipy_stats.sem(x)
   return float(x.mean()), float(x.mean() - half), float(x.mean() + half)
 
 
 def ratio_ci(numerator, denominator, n_boot=4000, seed=0):
-  """(ratio of means, low, high): percentile bootstrap 95% interval over runs."""
+  """(ratio of means, low, high): percentile bootstrap 95% interval over runs.
+
+  A side with one value is not resampled (scipy needs two); with one value each side
+  the interval is the ratio itself.
+  """
   a, b = finished(numerator), finished(denominator)
   if len(a) == 0 or len(b) == 0:
     return (float('nan'),) * 3
-  rng = np.random.default_rng(seed)
-  boot = (rng.choice(a, (n_boot, len(a))).mean(axis=1)
-          / rng.choice(b, (n_boot, len(b))).mean(axis=1))
-  lo, hi = np.percentile(boot, [2.5, 97.5])
-  return float(a.mean() / b.mean()), float(lo), float(hi)
+  ratio = float(a.mean() / b.mean())
+  resampled = tuple(x for x in (a, b) if len(x) > 1)
+  if not resampled:
+    return ratio, ratio, ratio
+
+  def ratio_of_means(*samples, axis=-1):
+    """mean(numerator) / mean(denominator) of one resample (or a batch of them)."""
+    drawn = iter(samples)
+    top, bottom = (next(drawn) if len(x) > 1 else x for x in (a, b))
+    return np.mean(top, axis=axis) / np.mean(bottom, axis=axis)
+
+  interval = scipy_stats.bootstrap(
+      resampled, ratio_of_means, n_resamples=n_boot, confidence_level=CONFIDENCE,
+      method='percentile', vectorized=True,
+      rng=np.random.default_rng(seed)).confidence_interval
+  return ratio, float(interval.low), float(interval.high)
+
+
+def finite(x):
+  """`x`, or None where it is NaN (JSON has no NaN)."""
+  return None if isinstance(x, float) and np.isnan(x) else x
+
+
+def mean(values):
+  """Mean of the values that are not None, or None."""
+  values = [v for v in values if v is not None]
+  return float(np.mean(values)) if values else None
+
+
+def fmt(x, digits=0):
+  """A number for a table with `digits` decimals, '-' for NaN or None."""
+  if x is None or (isinstance(x, float) and np.isnan(x)):
+    return '-'
+  return f'{x:.{digits}f}'

@@ -20,6 +20,7 @@ import time
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 import numpy as np
 
+from vimaxson_mj import executor
 from vimaxson_mj import stats
 from vimaxson_mj import study as study_lib
 
@@ -97,59 +98,28 @@ def parse_args(argv=None):
 
 # ---- progress -----------------------------------------------------------------------
 
-class Progress:
-  """A one-line text progress bar on stderr: runs done, failed and remaining."""
+def counter(progress, skipped=0):
+  """An on_row hook: counts each finished run, and the failed ones, on `progress`."""
+  resumed = f', {skipped} from before' if skipped else ''
+  failed = 0
 
-  def __init__(self, total, skipped=0, quiet=False):
-    self.total, self.quiet = total, quiet
-    self.skipped = skipped
-    self.done = self.failed = 0
-    self._start = time.time()
-    self._last = 0.0
-
-  def add(self, row):
-    """Counts one finished run."""
-    self.done += 1
-    self.failed += bool(row['error'])
-    self.update(force=True)
-
-  def update(self, force=False):
-    """Redraws the bar (at most ten times a second unless `force`)."""
-    now = time.time()
-    if self.quiet or (not force and now - self._last < 0.1):
-      return
-    self._last = now
-    width = 30
-    finished = self.skipped + self.done
-    filled = int(width * finished / max(self.total, 1))
-    resumed = f' ({self.skipped} from before)' if self.skipped else ''
-    sys.stderr.write(f'\rruns [{"#" * filled}{"." * (width - filled)}] {finished}/'
-                     f'{self.total} done{resumed}, {self.failed} failed, '
-                     f'{self.total - finished} remaining {now - self._start:5.0f}s')
-    sys.stderr.flush()
-
-  def close(self):
-    """Ends the bar's line."""
-    if not self.quiet:
-      self.update(force=True)
-      sys.stderr.write('\n')
+  def add(row):
+    nonlocal failed
+    failed += bool(row['error'])
+    progress.set_postfix_str(f'{failed} failed{resumed}', refresh=False)
+    progress.update()
+  progress.set_postfix_str(f'0 failed{resumed}')
+  return add
 
 
 # ---- report -------------------------------------------------------------------------
-
-def _fmt(x, digits=1):
-  """A number for a table, '-' for NaN or None."""
-  if x is None or (isinstance(x, float) and np.isnan(x)):
-    return '-'
-  return f'{x:.{digits}f}'
-
 
 def _ci(values, digits=1):
   """'mean [low, high]' of the values that are not None."""
   mean, lo, hi = stats.mean_ci(values)
   if np.isnan(lo):
-    return _fmt(mean, digits)
-  return f'{_fmt(mean, digits)} [{_fmt(lo, digits)}, {_fmt(hi, digits)}]'
+    return stats.fmt(mean, digits)
+  return f'{stats.fmt(mean, digits)} [{stats.fmt(lo, digits)}, {stats.fmt(hi, digits)}]'
 
 
 def _order(value):
@@ -240,8 +210,8 @@ def ratio_lines(study, rows):
             parts.append(f'{case}/A: no finished runs of {case} or A')
             continue
           one = ', includes 1' if lo <= 1 <= hi else ''
-          parts.append(f'{case}/A = {_fmt(ratio, 2)} (95% CI {_fmt(lo, 2)}-{_fmt(hi, 2)}'
-                       f'{one})')
+          parts.append(f'{case}/A = {stats.fmt(ratio, 2)} (95% CI {stats.fmt(lo, 2)}-'
+                       f'{stats.fmt(hi, 2)}{one})')
       if all(c in data for c in 'ABC'):
         n_fin = {c: sum(x is not None for x in v) for c, v in data.items()}
         if min(n_fin.values()) < 2:
@@ -360,12 +330,11 @@ def main(argv=None):
   if not args.quiet:
     sys.stderr.write(f'{study.name}: {len(study.jobs)} runs, {skipped} already done, '
                      f'on {where}\n')
-  progress = Progress(len(study.jobs), skipped, args.quiet)
-  progress.update(force=True)
+  progress = executor.progress(len(study.jobs), args.quiet, initial=skipped)
   del table
   try:
     _, rows = study_lib.run(study, workers=args.workers, scheduler=args.scheduler,
-                            on_row=progress.add)
+                            on_row=counter(progress, skipped))
   except (OSError, TimeoutError) as e:
     if not args.scheduler:
       raise

@@ -11,18 +11,17 @@ run in this process and are written to one video.
 """
 
 import argparse
-import concurrent.futures
 import csv
 import dataclasses
 import json
 import os
-import sys
 import time
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 import imageio
 import numpy as np
 
+from vimaxson_mj import executor
 from vimaxson_mj import experiment
 from vimaxson_mj import stats
 
@@ -126,41 +125,6 @@ def parse_args(argv=None):
   return args
 
 
-# ---- progress -----------------------------------------------------------------------
-
-class Progress:
-  """A one-line text progress bar on stderr."""
-
-  def __init__(self, total, what, quiet=False):
-    self.total, self.what, self.quiet = total, what, quiet
-    self.done = self.unfinished = 0
-    self._start = time.time()
-    self._last = 0.0
-
-  def update(self, done=None, unfinished=None, force=False):
-    """Redraws the bar (at most ten times a second unless `force`)."""
-    if done is not None:
-      self.done = done
-    if unfinished is not None:
-      self.unfinished = unfinished
-    now = time.time()
-    if self.quiet or (not force and now - self._last < 0.1):
-      return
-    self._last = now
-    width = 30
-    filled = int(width * self.done / max(self.total, 1))
-    extra = f', {self.unfinished} not finished' if self.unfinished else ''
-    sys.stderr.write(f'\r{self.what} [{"#" * filled}{"." * (width - filled)}] '
-                     f'{self.done}/{self.total}{extra} {now - self._start:5.0f}s')
-    sys.stderr.flush()
-
-  def close(self):
-    """Ends the bar's line."""
-    if not self.quiet:
-      self.update(force=True)
-      sys.stderr.write('\n')
-
-
 # ---- the video ----------------------------------------------------------------------
 
 class Recorder:
@@ -252,58 +216,35 @@ def run_all(args, progress):
   """Every (case, seed) run; rendered ones here, the rest in workers. {case: [dict]}."""
   settings = args.settings
   results = {c: [None] * len(args.seeds) for c in args.cases}
-  jobs = [(c, s) for c in args.cases for s in args.seeds]
-  rendered = {(c, args.seeds[0]) for c in args.cases} if args.render else set()
-  done = [0, 0]
+  rendered = [(c, args.seeds[0]) for c in args.cases] if args.render else []
+  remote = [(c, s, settings) for c in args.cases for s in args.seeds
+            if (c, s) not in rendered]
+  unfinished = 0
 
   def record(case, seed, result):
+    nonlocal unfinished
     results[case][args.seeds.index(seed)] = result
-    done[0] += 1
-    done[1] += result['steps'] is None
-    progress.update(done[0], done[1], force=True)
+    unfinished += result['steps'] is None
+    if unfinished:
+      progress.set_postfix_str(f'{unfinished} not finished', refresh=False)
+    progress.update()
 
-  pool = None
-  futures = {}
-  remote = [j for j in jobs if j not in rendered]
-  if remote:
-    workers = min(args.workers, len(remote))
-    if workers > 1:
-      pool = concurrent.futures.ProcessPoolExecutor(workers)
-      futures = {pool.submit(run_job, (c, s, settings)): (c, s) for c, s in remote}
-  try:
+  with executor.mapped(run_job, remote, min(args.workers, len(remote))) as finished:
     if rendered:
       recorder = Recorder(args.render, args.frame_every)
       try:
-        for case, seed in sorted(rendered, key=lambda j: args.cases.index(j[0])):
+        for case, seed in rendered:
           run = experiment.Run(case, seed, settings)
           recorder.watch(run)
           record(case, seed, run.run(on_step=recorder).as_dict())
       finally:
         recorder.close()
-    if pool is None:
-      for case, seed in remote:
-        record(case, seed, run_job((case, seed, settings)))
-    for future in concurrent.futures.as_completed(futures):
-      case, seed = futures[future]
-      record(case, seed, future.result())
-  finally:
-    if pool is not None:
-      pool.shutdown(cancel_futures=True)
+    for (case, seed, _), result in finished:
+      record(case, seed, result)
   return results
 
 
 # ---- results ------------------------------------------------------------------------
-
-def _finite(x):
-  """`x`, or None where it is NaN (JSON has no NaN)."""
-  return None if isinstance(x, float) and np.isnan(x) else x
-
-
-def _mean(values):
-  """Mean of the values that are not None, or None."""
-  values = [v for v in values if v is not None]
-  return float(np.mean(values)) if values else None
-
 
 def summarize(args, results):
   """The JSON document: per-case steps in seed order, their statistics, every run's wall.
@@ -319,10 +260,10 @@ def summarize(args, results):
     entry = {
         'steps': steps, 'finished': sum(s is not None for s in steps), 'runs': len(runs),
         'complete': sum(bool(r['complete']) for r in runs),
-        'mean_steps': _finite(mean), 'ci95': [_finite(lo), _finite(hi)],
+        'mean_steps': stats.finite(mean), 'ci95': [stats.finite(lo), stats.finite(hi)],
         'paper_mean_steps': PAPER[case],
         'straightness': [r['straightness'] for r in runs],
-        'mean_straightness': _mean(r['straightness'] for r in runs),
+        'mean_straightness': stats.mean(r['straightness'] for r in runs),
         'misplaced_drops': [r['misplaced_drops'] for r in runs],
         'attracted_drops': [r['attracted_drops'] for r in runs],
         'largest_stray_chain': [r['largest_stray_chain'] for r in runs],
@@ -341,16 +282,10 @@ def summarize(args, results):
       if case in results:
         r, lo, hi = stats.ratio_ci([x['steps'] for x in results[case]],
                                    [x['steps'] for x in results['A']])
-        doc['ratios'][f'{case}/A'] = {'ratio': _finite(r), 'ci95': [_finite(lo), _finite(hi)],
+        doc['ratios'][f'{case}/A'] = {'ratio': stats.finite(r),
+                                      'ci95': [stats.finite(lo), stats.finite(hi)],
                                       'paper': PAPER[case] / PAPER['A']}
   return doc, traces
-
-
-def _fmt(x, digits=0):
-  """A number for the table, '-' for NaN or None."""
-  if x is None or (isinstance(x, float) and np.isnan(x)):
-    return '-'
-  return f'{x:.{digits}f}'
 
 
 def table(doc):
@@ -362,15 +297,18 @@ def table(doc):
            'of them next to a misplaced disc | longest stray chain |',
            '|---|---|---|---|---|---|---|---|---|---|']
   for case, e in doc['cases'].items():
-    ci = '-' if e['ci95'][0] is None else f'{_fmt(e["ci95"][0])}-{_fmt(e["ci95"][1])}'
+    low, high = e['ci95']
+    ci = '-' if low is None else f'{stats.fmt(low, 0)}-{stats.fmt(high, 0)}'
     lines.append(
-        f'| {case} | {_fmt(e["mean_steps"], 1)} | {ci} | {e["paper_mean_steps"]} | '
-        f'{e["finished"]}/{e["runs"]} | {_fmt(e["mean_straightness"], 2)} | '
-        f'{_fmt(float(np.mean(e["wall_discs"])), 1)} | {sum(e["misplaced_drops"])} | '
-        f'{sum(e["attracted_drops"])} | {max(e["largest_stray_chain"])} |')
+        f'| {case} | {stats.fmt(e["mean_steps"], 1)} | {ci} | {e["paper_mean_steps"]} | '
+        f'{e["finished"]}/{e["runs"]} | {stats.fmt(e["mean_straightness"], 2)} | '
+        f'{stats.fmt(float(np.mean(e["wall_discs"])), 1)} | '
+        f'{sum(e["misplaced_drops"])} | {sum(e["attracted_drops"])} | '
+        f'{max(e["largest_stray_chain"])} |')
   for name, r in doc.get('ratios', {}).items():
-    lines.append(f'\n{name}: {_fmt(r["ratio"], 2)} (95% CI {_fmt(r["ci95"][0], 2)}-'
-                 f'{_fmt(r["ci95"][1], 2)}; paper {r["paper"]:.2f})')
+    low, high = r['ci95']
+    lines.append(f'\n{name}: {stats.fmt(r["ratio"], 2)} (95% CI {stats.fmt(low, 2)}-'
+                 f'{stats.fmt(high, 2)}; paper {r["paper"]:.2f})')
   for case, e in doc['cases'].items():
     if 'figure7_first_pass' in e:
       first = sum(bool(x) for x in e['figure7_first_pass'])
@@ -468,9 +406,9 @@ def drop_geometry(doc):
     coloured = [abs(d[5]) for d in joined if d[5] is not None]
     rms = lambda ds: float(np.sqrt(np.mean([d[3] ** 2 for d in ds]))) if ds else None
     lines.append(f'| {case} | {len(joined)} | '
-                 f'{_fmt(float(np.median(coloured)) if coloured else None, 2)} | '
-                 f'{_fmt(rms([d for d in joined if d[2] < 0.5]), 2)} | '
-                 f'{_fmt(rms([d for d in joined if d[2] >= 0.5]), 2)} |')
+                 f'{stats.fmt(float(np.median(coloured)) if coloured else None, 2)} | '
+                 f'{stats.fmt(rms([d for d in joined if d[2] < 0.5]), 2)} | '
+                 f'{stats.fmt(rms([d for d in joined if d[2] >= 0.5]), 2)} |')
   return lines
 
 
@@ -510,8 +448,7 @@ def main(argv=None):
   """Runs the experiment and writes what the flags ask for."""
   args = parse_args(argv)
   start = time.time()
-  progress = Progress(len(args.cases) * len(args.seeds), 'runs', args.quiet)
-  progress.update(force=True)
+  progress = executor.progress(len(args.cases) * len(args.seeds), args.quiet)
   results = run_all(args, progress)
   progress.close()
   doc, traces = summarize(args, results)

@@ -22,6 +22,7 @@ from typing import Optional
 
 import numpy as np
 
+from vimaxson_mj import executor
 from vimaxson_mj import experiment
 from vimaxson_mj import metrics
 from vimaxson_mj import physics_params
@@ -485,42 +486,6 @@ def write_parquet(rows, path):
 
 # ---- running ------------------------------------------------------------------------
 
-def local_results(jobs, workers):
-  """Yields each job's row as it finishes, from `workers` local processes."""
-  if workers <= 1:
-    for job in jobs:
-      yield run_job(job)
-    return
-  import concurrent.futures
-  with concurrent.futures.ProcessPoolExecutor(workers) as pool:
-    futures = {pool.submit(run_job, job): job for job in jobs}
-    try:
-      for future in concurrent.futures.as_completed(futures):
-        try:
-          yield future.result()
-        except Exception as e:  # noqa: BLE001 - a worker died (segfault, OOM)
-          yield failed_row(futures[future], f'worker died: {type(e).__name__}: {e}')
-    finally:
-      for future in futures:
-        future.cancel()
-
-
-def dask_results(jobs, address):
-  """Yields each job's row as it finishes, from the Dask cluster at `address`."""
-  from dask import distributed
-  with distributed.Client(address, timeout=30) as client:
-    futures = {client.submit(run_job, job, key=f'run-{job.run_id}', pure=False): job
-               for job in jobs}
-    try:
-      for future in distributed.as_completed(list(futures)):
-        try:
-          yield future.result()
-        except Exception as e:  # noqa: BLE001 - the worker lost or the task failed
-          yield failed_row(futures[future], f'dask: {type(e).__name__}: {e}')
-    finally:
-      client.cancel(list(futures))
-
-
 def run(study, workers=1, scheduler=None, retry_failed=False, prune=False,
         rerun_stale=False, on_row=None):
   """Runs the study's jobs that have no row yet; returns (Table, rows of this study).
@@ -537,15 +502,11 @@ def run(study, workers=1, scheduler=None, retry_failed=False, prune=False,
     table.keep_only({j.run_id for j in study.jobs})
   done = table.done_ids
   todo = [j for j in study.jobs if j.run_id not in done]
-  if not todo:
-    results = []
-  elif scheduler:
-    results = dask_results(todo, scheduler)
-  else:
-    results = local_results(todo, workers)
-  for row in results:
-    table.append(row)
-    if on_row is not None:
-      on_row(row)
+  with executor.mapped(run_job, todo, workers, scheduler, on_error=failed_row,
+                       key=lambda job: f'run-{job.run_id}') as results:
+    for _, row in results:
+      table.append(row)
+      if on_row is not None:
+        on_row(row)
   ids = {j.run_id for j in study.jobs}
   return table, [r for r in table.rows if r['run_id'] in ids]

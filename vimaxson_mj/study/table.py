@@ -1,0 +1,121 @@
+"""A study's results.csv: one typed row per run, appended as runs finish.
+
+The file is written with the csv module, a cell per column of `columns.COLUMNS`, and
+read back typed by each column's `columns.Kind`. A row cut short by a kill, a row whose
+cells are not of their column's type and a second row of a run are left out on reading.
+"""
+
+import csv
+import os
+
+from vimaxson_mj.study import columns
+
+RESULTS_CSV = 'results.csv'
+
+
+class Table:
+  """The study's results.csv: appended one row at a time, read back typed."""
+
+  def __init__(self, folder):
+    """Opens (creating) `folder`/results.csv, repairing a row cut short by a kill."""
+    os.makedirs(folder, exist_ok=True)
+    self.path = os.path.join(folder, RESULTS_CSV)
+    self.rows = self._read() if os.path.exists(self.path) else []
+    self._rewrite()
+
+  def _read(self):
+    """The complete, distinct rows in the file (first occurrence of each run_id)."""
+    with open(self.path, newline='') as f:
+      text = f.read()
+    if text and not text.endswith('\n'):
+      text = text[:text.rfind('\n') + 1]       # the last row was cut short
+    lines = list(csv.reader(text.splitlines()))
+    if not lines:
+      return []
+    if tuple(lines[0]) != columns.COLUMNS:
+      raise ValueError(f'{self.path} has other columns than this version writes; '
+                       'use another output folder')
+    rows, seen = [], set()
+    for cells in lines[1:]:
+      row = _typed(cells)
+      if row is not None and row['run_id'] not in seen:
+        seen.add(row['run_id'])
+        rows.append(row)
+    return rows
+
+  def _rewrite(self):
+    """Writes the header and the rows afresh (atomically)."""
+    tmp = self.path + '.tmp'
+    with open(tmp, 'w', newline='') as f:
+      writer = csv.writer(f)
+      writer.writerow(columns.COLUMNS)
+      writer.writerows(_cells(row) for row in self.rows)
+      f.flush()
+      os.fsync(f.fileno())
+    os.replace(tmp, self.path)
+
+  @property
+  def done_ids(self):
+    """run_ids with a row."""
+    return {r['run_id'] for r in self.rows}
+
+  def drop_failed(self):
+    """Removes the rows of crashed runs (so they run again)."""
+    self._keep(lambda r: not r['error'])
+
+  def drop_stale(self, version):
+    """Removes the rows made by another code version (so they run again)."""
+    self._keep(lambda r: r['code_version'] == version)
+
+  def keep_only(self, run_ids):
+    """Removes the rows of runs not in `run_ids` (runs no longer in the study)."""
+    self._keep(lambda r: r['run_id'] in run_ids)
+
+  def _keep(self, wanted):
+    """Keeps the rows for which `wanted(row)` is true, in the file too."""
+    self.rows = [r for r in self.rows if wanted(r)]
+    self._rewrite()
+
+  def append(self, row):
+    """Adds one row and makes it durable before returning."""
+    with open(self.path, 'a', newline='') as f:
+      csv.writer(f).writerow(_cells(row))
+      f.flush()
+      os.fsync(f.fileno())
+    self.rows.append(row)
+
+
+def _cells(row):
+  """The CSV cells of `row` in column order (a missing column is empty)."""
+  return [columns.to_text(row.get(c)) for c in columns.COLUMNS]
+
+
+def _typed(cells):
+  """The row of one CSV line, or None when it is short or a cell is not of its type."""
+  if len(cells) != len(columns.COLUMNS):
+    return None
+  try:
+    return {c: columns.from_text(t, columns.COLUMN_KINDS[c])
+            for c, t in zip(columns.COLUMNS, cells)}
+  except ValueError:
+    return None
+
+
+def comparable(rows):
+  """Rows without timing columns, sorted by run_id: equal for equal runs."""
+  return sorted(({k: v for k, v in r.items() if k not in columns.TIMING_COLUMNS}
+                 for r in rows), key=lambda r: r['run_id'])
+
+
+def write_parquet(rows, path):
+  """Writes the rows as Parquet with typed columns; False when pyarrow is missing."""
+  try:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+  except ImportError:
+    return False
+  types = {int: pa.int64(), float: pa.float64(), bool: pa.bool_(), str: pa.string()}
+  schema = pa.schema([(c, types[k.type]) for c, k in columns.COLUMN_KINDS.items()])
+  table = pa.table({c: [r.get(c) for r in rows] for c in columns.COLUMNS}, schema=schema)
+  pq.write_table(table, path)
+  return True

@@ -266,7 +266,7 @@ def _group_values(rows, name, metric, kind):
 
 def plot(study, rows, folder):
   """One PNG per swept parameter and metric: means with 95% CIs per case; the paths."""
-  from vimaxson_mj import drawing
+  from vimaxson_mj import plots
   paths = []
   for name in study.swept:
     for metric, (label, kind) in PLOTTED.items():
@@ -283,9 +283,9 @@ def plot(study, rows, folder):
       if not labels:
         continue
       path = os.path.join(folder, f'{name}-{metric}.png')
-      drawing.bar_chart(path, labels, values, errors=errors,
-                        title=f'{label} vs {name} (case value; 95% CI)', ylabel=label,
-                        width=max(640, 70 * len(labels)), height=420)
+      plots.bar_chart(path, labels, values, errors=errors,
+                      title=f'{label} vs {name} (case value; 95% CI)', ylabel=label,
+                      width=max(640, 70 * len(labels)), height=420)
       paths.append(path)
   return paths
 

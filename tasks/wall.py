@@ -188,7 +188,8 @@ class Recorder:
 
   def frame(self, run):
     """Renders and writes one annotated frame of `run`."""
-    from vimaxson_mj import drawing
+    from vimaxson_mj import overlay
+    from vimaxson_mj import plots
     physics = run.env.physics
     image = self._renderer.render(physics)
     world = run.world
@@ -196,21 +197,21 @@ class Recorder:
     xy = world.positions(physics)[world.n_discs:]
     for a, (col, row) in enumerate(self._renderer.pixels(physics, xy)):
       if world.active[a]:
-        image = drawing.label(image, names[a], (int(col), int(row) - 16))
+        image = overlay.label(image, names[a], (int(col), int(row) - 16))
     brain = run.learner or run.teacher
     net = brain.networks
     key = (run.learner is not None, tuple(net.sequence.nonzero()),
            tuple(net.interaction.nonzero()))
     if key != self._panel_key:         # the networks change a few times a run
-      self._panel_key, self._panel = key, drawing.network_panel(
+      self._panel_key, self._panel = key, plots.network_panel(
           net.sequence.nonzero(), net.interaction.nonzero(), PANEL_WIDTH,
           VIDEO_SIZE - STATUS_HEIGHT,
           title='Learner networks' if run.learner else 'Teacher networks')
     panel = self._panel
     status = np.full((STATUS_HEIGHT, PANEL_WIDTH, 3), 255, np.uint8)
-    status = drawing.text_block(status, overlay_lines(run), xy=(4, 4), size=12,
+    status = overlay.text_block(status, overlay_lines(run), xy=(4, 4), size=12,
                                 colour=(255, 255, 255), background=(40, 40, 60, 255))
-    self.writer.add(drawing.hstack_panel(image, np.concatenate([panel, status])))
+    self.writer.add(overlay.hstack_panel(image, np.concatenate([panel, status])))
 
   def close(self):
     """Finishes the video."""
@@ -492,7 +493,7 @@ def unfinished_lines(doc, max_steps, wall_length):
 
 def _figure7(out, case, seed, settings):
   """The learner's networks after observation, as text and picture."""
-  from vimaxson_mj import drawing
+  from vimaxson_mj import plots
   run = experiment.Run(case, seed, settings)
   while run.phase == 'observe' and run.step_count < settings.max_steps:
     run.step()
@@ -501,7 +502,7 @@ def _figure7(out, case, seed, settings):
     f.write(f'case {case}, seed {seed}, after {run.demonstrations} observed pass(es), '
             f'{run.step_count} steps; matches docs/readings.md: '
             f'{experiment.matches_figure7(run.learner)}\n\n{net.describe()}\n')
-  imageio.imwrite(os.path.join(out, 'figure7.png'), drawing.network_panel(
+  imageio.imwrite(os.path.join(out, 'figure7.png'), plots.network_panel(
       net.sequence.nonzero(), net.interaction.nonzero(), 480, 400,
       title=f'Figure 7: learner after observing (seed {seed})'))
 

@@ -1,0 +1,151 @@
+"""Video overlays in PIL: agent name tags, a status text box, the side panel.
+
+Frames are uint8 RGB arrays of shape (H, W, 3). Every function returns a new
+frame and leaves its input alone; a tag or box is blended into its own region
+of the frame only, so an overlay costs what its box covers, not the frame.
+Text uses PIL's scalable default font (Pillow >= 10.1).
+"""
+
+import functools
+import numbers
+
+import numpy as np
+from PIL import Image
+from PIL import ImageDraw
+from PIL import ImageFont
+
+
+@functools.lru_cache(maxsize=None)
+def _font(size):
+  """PIL's default font at `size` pixels."""
+  return ImageFont.load_default(size=max(1, int(round(size))))
+
+
+def _check_frame(frame, name='frame'):
+  """Returns `frame` as a uint8 (H, W, 3) array, or raises ValueError."""
+  array = np.asarray(frame)
+  if array.ndim != 3 or array.shape[2] != 3:
+    raise ValueError(f'{name} must have shape (H, W, 3), got {array.shape}')
+  if array.shape[0] == 0 or array.shape[1] == 0:
+    raise ValueError(f'{name} is empty: shape {array.shape}')
+  if array.dtype != np.uint8:
+    raise ValueError(f'{name} must be uint8, got dtype {array.dtype}')
+  return array
+
+
+def _rgba(colour, name):
+  """Returns `colour` (RGB or RGBA, 0-255) as an RGBA tuple, or raises ValueError."""
+  try:
+    values = tuple(int(c) for c in colour)
+  except TypeError:
+    raise ValueError(f'{name} must be an RGB or RGBA tuple, got {colour!r}') from None
+  if len(values) not in (3, 4) or any(c < 0 or c > 255 for c in values):
+    raise ValueError(f'{name} must be an RGB or RGBA tuple of 0-255, got {colour!r}')
+  return values if len(values) == 4 else values + (255,)
+
+
+def _check_font_size(size):
+  """Raises ValueError unless size is a positive number."""
+  if not isinstance(size, numbers.Real) or isinstance(size, bool) or size <= 0:
+    raise ValueError(f'size must be a positive number, got {size!r}')
+
+
+@functools.lru_cache(maxsize=None)
+def _line_metrics(font):
+  """(top of the ink, line height) of `font`: a height that fits 'A', 'g' and '|'."""
+  _, top, _, bottom = font.getbbox('Ag|')
+  return top, bottom - top
+
+
+def _blend(frame, xy, size, paint):
+  """A copy of `frame` with `paint(draw)` blended into the box at `xy` of `size`.
+
+  `paint` draws on a transparent layer of the box's size, in box coordinates; the
+  part of the box outside the frame is dropped.
+  """
+  out = frame.copy()
+  x, y = xy
+  width, height = size
+  left, top = max(x, 0), max(y, 0)
+  right, bottom = min(x + width, frame.shape[1]), min(y + height, frame.shape[0])
+  if right <= left or bottom <= top:
+    return out
+  layer = Image.new('RGBA', (width, height), (0, 0, 0, 0))
+  paint(ImageDraw.Draw(layer))
+  layer = layer.crop((left - x, top - y, right - x, bottom - y))
+  base = Image.fromarray(out[top:bottom, left:right], 'RGB').convert('RGBA')
+  out[top:bottom, left:right] = np.asarray(
+      Image.alpha_composite(base, layer).convert('RGB'))
+  return out
+
+
+def text_block(frame, lines, xy=(8, 8), size=14, colour=(255, 255, 255),
+               background=(0, 0, 0, 160)):
+  """A copy of `frame` with `lines` of text on a semi-transparent box at `xy`.
+
+  `lines` is a string (split on newlines) or a sequence of values.
+  """
+  frame = _check_frame(frame)
+  _check_font_size(size)
+  fill, back = _rgba(colour, 'colour'), _rgba(background, 'background')
+  lines = lines.split('\n') if isinstance(lines, str) else [str(l) for l in lines]
+  if not any(lines):
+    return frame.copy()
+  font = _font(size)
+  pad = max(2, int(round(size * 0.3)))
+  spacing = max(1, int(round(size * 0.25)))
+  ascent, line_height = _line_metrics(font)
+  box_width = max(right - left for left, _, right, _ in map(font.getbbox, lines))
+  box_width += 2 * pad
+  box_height = len(lines) * line_height + (len(lines) - 1) * spacing + 2 * pad
+
+  def paint(draw):
+    draw.rectangle([0, 0, box_width - 1, box_height - 1], fill=back)
+    for i, line in enumerate(lines):
+      draw.text((pad, pad + i * (line_height + spacing) - ascent), line, font=font,
+                fill=fill)
+
+  return _blend(frame, (int(xy[0]), int(xy[1])), (box_width, box_height), paint)
+
+
+def label(frame, text, xy, size=13, colour=(0, 0, 0), background=(255, 255, 255, 200)):
+  """A copy of `frame` with a small text tag centred just above pixel `xy`.
+
+  The tag is moved inside the frame where it would stick out.
+  """
+  frame = _check_frame(frame)
+  _check_font_size(size)
+  fill, back = _rgba(colour, 'colour'), _rgba(background, 'background')
+  text = str(text)
+  if not text:
+    return frame.copy()
+  font = _font(size)
+  pad = max(2, int(round(size * 0.25)))
+  ink_left, ink_top, ink_right, _ = font.getbbox(text)
+  box_width = ink_right - ink_left + 2 * pad
+  box_height = _line_metrics(font)[1] + 2 * pad
+  height, width = frame.shape[:2]
+  gap = max(2, int(round(size * 0.3)))
+  left = int(round(xy[0] - box_width / 2))
+  top = int(round(xy[1])) - gap - box_height
+  left = min(max(left, 0), max(width - box_width, 0))
+  top = min(max(top, 0), max(height - box_height, 0))
+
+  def paint(draw):
+    draw.rounded_rectangle([0, 0, box_width - 1, box_height - 1], radius=max(1, pad),
+                           fill=back)
+    draw.text((box_width / 2 - (ink_right - ink_left) / 2 - ink_left, pad - ink_top),
+              text, font=font, fill=fill)
+
+  return _blend(frame, (left, top), (box_width, box_height), paint)
+
+
+def hstack_panel(frame, panel):
+  """`panel` placed right of `frame`; the shorter one is padded with white below."""
+  frame = _check_frame(frame, 'frame')
+  panel = _check_frame(panel, 'panel')
+  height = max(frame.shape[0], panel.shape[0])
+  canvas = np.full((height, frame.shape[1] + panel.shape[1], 3), 255, np.uint8)
+  canvas[:frame.shape[0], :frame.shape[1]] = frame
+  canvas[:panel.shape[0], frame.shape[1]:] = panel
+  return canvas

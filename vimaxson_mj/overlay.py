@@ -57,11 +57,24 @@ def _line_metrics(font):
   return top, bottom - top
 
 
-def _blend(frame, xy, size, paint):
-  """A copy of `frame` with `paint(draw)` blended into the box at `xy` of `size`.
+@functools.lru_cache(maxsize=512)
+def _ink(text, size, fill):
+  """`text` drawn in `fill` on a transparent image of its ink box, and the box's offset.
 
-  `paint` draws on a transparent layer of the box's size, in box coordinates; the
-  part of the box outside the frame is dropped.
+  Cached: the tags and most status lines repeat from frame to frame.
+  """
+  font = _font(size)
+  left, top, right, bottom = font.getbbox(text)
+  strip = Image.new('RGBA', (max(right - left, 1), max(bottom - top, 1)), (0, 0, 0, 0))
+  ImageDraw.Draw(strip).text((-left, -top), text, font=font, fill=fill)
+  return strip, (left, top)
+
+
+def _blend(frame, xy, size, paint):
+  """A copy of `frame` with `paint(layer)` blended into the box at `xy` of `size`.
+
+  `paint` draws on a transparent RGBA layer of the box's size, in box coordinates;
+  the part of the box outside the frame is dropped.
   """
   out = frame.copy()
   x, y = xy
@@ -71,7 +84,7 @@ def _blend(frame, xy, size, paint):
   if right <= left or bottom <= top:
     return out
   layer = Image.new('RGBA', (width, height), (0, 0, 0, 0))
-  paint(ImageDraw.Draw(layer))
+  paint(layer)
   layer = layer.crop((left - x, top - y, right - x, bottom - y))
   base = Image.fromarray(out[top:bottom, left:right], 'RGB').convert('RGBA')
   out[top:bottom, left:right] = np.asarray(
@@ -91,19 +104,18 @@ def text_block(frame, lines, xy=(8, 8), size=14, colour=(255, 255, 255),
   lines = lines.split('\n') if isinstance(lines, str) else [str(l) for l in lines]
   if not any(lines):
     return frame.copy()
-  font = _font(size)
   pad = max(2, int(round(size * 0.3)))
   spacing = max(1, int(round(size * 0.25)))
-  ascent, line_height = _line_metrics(font)
-  box_width = max(right - left for left, _, right, _ in map(font.getbbox, lines))
-  box_width += 2 * pad
+  ascent, line_height = _line_metrics(_font(size))
+  inks = [_ink(line, size, fill) for line in lines if line]
+  rows = [i * (line_height + spacing) for i, line in enumerate(lines) if line]
+  box_width = max(strip.width for strip, _ in inks) + 2 * pad
   box_height = len(lines) * line_height + (len(lines) - 1) * spacing + 2 * pad
 
-  def paint(draw):
-    draw.rectangle([0, 0, box_width - 1, box_height - 1], fill=back)
-    for i, line in enumerate(lines):
-      draw.text((pad, pad + i * (line_height + spacing) - ascent), line, font=font,
-                fill=fill)
+  def paint(layer):
+    ImageDraw.Draw(layer).rectangle([0, 0, box_width - 1, box_height - 1], fill=back)
+    for (strip, (left, top)), row in zip(inks, rows):
+      layer.alpha_composite(strip, (pad + left, pad + row + top - ascent))
 
   return _blend(frame, (int(xy[0]), int(xy[1])), (box_width, box_height), paint)
 
@@ -119,11 +131,10 @@ def label(frame, text, xy, size=13, colour=(0, 0, 0), background=(255, 255, 255,
   text = str(text)
   if not text:
     return frame.copy()
-  font = _font(size)
   pad = max(2, int(round(size * 0.25)))
-  ink_left, ink_top, ink_right, _ = font.getbbox(text)
-  box_width = ink_right - ink_left + 2 * pad
-  box_height = _line_metrics(font)[1] + 2 * pad
+  strip, _ = _ink(text, size, fill)
+  box_width = strip.width + 2 * pad
+  box_height = _line_metrics(_font(size))[1] + 2 * pad
   height, width = frame.shape[:2]
   gap = max(2, int(round(size * 0.3)))
   left = int(round(xy[0] - box_width / 2))
@@ -131,11 +142,10 @@ def label(frame, text, xy, size=13, colour=(0, 0, 0), background=(255, 255, 255,
   left = min(max(left, 0), max(width - box_width, 0))
   top = min(max(top, 0), max(height - box_height, 0))
 
-  def paint(draw):
-    draw.rounded_rectangle([0, 0, box_width - 1, box_height - 1], radius=max(1, pad),
-                           fill=back)
-    draw.text((box_width / 2 - (ink_right - ink_left) / 2 - ink_left, pad - ink_top),
-              text, font=font, fill=fill)
+  def paint(layer):
+    ImageDraw.Draw(layer).rounded_rectangle(
+        [0, 0, box_width - 1, box_height - 1], radius=max(1, pad), fill=back)
+    layer.alpha_composite(strip, (pad, pad))
 
   return _blend(frame, (left, top), (box_width, box_height), paint)
 

@@ -170,12 +170,14 @@ def network_panel(sequence, interaction, width, height, title='Learner networks'
   biggest = max((abs(w) for _, _, w in pairs if w != 0), default=1.0)
   _links(ax, sequence, det_left, det_y, goal_dot, goal_y, biggest)
   _links(ax, interaction, det_right, det_y, out_dot, out_y, biggest)
+  dots = []
   for names, xs, x, align in ((goal_y, [goal_dot], goal_right, 'right'),
                               (det_y, [det_left, det_right], centre, 'center'),
                               (out_y, [out_dot], out_dot + 2 * DOT, 'left')):
     for name, y in names.items():
       ax.text(x, y, name, size=size, color=DARK, ha=align, va='center')
-      ax.scatter(xs, [y] * len(xs), s=(2 * DOT) ** 2, c=DARK, linewidths=0, zorder=3)
+      dots += [(dot_x, y) for dot_x in xs]
+  ax.scatter(*zip(*dots), s=(2 * DOT) ** 2, c=DARK, linewidths=0, zorder=3)
   return _pixels(fig)
 
 

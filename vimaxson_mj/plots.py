@@ -113,6 +113,15 @@ def _links(ax, connections, source_x, source_y, target_x, target_y, biggest):
                                    capstyle='round'))
 
 
+def _title(ax, title, width, height, margin):
+  """Draws `title` centred at the top, shrunk to fit; returns the y below it."""
+  size = float(np.clip(min(width / 16, height / 20), 9, 20))
+  text_width = _text_width(ax.figure, title, size)
+  size = min(size, size * (width - 2 * margin) / max(text_width, 1))
+  ax.text(width / 2, margin, title, size=size, color=DARK, ha='center', va='top')
+  return margin + LINE_SPACING * size + margin
+
+
 def network_panel(sequence, interaction, width, height, title='Learner networks'):
   """The Sequence (detection -> goal) and Interaction (detection -> interaction) nets.
 
@@ -135,11 +144,7 @@ def network_panel(sequence, interaction, width, height, title='Learner networks'
   ax = fig.add_axes((0, 0, 1, 1), xlim=(0, width), ylim=(height, 0))
   ax.set_axis_off()
   margin = max(3, int(min(width, height) * 0.02))
-  size = float(np.clip(min(width / 16, height / 20), 9, 20))
-  size = min(size, size * (width - 2 * margin) / max(_text_width(fig, title, size), 1))
-  ax.text(width / 2, margin, title, size=size, color=DARK, ha='center', va='top')
-  top = margin + LINE_SPACING * size + margin
-
+  top = _title(ax, str(title), width, height, margin)
   pairs = sequence + interaction
   if not pairs:
     ax.text(width / 2, (top + height) / 2, 'no connections yet', color='#6e6e6e',

@@ -50,11 +50,13 @@ from vimaxson_mj import suite
 CASES = ('A', 'B', 'C')
 SCENARIOS = ('default', 'stray-green')
 #: Arenas (wall_layout arguments). 'north-south' (default): the ends on a north-south
-#: line, red discs and agents in the south, beyond the brown end. 'east-west': the ends
+#: line, red discs in a band behind the brown end, agents anywhere in the south. 'east-west': the ends
 #: near the north wall, red discs and agents anywhere outside the corridor (the arena of
 #: the project's earlier releases).
 ARENAS = {
     'north-south': {},
+    # The same with the red discs across the whole south (the previous release's default).
+    'north-south-wide': dict(material_region=layout_lib.WALL_AGENT_REGION),
     'east-west': dict(brown=(-0.9, 1.2), green=(0.9, 1.2), material_region=None,
                       agent_region=None),
     # A 2.4 m square with the north-south plan, ends 0.8 m apart (3 discs at least): for

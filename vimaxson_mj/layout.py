@@ -132,13 +132,17 @@ class Layout:
 #: north-south line, the brown end towards the south where the red material lies, so an
 #: agent carrying red meets the brown end from beyond it and then heads along the line.
 WALL_BROWN, WALL_GREEN = (0.0, -0.2), (0.0, 1.6)
-#: Where the red discs and the agents start: the arena's southern part.
-WALL_MATERIAL_REGION = (-1.9, -1.9, 1.9, -0.6)
+#: Where the red discs lie: a band 1.6 m wide behind the brown end (model choice: with
+#: red across the whole south an agent comes back to brown from the side, 1.4 agent
+#: diameters off the line, and lays the discs near brown askew; README "The arena").
+WALL_MATERIAL_REGION = (-0.8, -1.9, 0.8, -0.6)
+#: Where the agents start: the arena's southern part.
+WALL_AGENT_REGION = (-1.9, -1.9, 1.9, -0.6)
 
 
 def wall_layout(n_red=32, brown=WALL_BROWN, green=WALL_GREEN, n_agents=2,
                 palette=vocabulary.DEFAULT_PALETTE, arena_half_size=2.0,
-                material_region=WALL_MATERIAL_REGION, agent_region=WALL_MATERIAL_REGION,
+                material_region=WALL_MATERIAL_REGION, agent_region=WALL_AGENT_REGION,
                 **kwargs):
   """The wall-building scene of section 5: fixed brown and green ends, scattered red discs.
 

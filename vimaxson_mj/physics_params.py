@@ -26,9 +26,10 @@ class PhysicsParams:
   floor_friction: float = 0.0
   #: N, dry floor friction on each slide axis of a disc once an agent has laid it
   #: (dropped it; the larger of this and floor_friction), until it is picked up again:
-  #: a laid disc is set in place, so agents do not push a wall apart. 0 lays discs as
+  #: above the drive force a laid disc is set in place, so agents do not push a wall
+  #: apart (model choice, measured both ways: README "Laid discs"). 0 lays discs as
   #: loose as the rest.
-  laid_friction: float = 0.0
+  laid_friction: float = 80.0
   disc_mass: float = 0.5            # kg
   drive_force: float = 60.0         # N, bound of an agent's thrust and grip servos
   physics_timestep: float = 0.005   # s, must divide the 0.05 s control step

@@ -198,7 +198,7 @@ def overlay_lines(run):
   if run.learner is not None:
     s = run.learner.state_summary()
     if s['mode'] == 'observe':
-      lines.append(f'learner: observing (pass {run.demonstrations + 1}), '
+      lines.append(f'learner: observing (pass {run.protocol.demonstrations + 1}), '
                    f'goal {s["learning_goal"]}')
     else:
       lines.append(f'learner: {s["own_detection"]} -> {s["goal"] or "wander"}')

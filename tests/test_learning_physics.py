@@ -11,6 +11,7 @@ import vimaxson_mj  # noqa: F401
 import pytest
 
 from vimaxson_mj import experiment
+from vimaxson_mj import protocol
 
 SMALL = experiment.Settings(arena='small', n_red=10, max_steps=8000)
 
@@ -21,7 +22,7 @@ def observed():
   runs = []
   for seed in range(3):
     run = experiment.Run('C', seed, SMALL)
-    while run.phase == 'observe' and run.step_count < 3000:
+    while run.phase is not protocol.Phase.BUILD and run.step_count < 3000:
       run.step()
     runs.append(run)
   return runs
@@ -29,9 +30,10 @@ def observed():
 
 def test_one_observed_pass_gives_figure7(observed):
   for run in observed:
-    assert run.phase == 'build', f'seed {run.seed}: the learner never stopped observing'
-    assert run.demonstrations == 1
-    assert run.figure7_first_pass and experiment.matches_figure7(run.learner)
+    assert run.phase is protocol.Phase.BUILD, \
+        f'seed {run.seed}: the learner never stopped observing'
+    assert run.protocol.demonstrations == 1
+    assert run.protocol.figure7_first_pass and experiment.matches_figure7(run.learner)
     # The teacher laid exactly one disc in the pass, and the learner saw its four events.
     assert int(run.learner.learner.consumed.sum()) == 4
 
@@ -39,10 +41,10 @@ def test_one_observed_pass_gives_figure7(observed):
 def test_the_learner_alone_lays_discs_into_the_wall(observed):
   run = observed[0]     # seed 0; by step 8000 the learners of seeds 0-3 lay 3, 0, 4, 4 discs
   assert not run.world.active[experiment.TEACHER]
-  laid_by_teacher = run.laid_by[experiment.TEACHER]
+  laid_by_teacher = run.drop_log.laid_by[experiment.TEACHER]
   run.run()
-  assert run.laid_by[experiment.TEACHER] == laid_by_teacher    # the teacher was removed
-  assert run.laid_by[experiment.LEARNER] >= 1
+  assert run.drop_log.laid_by[experiment.TEACHER] == laid_by_teacher  # the teacher was removed
+  assert run.drop_log.laid_by[experiment.LEARNER] >= 1
   # It learned its own Policy: an angle weight of the brown goal rose well above its start.
   goal = experiment.goal_valuing(run.learner, 'brown')
   weights = run.learner.figure8(goal, 'brown')

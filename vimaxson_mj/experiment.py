@@ -44,7 +44,9 @@ import numpy as np
 from vimaxson_mj import brain
 from vimaxson_mj import chain
 from vimaxson_mj import layout as layout_lib
+from vimaxson_mj import observers
 from vimaxson_mj import physics_params
+from vimaxson_mj import protocol as protocol_lib
 from vimaxson_mj import suite
 
 CASES = ('A', 'B', 'C')
@@ -205,7 +207,11 @@ def goal_valuing(learner, sense_type):
 
 
 class Run:
-  """One episode of one case: the environment, the teacher and (B, C) the learner."""
+  """One episode of one case: the environment, the teacher and (B, C) the learner.
+
+  The protocol is `protocol.Demonstration`'s phase machine (``run.protocol``); what the
+  run measures is recorded by `observers` watching it (``run.observers``).
+  """
 
   def __init__(self, case, seed, settings=Settings()):
     """Builds the scene and brains for `case` ('A', 'B' or 'C') from `seed`."""
@@ -238,24 +244,19 @@ class Run:
                                         n_unused=settings.n_unused_goals, mode='observe')
     self.timestep = self.env.reset()
     self.step_count = 0
-    self.phase = 'observe' if self.learner else 'build'
+    self.finished_at = None
+    self.commands = [None] * n_agents   # what each brain commanded at the last step
+    self.protocol = protocol_lib.Demonstration(
+        self.learner, settings.repeat_demonstration, matches_figure7)
     self.observe_steps = None
     self.figure7 = None
     self.networks_text = None
-    self.misplaced_drops = 0
-    self.attracted_drops = 0
-    self.laid_by = [0] * self.world.n_agents
-    self.drops = []                # [step, actor, along, offset, joined, coloured-at offset]
-    self._coloured_at = [None] * self.world.n_agents
-    self.misplaced_xy = []
-    self.demonstrations = 0
-    self.figure7_first_pass = None
-    self._pass_events = 0
-    self._restart_pending = False
-    self.finished_at = None
-    self.brown_trace = []          # Figure 8: the 12 weights per brown-learning step
-    self._brown_goal = None
-    self._pass_ended = False
+    self.drop_log = observers.DropLog(n_agents)
+    self.brown_learning = observers.BrownLearning(
+        LEARNER, FIGURE8_STEPS, lambda learner: goal_valuing(learner, 'brown'))
+    self.figure7_networks = observers.Figure7Networks()
+    self.observers = [self.drop_log, self.brown_learning, self.figure7_networks,
+                      observers.FinalFrame()]
 
   @property
   def agents(self):
@@ -265,19 +266,25 @@ class Run:
     return [self.teacher if self.world.active[TEACHER] else None, self.learner]
 
   @property
+  def phase(self):
+    """The protocol's `protocol.Phase` now."""
+    return self.protocol.phase
+
+  @property
   def done(self):
     """Whether the wall is complete or the step budget is spent."""
     return self.finished_at is not None or self.step_count >= self.settings.max_steps
 
   def step(self):
-    """One control step of every agent, and the protocol's phase changes."""
-    obs = self.timestep.observation
+    """One control step of every agent, the protocol's phase changes and the records."""
     n_actions = len(self.task.layout.vocabulary.actions)
-    actions = [agent.act(o) if agent is not None else np.zeros(n_actions)
-               for agent, o in zip(self.agents, obs)]
-    if self._pass_ended:
+    self.commands = [agent.act(o) if agent is not None else None
+                     for agent, o in zip(self.agents, self.timestep.observation)]
+    actions = [np.zeros(n_actions) if c is None else c for c in self.commands]
+    if self.phase in protocol_lib.JUDGED:
       # The learner has now seen the observation holding the teacher's drop.
-      self._end_pass()
+      if self.protocol.judge():
+        self._end_observation()
       if not self.world.active[TEACHER]:
         actions[TEACHER] = np.zeros(n_actions)
     self.timestep = self.env.step(actions)
@@ -285,51 +292,15 @@ class Run:
     self._after_step()
 
   def _after_step(self):
-    """Counts misplaced drops, ends the observed pass, records Figure 8, checks the wall."""
-    world = self.world
-    names = world.vocabulary.interactions
-    drops = [e for e in world.events if names[e.interaction] == 'drop']
-    for e in world.events:
-      if names[e.interaction] == 'colour_brown':
-        self._coloured_at[e.actor] = self._line_coordinates(world.n_discs + e.actor)[1]
-    for e in drops:
-      along, off = self._line_coordinates(e.disc)
-      self.drops.append([self.step_count, e.actor, round(along, 3), round(off, 3),
-                         bool(e.disc in self.task.wall), self._coloured_at[e.actor]])
-      if e.disc in self.task.wall:
-        self.laid_by[e.actor] += 1
-      else:
-        self.misplaced_drops += 1
-        self.misplaced_xy.append(self.world.positions(self.env.physics)[e.disc].copy())
-        strays = self._strays()
-        self.attracted_drops += bool(self._linked(strays, [e.disc])[strays != e.disc].any())
-    if self.phase == 'observe':
-      if self._restart_pending and self.learner.state_summary()['detection'] == 'Null':
-        self._restart_pending = False
-        self.learner.forget_sequence()
-        self._pass_events = 0
-      self._pass_events += sum(e.actor == TEACHER for e in world.events)
-      if any(e.actor == TEACHER for e in drops):
-        self._pass_ended = True
-    if self.learner is not None and self.phase == 'build':
-      self._record_brown_learning()
+    """Follows the protocol, lets the observers record, checks the wall."""
+    names = self.world.vocabulary.interactions
+    teacher = [e for e in self.world.events if e.actor == TEACHER]
+    self.protocol.after_step(len(teacher),
+                             any(names[e.interaction] == 'drop' for e in teacher))
+    for observer in self.observers:
+      observer.after_step(self)
     if self.finished_at is None and self.task.done():
       self.finished_at = self.step_count
-
-  def _end_pass(self):
-    """At a pass's end: stop observing, or (a pass not seen whole) observe another."""
-    self._pass_ended = False
-    self.demonstrations += 1
-    if self.figure7_first_pass is None:
-      self.figure7_first_pass = matches_figure7(self.learner)
-    # Seen whole: every event of the teacher's pass made a learning goal fall.
-    learned = int(self.learner.learner.consumed.sum())
-    missed = self._restart_pending or learned < self._pass_events
-    self._pass_events = 0
-    if missed and self.settings.repeat_demonstration:
-      self._restart_pending = True     # a fresh pass starts when the teacher is in Null
-      return
-    self._end_observation()
 
   def _end_observation(self):
     """The learner stops following and starts imitating; in case C the teacher leaves."""
@@ -337,55 +308,8 @@ class Run:
     self.figure7 = matches_figure7(self.learner)
     self.networks_text = self.learner.networks.describe()
     self.learner.mode = 'imitate'
-    self._brown_goal = goal_valuing(self.learner, 'brown')
     if self.case == 'C':
       self.world.deactivate(self.env.physics, TEACHER)
-    self.phase = 'build'
-
-  def _record_brown_learning(self):
-    """Appends the Figure 8 weights when the brown goal is active and brown in view."""
-    summary = self.learner.state_summary()
-    if self._brown_goal is None or summary['goal'] != self._brown_goal:
-      return
-    vocab = self.task.layout.vocabulary
-    if (len(self.brown_trace) < FIGURE8_STEPS
-        and self.timestep.observation[LEARNER]['vision'][vocab.vision_slice('brown')].any()):
-      self.brown_trace.append(self.learner.figure8(self._brown_goal, 'brown'))
-
-  def _line_coordinates(self, obj):
-    """(along, across) of object `obj` on the end-to-end line: along as a fraction of the
-    ends' distance from the green end, across (signed) in agent diameters."""
-    ends = self.task.ends_xy(self.env.physics)[::-1]              # green, brown
-    xy = self.world.positions(self.env.physics)[obj]
-    axis = ends[1] - ends[0]
-    along = float((xy - ends[0]) @ axis / (axis @ axis))
-    across = float(chain.offsets(xy, ends)[0])
-    return along, round(across / (2 * self.task.layout.agent_radius), 3)
-
-  def _strays(self):
-    """Indices of the resting green material discs that are not in the wall."""
-    world, v = self.world, self.world.vocabulary
-    green = v.sense_type_index('green')
-    material = np.array([d.kind == 'material' for d in world.discs])
-    ok = material & (world.types[:world.n_discs] == green)
-    ok[self.task.wall] = False
-    ok[world.held[world.held >= 0]] = False
-    return np.flatnonzero(ok)
-
-  def _linked(self, discs, of):
-    """(len(discs),) bool: which of `discs` are linked (chain.links) to any disc of `of`."""
-    xy = self.world.positions(self.env.physics)
-    both = np.concatenate([discs, of]).astype(int)
-    linked = chain.links(xy[both], self.world.radius[both])
-    return linked[:len(discs), len(discs):].any(axis=1)
-
-  def largest_stray_chain(self):
-    """The most misplaced green discs linked together now (a runaway chain if large)."""
-    strays = self._strays()
-    if not len(strays):
-      return 0
-    xy = self.world.positions(self.env.physics)[strays]
-    return max(chain.group_sizes(chain.links(xy, self.world.radius[strays])))
 
   def run(self, on_step=None, stop_at_wall=True):
     """Steps until done (or, with `stop_at_wall` false, until max_steps); returns the result.
@@ -402,37 +326,14 @@ class Run:
 
   def result(self):
     """The RunResult of the run so far."""
-    physics, world, lay = self.env.physics, self.world, self.task.layout
-    xy = world.positions(physics)
-    ends = self.task.ends_xy(physics)
-    wall_xy = xy[self.task.wall]
-    final = [[_round(x), _round(y), lay.palette[t] if t < len(lay.palette) else None,
-              d.kind] for d, (x, y), t in zip(world.discs, xy, world.types)]
-    return RunResult(
-        case=self.case, seed=self.seed, steps=self.finished_at, steps_run=self.step_count,
-        wall_discs=len(self.task.wall), complete=bool(self.task.complete),
-        straightness=chain.straightness(wall_xy, ends, 2 * lay.agent_radius),
-        misplaced_drops=self.misplaced_drops, attracted_drops=self.attracted_drops,
-        laid_by=list(self.laid_by), drops=[list(d) for d in self.drops],
-        largest_stray_chain=self.largest_stray_chain(), figure7=self.figure7,
-        networks=self.networks_text, observe_steps=self.observe_steps,
-        demonstrations=self.demonstrations or None,
-        figure7_first_pass=self.figure7_first_pass,
-        wall_xy=_points(wall_xy), ends=_points(ends), misplaced_xy=_points(self.misplaced_xy),
-        final_discs=final, arena_half_size=lay.arena_half_size,
-        disc_radius=lay.disc_radius, agent_radius=lay.agent_radius,
-        brown_goal=self._brown_goal,
-        brown_trace=np.round(self.brown_trace[:FIGURE8_STEPS], 5).tolist())
-
-
-def _round(x):
-  """A coordinate for JSON: a float rounded to 0.1 mm."""
-  return round(float(x), 4)
-
-
-def _points(xy):
-  """A list of [x, y] rounded for JSON."""
-  return [[_round(a), _round(b)] for a, b in np.reshape(np.asarray(xy, dtype=float), (-1, 2))]
+    fields = dict(case=self.case, seed=self.seed, steps=self.finished_at,
+                  steps_run=self.step_count, figure7=self.figure7,
+                  networks=self.networks_text, observe_steps=self.observe_steps,
+                  demonstrations=self.protocol.demonstrations or None,
+                  figure7_first_pass=self.protocol.figure7_first_pass)
+    for observer in self.observers:
+      fields.update(observer.fields(self))
+    return RunResult(**fields)
 
 
 def figure8_trace(seed, settings=Settings(), max_steps=60000):
@@ -444,6 +345,6 @@ def figure8_trace(seed, settings=Settings(), max_steps=60000):
   """
   run = Run('C', seed, dataclasses.replace(settings, max_steps=max_steps,
                                            wall_length=settings.n_red))
-  while run.step_count < max_steps and len(run.brown_trace) < FIGURE8_STEPS:
+  while run.step_count < max_steps and len(run.brown_learning.trace) < FIGURE8_STEPS:
     run.step()
-  return np.array(run.brown_trace), run._brown_goal, run
+  return np.array(run.brown_learning.trace), run.brown_learning.goal, run

@@ -1,8 +1,8 @@
 """Per-run metrics of a fidelity study, measured by watching a `experiment.Run`.
 
 `Metrics(run)` is an ``on_step`` observer: it reads the run's public state after every
-control step (and wraps the brains' ``act`` to see the commands they gave) without
-taking part in the run, so a measured run steps exactly as an unmeasured one.
+control step (the commands the brains gave from ``run.commands``) without taking part
+in the run, so a measured run steps exactly as an unmeasured one.
 
 * **wall damage** - discs that were in the wall (``task.wall``: linked to an end) after
   some step and later are not, counted once per disc; a link broken near an end takes
@@ -26,27 +26,14 @@ class Metrics:
   """Watches one Run step by step; `summary()` gives the metrics so far."""
 
   def __init__(self, run):
-    """Starts watching `run` (before its first step) and wraps its brains' act."""
+    """Starts watching `run` (before its first step)."""
     self.run = run
-    self._commands = {}
-    for index, agent in enumerate(a for a in (run.teacher, run.learner) if a is not None):
-      self._wrap(agent, index)
     self._ever_laid = set()
     self._damaged = set()
     self._grasps = {}              # agent -> [disc, distance at pick-up, failed]
     self.grip_failures = 0
     self._turn_err, self._forward_err = [], []
     self._pose = self._agent_pose()
-
-  def _wrap(self, agent, index):
-    """Makes `agent.act` record the motion it commands for agent `index`."""
-    act = agent.act
-
-    def recording_act(observation):
-      action = act(observation)
-      self._commands[index] = np.asarray(action, dtype=float)[:3].copy()
-      return action
-    agent.act = recording_act
 
   def _agent_pose(self):
     """(positions (A, 2), headings (A,)) of the agents now."""
@@ -59,7 +46,6 @@ class Metrics:
     self._track_wall()
     self._track_grips()
     self._track_commands()
-    self._commands.clear()
 
   def _track_wall(self):
     """Discs that left the wall after being laid."""
@@ -90,10 +76,11 @@ class Metrics:
     old_xy, old_heading = self._pose
     self._pose = new_xy, new_heading = self._agent_pose()
     unit = motion.unit_length(self.run.task.layout.agent_radius)
-    for a, command in self._commands.items():
-      if not world.active[a]:
+    for a, command in enumerate(self.run.commands):
+      if command is None or not world.active[a]:
         continue
-      turn_cmd, forward_cmd = motion.net_motion(motion.clip_command(command))
+      turn_cmd, forward_cmd = motion.net_motion(
+          motion.clip_command(np.asarray(command, dtype=float)[:3]))
       turn = np.angle(np.exp(1j * (new_heading[a] - old_heading[a])))
       mid = old_heading[a] + turn / 2
       forward = (new_xy[a] - old_xy[a]) @ np.array([np.cos(mid), np.sin(mid)]) / unit

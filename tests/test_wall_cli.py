@@ -10,6 +10,9 @@ import numpy as np
 import pytest
 
 from tasks import wall
+from vimaxson_mj import experiment
+from vimaxson_mj import video as video_lib
+from vimaxson_mj import wall_report
 
 
 def _error(capsys, argv):
@@ -71,7 +74,8 @@ def test_cut_short_run_still_writes_video_and_results(tmp_path, capsys):
              '--json', str(result), '--quiet'])
   frames = list(imageio.v3.imiter(str(video)))
   assert len(frames) == 7                       # steps 0, 10, ..., 60
-  assert frames[0].shape == (wall.VIDEO_SIZE, wall.VIDEO_SIZE + wall.PANEL_WIDTH, 3)
+  size = video_lib.VIDEO_SIZE
+  assert frames[0].shape == (size, size + video_lib.PANEL_WIDTH, 3)
   assert all(f.std() > 10 for f in frames)
   doc = json.loads(result.read_text())
   assert doc['cases']['B']['steps'] == [None]
@@ -85,6 +89,22 @@ def test_runs_in_workers_match_runs_in_process(tmp_path):
   wall.main(argv + ['--workers', '1', '--json', str(a)])
   wall.main(argv + ['--workers', '2', '--json', str(b)])
   assert json.loads(a.read_text())['cases'] == json.loads(b.read_text())['cases']
+
+
+def test_out_draws_from_the_runs_without_simulating_again(tmp_path, monkeypatch):
+  made = []
+
+  class CountedRun(experiment.Run):
+    def __init__(self, *args, **kwargs):
+      made.append(args[:2])
+      super().__init__(*args, **kwargs)
+  monkeypatch.setattr(experiment, 'Run', CountedRun)
+  out = tmp_path / 'out'
+  wall.main(['--case', 'C', '--max-steps', '1500', '--quiet', '--workers', '1',
+             '--out', str(out)])
+  assert made == [('C', 0)]
+  assert (out / 'figure7.png').exists() and (out / 'figure10.png').exists()
+  assert 'after 1 observed pass(es)' in (out / 'figure7.txt').read_text()
 
 
 def test_json_is_strict_for_a_single_run(tmp_path):
@@ -102,7 +122,7 @@ def test_figure8_summary_counts_the_paper_claims():
   flat_mf = trace.copy()
   rising_mf = trace.copy()
   rising_mf[:, 5] = ramp                                          # BDL->MF rises
-  lines = wall.figure8_summary([flat_mf, rising_mf, trace[:100]])
+  lines = wall_report.figure8_summary([flat_mf, rising_mf, trace[:100]])
   assert lines[0].startswith('Figures 8-9 over 3 seeds (2 reach learning step 250, 2 reach')
   assert 'two largest of the 12 in 2 of 2' in lines[1]
   assert 'both above 0.9 in 2 of 2' in lines[2]

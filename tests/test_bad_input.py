@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from dm_control.rl import control
 
+from vimaxson_mj import building
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import mjcf_files
 from vimaxson_mj import render
 from vimaxson_mj import suite
-from vimaxson_mj import wall
 
 
 @pytest.fixture
@@ -25,13 +25,13 @@ def xml_copy(tmp_path):
 def test_missing_mjcf_file_named(xml_copy):
   os.remove(xml_copy / 'disc.xml')
   with pytest.raises(FileNotFoundError, match='disc.xml'):
-    wall.WallBuilding(xml_dir=str(xml_copy))
+    building.WallBuilding(xml_dir=str(xml_copy))
 
 
 def test_malformed_mjcf_file_named(xml_copy):
   (xml_copy / 'agent.xml').write_text('<mujoco model="agent"><worldbody><body>')
   with pytest.raises(ValueError, match='malformed MJCF file .*agent.xml'):
-    wall.WallBuilding(xml_dir=str(xml_copy))
+    building.WallBuilding(xml_dir=str(xml_copy))
 
 
 def test_unknown_colour_in_layout():

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from vimaxson_mj import figures
+from vimaxson_mj import weight_figures
 
 ENDS = [[-0.9, 1.2], [0.9, 1.2]]          # brown, green
 WALL = [[0.74 - 0.16 * i, 1.2] for i in range(9)]  # chain order, from the green end
@@ -173,27 +174,27 @@ def _traces(lengths):
 
 def test_figures8_9_write_both_pngs(tmp_path):
   p8, p9 = str(tmp_path / 'f8.png'), str(tmp_path / 'f9.png')
-  assert figures.figures8_9(p8, p9, _traces([1800, 1200, 200])) == (p8, p9)
+  assert weight_figures.figures8_9(p8, p9, _traces([1800, 1200, 200])) == (p8, p9)
   for path in (p8, p9):
     image = _rgb(path)
     assert image.shape[:2] == (630, 1500)
     assert _colour_count(image) > 50
     # All four sensor colours appear (the lines), in every figure.
-    for colour, _ in figures.SENSOR_STYLES:
+    for colour, _ in weight_figures.SENSOR_STYLES:
       assert (np.abs(image - _hex(colour)).max(axis=2) <= 10).sum() > 100
 
 
 def test_figures8_9_titles_spans_and_medians(tmp_path):
   traces = _traces([1800, 1200, 200])
-  fig8 = figures._weights_figure(traces, 1, 250, 'Figure 8', '')
-  fig9 = figures._weights_figure(traces, 251, 1800, 'Figure 9', '')
+  fig8 = weight_figures._weights_figure(traces, 1, 250, 'Figure 8', '')
+  fig9 = weight_figures._weights_figure(traces, 251, 1800, 'Figure 9', '')
   texts8 = '\n'.join(t.get_text() for t in fig8.texts)
   texts9 = '\n'.join(t.get_text() for t in fig9.texts)
   assert 'Figure 8: learning steps 1-250' in texts8
   assert 'Figure 9: learning steps 251-1800' in texts9
   assert '3 seeds' in texts8 and '2 of 3 seeds reach step 250' in texts8
   assert '1 of 3 seeds reach step 1800' in texts9
-  assert figures.FOOTNOTE in texts8 and figures.FOOTNOTE in texts9
+  assert weight_figures.FOOTNOTE in texts8 and weight_figures.FOOTNOTE in texts9
   tl, mf, tr = fig8.axes
   assert tl.get_ylim() == (-1.05, 1.05) and tl.get_xlim() == (1, 250)
   assert fig9.axes[0].get_xlim() == (251, 1800)
@@ -207,12 +208,13 @@ def test_figures8_9_titles_spans_and_medians(tmp_path):
   for fig in (fig8, fig9):
     for ax in fig.axes:
       styles = [(l.get_color(), l.get_linestyle()) for l in ax.get_lines()[:4]]
-      assert styles == list(figures.SENSOR_STYLES)
+      assert styles == list(weight_figures.SENSOR_STYLES)
 
 
 def test_figures8_9_one_short_trace_skips_figure_9(tmp_path):
   p8, p9 = tmp_path / 'f8.png', tmp_path / 'f9.png'
-  out = figures.figures8_9(str(p8), str(p9), _traces([120]), goal_names=['g3'], seeds=[7])
+  out = weight_figures.figures8_9(str(p8), str(p9), _traces([120]), goal_names=['g3'],
+                                  seeds=[7])
   assert out == (str(p8), None)
   assert p8.exists() and not p9.exists()
 
@@ -226,5 +228,5 @@ def test_figures8_9_one_short_trace_skips_figure_9(tmp_path):
 ])
 def test_figures8_9_bad_input(tmp_path, kwargs, message):
   with pytest.raises(ValueError, match=message):
-    figures.figures8_9(str(tmp_path / 'a.png'), str(tmp_path / 'b.png'), **kwargs)
+    weight_figures.figures8_9(str(tmp_path / 'a.png'), str(tmp_path / 'b.png'), **kwargs)
   assert not (tmp_path / 'a.png').exists()

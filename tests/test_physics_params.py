@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from vimaxson_mj import building
 from vimaxson_mj import motion
 from vimaxson_mj import physics_params
-from vimaxson_mj import wall
 from world_scenes import small_layout
 
 
@@ -61,7 +61,7 @@ def test_sensor_noise_is_seeded(make_scene):
 @pytest.mark.parametrize('name', ['physics_params', 'physics'])
 def test_wall_task_takes_the_params_by_name_and_former_name(name):
   params = physics_params.PhysicsParams(physics_timestep=0.01, mode='ideal')
-  task = wall.WallBuilding(**{name: params})
+  task = building.WallBuilding(**{name: params})
   assert task.scene.physics_params is params
   assert task.world.physics_params is params
   assert task.physics_steps_per_control_step == 5

@@ -5,8 +5,8 @@ import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control load
 import numpy as np
 from dm_control import composer
 
+from vimaxson_mj import building
 from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import wall
 
 
 def small_layout(extra=(), n_agents=1, n_red=2, **kwargs):
@@ -24,7 +24,7 @@ class Stage:
   """A wall environment with helpers to place things and act (not `scene.Scene`, the MJCF)."""
 
   def __init__(self, layout, seed=0, **task_kwargs):
-    self.task = wall.WallBuilding(layout=layout, **task_kwargs)
+    self.task = building.WallBuilding(layout=layout, **task_kwargs)
     self.env = composer.Environment(self.task, random_state=seed,
                                     strip_singleton_obs_buffer_dim=True)
     self.timestep = self.env.reset()

@@ -1,7 +1,7 @@
 """The completed wall of section 5 as geometry: a chain of discs that joins the two ends.
 
 The paper's wall "grows from one end toward the other" and Figure 10 shows "completed
-walls". Here (model choice) the wall is the set of *laid* discs (see `wall.py`) that are
+walls". Here (model choice) the wall is the set of *laid* discs (see `building.py`) that are
 linked, disc to disc, to an end marker, two discs being linked when their surfaces are
 at most ``tolerance`` apart (default `JOIN_TOLERANCE`, a quarter of a disc diameter).
 The wall is *complete* when such links join one end marker to the other. All functions

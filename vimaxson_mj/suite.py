@@ -10,8 +10,8 @@ other task kwargs go to the task's constructor, ``environment_kwargs`` to
 from dm_control import composer
 from dm_control.rl import control
 
+from vimaxson_mj import building
 from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import wall
 
 DEFAULT_TIME_LIMIT = 600.0  # seconds of simulated time = 12000 control steps.
 
@@ -19,7 +19,7 @@ DEFAULT_TIME_LIMIT = 600.0  # seconds of simulated time = 12000 control steps.
 def _wall(n_agents=2, **kwargs):
   """Section 5's wall with one or two agents."""
   kwargs.setdefault('layout', layout_lib.wall_layout(n_agents=n_agents))
-  return wall.WallBuilding(**kwargs)
+  return building.WallBuilding(**kwargs)
 
 
 def _wall_solo(**kwargs):

@@ -171,6 +171,7 @@ def write_figures(out, doc, traces, figure7):
   """The table, Figures 7-10 and the Figures 8-9 CSV into `out`, drawn from the run
   records (`figure7`: {(case, seed): the run's `observers.Figure7Networks` record})."""
   from vimaxson_mj import figures
+  from vimaxson_mj import weight_figures
   os.makedirs(out, exist_ok=True)
   with open(os.path.join(out, 'table.md'), 'w') as f:
     f.write(table(doc) + '\n\n' + '\n'.join(drop_geometry(doc)) + '\n')
@@ -193,10 +194,10 @@ def write_figures(out, doc, traces, figure7):
     for seed, goal, trace in kept:
       for i, row in enumerate(trace):
         w.writerow([case, seed, goal, i + 1] + [f'{x:.5f}' for x in row])
-  figures.figures8_9(os.path.join(out, 'figure8.png'),
-                     os.path.join(out, 'figure9.png'),
-                     [t for _, _, t in kept], goal_names=[g for _, g, _ in kept],
-                     seeds=[s for s, _, _ in kept])
+  weight_figures.figures8_9(os.path.join(out, 'figure8.png'),
+                            os.path.join(out, 'figure9.png'),
+                            [t for _, _, t in kept], goal_names=[g for _, g, _ in kept],
+                            seeds=[s for s, _, _ in kept])
   summary = '\n'.join(figure8_summary([t for _, _, t in kept]))
   print(summary)
   with open(os.path.join(out, 'table.md'), 'a') as f:

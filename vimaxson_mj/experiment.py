@@ -9,15 +9,11 @@ Protocol (docs/readings.md, "The experiment"):
 * **C** - as B, but when the observed pass ends the teacher is removed and the learner
   finishes the wall alone.
 
-A physical follower cannot always keep the teacher in view (the teacher may turn back
-and pass it closer than it can turn). With ``Settings.repeat_demonstration`` (the
-default) the experimenter therefore repeats the demonstration when the learner missed
-any of the teacher's events in a pass (fewer of its learning goals fell than the teacher
-performed events): at the teacher's drop the learner's sequence learning is cleared
-once the teacher is next seen in the Null state, and it observes the next pass afresh,
-until it has seen one pass whole. ``RunResult.demonstrations`` counts the passes shown;
-``figure7_first_pass`` says whether the first pass alone gave the Figure 7 table of
-docs/readings.md.
+A physical follower cannot always keep the teacher in view, so with
+``Settings.repeat_demonstration`` (the default) a pass the learner did not see whole is
+shown again (`protocol`: the phase machine and its reading of "seen whole").
+``RunResult.demonstrations`` counts the passes shown; ``figure7_first_pass`` says
+whether the first pass alone gave the Figure 7 table of docs/readings.md.
 
 Time to build counts control steps from the episode's start until the wall is complete:
 its discs join the green end to the brown one (`chain.Wall`), or, with
@@ -25,9 +21,9 @@ its discs join the green end to the brown one (`chain.Wall`), or, with
 measures the wall's geometry (straightness, chain order), misplaced drops (a drop that
 did not join the wall), how many of them landed linked to an earlier misplaced disc (a
 stray chain growing: section 6.1's second failure feeding itself), and the wall drops of
-each agent. A `Run` owns one environment and the brains; `Run.step` advances one control
-step, so a recorder (``tasks.wall``'s video) can watch between steps without taking part
-in them.
+each agent, through `observers`. A `Run` owns one environment and the brains;
+`Run.step` advances one control step, so a recorder (``tasks.wall``'s video) can watch
+between steps without taking part in them.
 
 Model choices recorded in `Settings` (README "The experiment"): the arena (``ARENAS``);
 exploration noise on the turns only (``exploration='turns'``), chosen over noise on all
@@ -47,6 +43,7 @@ from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import observers
 from vimaxson_mj import physics_params
 from vimaxson_mj import protocol as protocol_lib
+from vimaxson_mj import records
 from vimaxson_mj import suite
 
 CASES = ('A', 'B', 'C')
@@ -136,44 +133,8 @@ def scene_layout(settings, n_agents):
   return lay
 
 
-@dataclasses.dataclass
-class RunResult:
-  """What one run measured."""
-
-  case: str
-  seed: int
-  steps: Optional[int]            # time to build; None when not finished in max_steps
-  steps_run: int
-  wall_discs: int
-  complete: bool                  # the wall joins the two ends
-  straightness: Optional[float]   # RMS distance of wall discs from the line, agent diameters
-  misplaced_drops: int            # drops of a disc that did not join the wall
-  attracted_drops: int            # misplaced drops that landed linked to a misplaced disc
-  laid_by: list                   # drops that joined the wall, per agent (teacher, learner)
-  #: Every drop: [step, actor, along the line from green (fraction), across it (agent
-  #: diameters, signed), joined the wall, the actor's offset from the line when it last
-  #: coloured its disc brown (agent diameters; None if it never did)].
-  drops: list
-  largest_stray_chain: int        # most misplaced green discs linked together at the end
-  figure7: Optional[bool]         # learner's networks after observation == Figure 7 table
-  networks: Optional[str]         # the learner's Sequence/Interaction/Value, as text
-  observe_steps: Optional[int]    # steps until the learner stopped observing
-  demonstrations: Optional[int]   # passes shown until one was seen whole
-  figure7_first_pass: Optional[bool]  # the first pass alone gave the Figure 7 table
-  wall_xy: list = dataclasses.field(default_factory=list)    # chain order, green end first
-  ends: list = dataclasses.field(default_factory=list)       # brown, green (x, y)
-  misplaced_xy: list = dataclasses.field(default_factory=list)  # where misplaced drops fell
-  final_discs: list = dataclasses.field(default_factory=list)   # [x, y, colour, kind]
-  arena_half_size: float = 0.0
-  disc_radius: float = 0.0
-  agent_radius: float = 0.0
-  brown_goal: Optional[str] = None   # the learner's goal that learned to approach brown
-  #: Figures 8-9: the 12 weights at each of its first FIGURE8_STEPS learning steps.
-  brown_trace: list = dataclasses.field(default_factory=list)
-
-  def as_dict(self):
-    """A JSON-ready dict."""
-    return dataclasses.asdict(self)
+#: What one run measured (its fields are filled by the Run and its observers).
+RunResult = records.RunResult
 
 
 def canonical_networks(learner):

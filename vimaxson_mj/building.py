@@ -17,9 +17,9 @@ from dm_control import composer
 from dm_env import specs
 
 from vimaxson_mj import chain as chain_lib
+from vimaxson_mj import contract
 from vimaxson_mj import drives
 from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import motion
 from vimaxson_mj import physics_params as physics_params_lib
 from vimaxson_mj import scene as scene_lib
 from vimaxson_mj import vocabulary
@@ -72,9 +72,7 @@ class WallBuilding(composer.Task):
     self._radius = np.array([d.radius for d in self.scene.discs])
     self._action_spec = specs.BoundedArray(
         shape=(len(v.actions),), dtype=np.float64, name='action',
-        minimum=np.zeros(len(v.actions)),
-        maximum=np.r_[motion.MAX_TURN_DEG, motion.MAX_TURN_DEG, motion.MAX_FORWARD_UNITS,
-                      np.ones(len(v.actions) - 3)])
+        minimum=np.zeros(len(v.actions)), maximum=contract.action_maximum(v))
 
   def _marker_index(self, colour):
     """Disc index of the marker of `colour`."""

@@ -4,6 +4,7 @@ import dataclasses
 
 from dm_control.composer.observation import observable
 
+from vimaxson_mj import contract
 from vimaxson_mj import drives
 from vimaxson_mj import entities
 from vimaxson_mj import motion
@@ -36,7 +37,7 @@ class Scene:
                                  control_timestep, drive_params,
                                  physics_params=physics_params)
     for a, agent in enumerate(self.agents):
-      for key in world_lib.OBSERVATION_KEYS:
+      for key in contract.OBSERVATION_KEYS:
         agent.observables.add_observable(key, observable.Generic(self._sense(a, key)))
 
   def _add_agents(self, control_timestep, xml_dir):

@@ -17,8 +17,7 @@ Objects are numbered discs first (layout order), then agents; "M" is their count
 """
 
 from vimaxson_mj.world.discotech import World
-from vimaxson_mj.world.sensing import OBSERVATION_KEYS
 from vimaxson_mj.world.sensing import Senses
 from vimaxson_mj.world.state import Event
 
-__all__ = ('World', 'Senses', 'Event', 'OBSERVATION_KEYS')
+__all__ = ('World', 'Senses', 'Event')

@@ -34,11 +34,6 @@ class Senses:
   bearing: np.ndarray           # (A, M) bearings, radians CCW from each heading
 
 
-OBSERVATION_KEYS = ('vision', 'touching', 'holding', 'carry_bump', 'events', 'emotes',
-                    'others_touching', 'others_holding', 'others_carry_bump',
-                    'others_visible', 'body', 'performed')
-
-
 class Sensing:
   """Synthesises and caches the senses of every agent."""
 

@@ -1,0 +1,82 @@
+"""The contract between the world and a brain: one agent's observation and action.
+
+The world's sensing fills these keys (`world.sensing`, the scene's observables), the
+brain's adapter reads them (`brain.adapter`) and the task's action spec bounds the
+action; each takes the keys, shapes and action layout from here.
+
+V = ``Vocabulary(palette, n_agents)``, T = len(V.sense_types), I = len(V.interactions), N = V.n_agents). The
+environment's observation is a list with one dict per agent (in the wall task agent 0 is
+the teacher, agent 1 the learner). Each dict holds float64 arrays:
+
+==================================================  ============  ==============================
+key                                                 shape         meaning
+==================================================  ============  ==============================
+``vision``                                          (4*T,)        bilateral vision sensors in
+                                                                  ``V.vision_sensors`` order
+                                                                  (type-major; DL, AL, DR, AR).
+                                                                  Distance = clip(1 - gap /
+                                                                  range, 0, 1), gap = surface
+                                                                  to surface (1 at contact);
+                                                                  angle = 1 - abs(bearing)/90;
+                                                                  both 0 when no object of the
+                                                                  type is in that half (left =
+                                                                  bearing > 0, right <= 0, only
+                                                                  abs(bearing) <= 90 seen);
+                                                                  closest object per half; type
+                                                                  ``agent`` sees other agents.
+``touching``                                        (T,)          1 per type the body touches
+                                                                  (a held disc does not count)
+``holding``                                         (T,)          one-hot of the held disc's
+                                                                  type, 0 when holding nothing
+``carry_bump``                                      (T,)          1 per type the held disc
+                                                                  touches (not its holder)
+``events``                                          (N, I, T)     events seen this step:
+                                                                  [actor, interaction, type of
+                                                                  the object after it] = 1; own
+                                                                  always, others' only with the
+                                                                  object in the field of view
+``emotes``                                          (N, 2)        grin / grimace of agent n seen
+                                                                  this step
+``others_touching/holding/carry_bump``              (N, T) each   tactile state of every agent,
+                                                                  zero rows for agents not in
+                                                                  view; own row = own state
+``others_visible``                                  (N,)          1 where agent n is in view
+                                                                  (own row 1)
+``body``                                            (3,)          hunger, thirst, pain in [0, 1]
+``performed``                                       (I + 2,)      own interactions and emotes
+                                                                  performed on the last step
+==================================================  ============  ==============================
+
+Action (per agent): float vector of length ``len(V.actions)``: [turn_left deg in 0..4,
+turn_right deg in 0..4, move_forward units in 0..4], then one trigger per interaction and
+emote (fires when > 0.5). Motion model: net turn = TL - TR (degrees, counter-clockwise
+positive), forward = MF + 0.1 * (TL + TR) units.
+"""
+
+import numpy as np
+
+from vimaxson_mj import motion
+
+OBSERVATION_KEYS = ('vision', 'touching', 'holding', 'carry_bump', 'events', 'emotes',
+                    'others_touching', 'others_holding', 'others_carry_bump',
+                    'others_visible', 'body', 'performed')
+#: The keys a brain perceives: all but ``performed`` (the world's record of the last step).
+PERCEPT_KEYS = OBSERVATION_KEYS[:-1]
+#: Upper bounds of an action's motion part: turn_left, turn_right (deg), move_forward
+#: (units); every bound below is 0.
+MOTION_LIMITS = (motion.MAX_TURN_DEG, motion.MAX_TURN_DEG, motion.MAX_FORWARD_UNITS)
+
+
+def observation_shapes(vocabulary):
+  """{key: shape} of one agent's observation, in OBSERVATION_KEYS order."""
+  t, i, n = len(vocabulary.sense_types), len(vocabulary.interactions), vocabulary.n_agents
+  return {
+      'vision': (4 * t,), 'touching': (t,), 'holding': (t,), 'carry_bump': (t,),
+      'events': (n, i, t), 'emotes': (n, 2), 'others_touching': (n, t),
+      'others_holding': (n, t), 'others_carry_bump': (n, t), 'others_visible': (n,),
+      'body': (3,), 'performed': (i + 2,)}
+
+
+def action_maximum(vocabulary):
+  """Upper bounds of one agent's action: the motion limits, then 1 for every trigger."""
+  return np.r_[MOTION_LIMITS, np.ones(len(vocabulary.actions) - len(MOTION_LIMITS))]

@@ -27,16 +27,7 @@ learning; on a tie the goal later in the bank wins, so a goal the Sequence Netwo
 (activation 1) beats a drive that has saturated at 1 (the world's hunger reaches 1 after
 8000 steps) — otherwise a learner stops learning its sequence goals once hungry.
 
-Exploration noise (model choice; the paper describes none): before the maximally
-responding output is chosen (the output credited by Policy learning) and the outputs are
-clipped and scaled to the action, ``noise`` x U(0, 1) is added to the motion outputs that
-``Params.exploration`` names: ``'all'`` (default) Turn_Left, Turn_Right and Move_Forward
-alike, so any of the three can win the credit and learning, not the noise, decides which
-rise (docs/readings.md); ``'turns'`` Turn_Left and Turn_Right only (the earlier rule, kept
-for comparison: Move_Forward then wins the credit only if its own output beats both noisy
-turns, which with small weights it almost never does, so its weights cannot rise and
-Figure 9's finding is built in); ``'none'`` no noise. Amplitude: learner 1.0 (up to 4
-degrees or 4 units), teacher 0.05.
+Exploration noise (model choice; the paper describes none): ``exploration``.
 """
 
 import dataclasses
@@ -44,10 +35,9 @@ import dataclasses
 import numpy as np
 
 from vimaxson_mj.brain import adapter as adapter_lib
-from vimaxson_mj.brain import detection as detection_lib
+from vimaxson_mj.brain import exploration as exploration_lib
 from vimaxson_mj.brain import follow as follow_lib
-from vimaxson_mj.brain import interaction as interaction_lib
-from vimaxson_mj.brain import models as models_lib
+from vimaxson_mj.brain import networks as networks_lib
 from vimaxson_mj.brain import nodes as nodes_lib
 from vimaxson_mj.brain import policy as policy_lib
 from vimaxson_mj.brain import sequence as sequence_lib
@@ -58,11 +48,13 @@ from vimaxson_mj.brain import wander as wander_lib
 MODES = ('observe', 'imitate', 'perform')
 GOAL_ACTIVE = 0.05
 IDLE_OUTPUT = 0.01
-LEARNER_NOISE = 1.0
-TEACHER_NOISE = 0.05
+LEARNER_NOISE = exploration_lib.LEARNER_NOISE
+TEACHER_NOISE = exploration_lib.TEACHER_NOISE
 INITIAL_POLICY_MAX = 0.1
-#: Exploration rules: which motion outputs (TL, TR, MF) get exploration noise.
-EXPLORATION = {'all': (0, 1, 2), 'turns': (0, 1), 'none': ()}
+EXPLORATION = exploration_lib.EXPLORATION
+explored_outputs = exploration_lib.explored_outputs
+explore = exploration_lib.explore
+Networks = networks_lib.Networks
 
 
 @dataclasses.dataclass
@@ -81,31 +73,6 @@ class Params:
     explored_outputs(self.exploration)
 
 
-class Networks:
-  """The seven networks of Figure 1 plus the follow-the-teacher network, by name."""
-
-  NAMES = ('policy', 'value', 'detection', 'interaction', 'sequence', 'interaction_model',
-           'detection_model')
-
-  def __init__(self, nodes, policy=None):
-    """Fresh networks over `nodes`: learned ones zero (or the given Policy weights)."""
-    self.policy = policy_lib.Policy(nodes, policy)
-    self.value = value_lib.Value(nodes)
-    self.detection = detection_lib.Detection(nodes)
-    self.interaction = interaction_lib.Interaction(nodes)
-    self.sequence = sequence_lib.Sequence(nodes)
-    self.interaction_model = models_lib.InteractionModel(nodes)
-    self.detection_model = models_lib.DetectionModel(nodes)
-
-  def __iter__(self):
-    """Iterates over (name, network) pairs."""
-    return ((n, getattr(self, n)) for n in self.NAMES)
-
-  def describe(self):
-    """Text listing of the learned networks' non-zero weights (Figure 7; Policy omitted)."""
-    return '\n'.join(getattr(self, n).describe() for n in ('sequence', 'interaction', 'value'))
-
-
 class Agent:
   """One agent's brain: networks, mode, and the per-step state of its learning rules."""
 
@@ -116,7 +83,7 @@ class Agent:
     self.nodes, self.index, self.rng = nodes, index, rng
     self.vocabulary = nodes.vocabulary
     self.params = params or Params()
-    self.networks = Networks(nodes, policy)
+    self.networks = networks_lib.Networks(nodes, policy)
     self.adapter = adapter_lib.Adapter(self.vocabulary, index)
     if teacher is not None and not (0 <= teacher < self.vocabulary.n_agents
                                     and teacher != index):
@@ -308,22 +275,6 @@ class Agent:
     """Loads weights saved by `save`; ValueError says which names or shapes differ."""
     from vimaxson_mj.brain import storage
     storage.load(path, {'agent': self})
-
-
-def explored_outputs(exploration):
-  """Motion output indices that `exploration` adds noise to; ValueError if unknown."""
-  if not isinstance(exploration, str) or exploration not in EXPLORATION:
-    raise ValueError(f'unknown exploration {exploration!r}: valid values are '
-                     f'{list(EXPLORATION)}')
-  return EXPLORATION[exploration]
-
-
-def explore(rng, motion, params):
-  """Adds params.noise x U(0, 1) to the motion outputs params.exploration names."""
-  outputs = explored_outputs(params.exploration)
-  if outputs:
-    motion[list(outputs)] += params.noise * rng.random(len(outputs))
-  return motion
 
 
 def check_rng(rng):

@@ -80,6 +80,10 @@ def parse_args(argv=None):
     os.makedirs(out, exist_ok=True)
   except OSError as e:
     parser.error(f'cannot create output folder {out!r}: {e.strerror}')
+  try:
+    study_lib.check_columns(out)
+  except ValueError as e:
+    parser.error(str(e))
   return args
 
 

@@ -80,6 +80,17 @@ def test_cli_reports_a_bad_study_and_exits(tmp_path, capsys):
   assert 'does not exist' in capsys.readouterr().err
 
 
+def test_cli_refuses_a_table_of_other_columns_before_running(tmp_path, capsys):
+  path = _write(tmp_path, TINY.format(count=1))
+  (tmp_path / 'out').mkdir()
+  (tmp_path / 'out' / study.RESULTS_CSV).write_text('run_id,case,seed,old_column\n')
+  with pytest.raises(SystemExit) as e:
+    fidelity.parse_args([path])
+  assert e.value.code == 2
+  err = capsys.readouterr().err
+  assert 'other columns' in err and "extra ['old_column']" in err
+
+
 def test_grid_expands_every_combination_with_stable_ids(tmp_path):
   s = study.load(_write(tmp_path, 'cases = ["A", "C"]\nseeds = [3, 5]\n[grid]\n'
                         'mode = ["ideal", "dynamic"]\ndisc_mass = [0.25, 1]'))

@@ -26,5 +26,6 @@ from vimaxson_mj.study.spec import load
 from vimaxson_mj.study.spec import parse
 from vimaxson_mj.study.table import RESULTS_CSV
 from vimaxson_mj.study.table import Table
+from vimaxson_mj.study.table import check_columns
 from vimaxson_mj.study.table import comparable
 from vimaxson_mj.study.table import write_parquet

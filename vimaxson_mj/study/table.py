@@ -13,6 +13,21 @@ from vimaxson_mj.study import columns
 RESULTS_CSV = 'results.csv'
 
 
+def check_columns(folder):
+  """Raises ValueError if `folder`/results.csv exists with other columns than these."""
+  path = os.path.join(folder, RESULTS_CSV)
+  if not os.path.exists(path):
+    return
+  with open(path, newline='') as f:
+    header = next(csv.reader(f), None)
+  if header is not None and tuple(header) != columns.COLUMNS:
+    missing = [c for c in columns.COLUMNS if c not in header]
+    extra = [c for c in header if c not in columns.COLUMNS]
+    raise ValueError(f'{path} was written by a version with other columns (missing '
+                     f'{missing or "none"}, extra {extra or "none"}); move it aside or '
+                     'choose another output folder')
+
+
 class Table:
   """The study's results.csv: appended one row at a time, read back typed."""
 
@@ -29,12 +44,10 @@ class Table:
       text = f.read()
     if text and not text.endswith('\n'):
       text = text[:text.rfind('\n') + 1]       # the last row was cut short
+    check_columns(os.path.dirname(self.path))
     lines = list(csv.reader(text.splitlines()))
     if not lines:
       return []
-    if tuple(lines[0]) != columns.COLUMNS:
-      raise ValueError(f'{self.path} has other columns than this version writes; '
-                       'use another output folder')
     rows, seen = [], set()
     for cells in lines[1:]:
       row = _typed(cells)

@@ -132,9 +132,9 @@ class Layout:
 #: north-south line, the brown end towards the south where the red material lies, so an
 #: agent carrying red meets the brown end from beyond it and then heads along the line.
 WALL_BROWN, WALL_GREEN = (0.0, -0.2), (0.0, 1.6)
-#: Where the red discs lie: a band 1.6 m wide behind the brown end (model choice: with
-#: red across the whole south an agent comes back to brown from the side, 1.4 agent
-#: diameters off the line, and lays the discs near brown askew; README "The arena").
+#: Where the red discs lie: a band 1.6 m wide behind the brown end (model choice,
+#: measured both ways in tasks/studies/arena.toml: with red across the whole south a
+#: learner beside the teacher slows it down, B/A 1.25 against 0.79; README "The arena").
 WALL_MATERIAL_REGION = (-0.8, -1.9, 0.8, -0.6)
 #: Where the agents start: the arena's southern part.
 WALL_AGENT_REGION = (-1.9, -1.9, 1.9, -0.6)

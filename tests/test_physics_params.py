@@ -58,10 +58,9 @@ def test_sensor_noise_is_seeded(make_scene):
   assert a.min() >= 0 and a.max() <= 1
 
 
-@pytest.mark.parametrize('name', ['physics_params', 'physics'])
-def test_wall_task_takes_the_params_by_name_and_former_name(name):
+def test_wall_task_takes_the_params_by_name():
   params = physics_params.PhysicsParams(physics_timestep=0.01, mode='ideal')
-  task = building.WallBuilding(**{name: params})
+  task = building.WallBuilding(physics_params=params)
   assert task.scene.physics_params is params
   assert task.world.physics_params is params
   assert task.physics_steps_per_control_step == 5

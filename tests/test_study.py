@@ -103,7 +103,7 @@ def test_grid_expands_every_combination_with_stable_ids(tmp_path):
                             'mode = ["ideal", "dynamic"]\ndisc_mass = [0.25, 1.0]', 'b.toml'))
   assert [j.run_id for j in s.jobs] == [j.run_id for j in again.jobs]
   job = s.jobs[0]
-  assert job.settings().physics == physics_params.PhysicsParams(mode='ideal', disc_mass=0.25)
+  assert job.settings().physics_params == physics_params.PhysicsParams(mode='ideal', disc_mass=0.25)
 
 
 def test_sample_is_seeded_and_in_range(tmp_path):
@@ -131,7 +131,7 @@ def test_ideal_mode_tracks_commands_better_than_dynamic():
   errors = {}
   for mode in physics_params.MODES:
     settings = experiment.Settings(wall_length=1, max_steps=400,
-                                   physics=physics_params.PhysicsParams(mode=mode))
+                                   physics_params=physics_params.PhysicsParams(mode=mode))
     _, m = metrics.measure(experiment.Run('A', 1, settings))
     errors[mode] = m['tracking_turn_deg']
   assert errors['ideal'] < errors['dynamic']

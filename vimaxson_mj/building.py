@@ -35,14 +35,12 @@ class WallBuilding(composer.Task):
   def __init__(self, layout=None, wall_length=None, wall_colour='green',
                corridor_half_width=None,
                physics_params=physics_params_lib.PhysicsParams(),
-               drive_params=WALL_DRIVES, xml_dir=None, physics=None):
+               drive_params=WALL_DRIVES, xml_dir=None):
     """Builds the scene; `layout` defaults to `layout.wall_layout()`.
 
-    `physics_params`: a `PhysicsParams`; `physics` is its deprecated former name (every
-    other ``physics`` in a task is a dm_control Physics).
+    `physics_params`: a `PhysicsParams` (every ``physics`` in a task is a dm_control
+    Physics).
     """
-    if physics is not None:
-      physics_params = physics
     layout = layout or layout_lib.wall_layout()
     if wall_length is not None and wall_length < 1:
       raise ValueError(f'wall_length must be >= 1 (or None: a complete wall), got '

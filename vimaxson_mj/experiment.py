@@ -42,6 +42,7 @@ from vimaxson_mj import chain
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import observers
 from vimaxson_mj import physics_params
+from vimaxson_mj.physics_params import PhysicsParams
 from vimaxson_mj import protocol as protocol_lib
 from vimaxson_mj import records
 from vimaxson_mj import suite
@@ -98,7 +99,7 @@ class Settings:
   learner_noise: float = brain.agent.LEARNER_NOISE
   #: The teacher's hand-set Policy: with Move_Forward approach weights, or turning only.
   teacher_forward: bool = False
-  physics: physics_params.PhysicsParams = physics_params.PhysicsParams()
+  physics_params: PhysicsParams = PhysicsParams()
 
   def __post_init__(self):
     if self.wall_length is not None and self.wall_length < 1:
@@ -188,7 +189,7 @@ class Run:
         task_kwargs={'random': int(rngs[0].integers(2 ** 31)),
                      'layout': scene_layout(settings, n_agents),
                      'wall_length': settings.wall_length,
-                     'physics': settings.physics},
+                     'physics_params': settings.physics_params},
         environment_kwargs={'time_limit': float('inf')})
     self.task = self.env.task
     self.world = self.task.world

@@ -58,7 +58,7 @@ def kinds(cls, skip=()):
   return found
 
 
-SETTINGS_KINDS = kinds(experiment.Settings, skip=('physics',))
+SETTINGS_KINDS = kinds(experiment.Settings, skip=('physics_params',))
 PHYSICS_KINDS = kinds(physics_params.PhysicsParams)
 PARAMETER_KINDS = dict(SETTINGS_KINDS, **PHYSICS_KINDS)
 SETTINGS_FIELDS, PHYSICS_FIELDS = tuple(SETTINGS_KINDS), tuple(PHYSICS_KINDS)

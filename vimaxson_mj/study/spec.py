@@ -30,7 +30,7 @@ def make_settings(values):
   """experiment.Settings from parameter values (a parameter not given keeps its default)."""
   physics = physics_params.PhysicsParams(**{k: values[k] for k in PHYSICS_FIELDS
                                             if k in values})
-  return experiment.Settings(physics=physics, **{k: values[k] for k in SETTINGS_FIELDS
+  return experiment.Settings(physics_params=physics, **{k: values[k] for k in SETTINGS_FIELDS
                                                  if k in values})
 
 
@@ -187,7 +187,7 @@ def _full_params(base, point, where):
   except (ValueError, TypeError) as e:
     raise ValueError(f'{where}: {e}') from None
   full = {k: getattr(settings, k) for k in SETTINGS_FIELDS}
-  full.update({k: getattr(settings.physics, k) for k in PHYSICS_FIELDS})
+  full.update({k: getattr(settings.physics_params, k) for k in PHYSICS_FIELDS})
   return full
 
 

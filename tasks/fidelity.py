@@ -66,13 +66,10 @@ def parse_args(argv=None):
   if args.workers < 1:
     parser.error(f'--workers must be >= 1, got {args.workers}')
   if args.scheduler:
-    if not args.scheduler.startswith(('tcp://', 'tls://', 'inproc://', 'ws://')):
-      parser.error(f'--scheduler must be an address like tcp://HOST:PORT, '
-                   f'got {args.scheduler!r}')
     try:
-      import dask.distributed  # noqa: F401
-    except ImportError:
-      parser.error("--scheduler needs Dask: pip install 'vimaxson-mj[study]'")
+      executor.check_scheduler(args.scheduler)
+    except ValueError as e:
+      parser.error(str(e))
   out = args.loaded.output
   if os.path.exists(out) and not os.path.isdir(out):
     parser.error(f'output {out!r} exists and is not a directory')

@@ -72,6 +72,9 @@ def build_parser():
                  help="write the table, Figure 7, 8, 9 and 10 images and CSV into DIR")
   p.add_argument('--workers', type=_positive('--workers'), default=os.cpu_count() or 1,
                  help='worker processes for independent runs (default: the cores)')
+  p.add_argument('--scheduler', metavar='tcp://HOST:PORT',
+                 help='run on this Dask distributed scheduler instead of local processes '
+                      '(a rendered run stays here)')
   p.add_argument('--quiet', action='store_true', help='no progress bar')
   return p
 
@@ -102,6 +105,11 @@ def parse_args(argv=None):
       parser.error(f'--out: cannot create {args.out!r}: {e.strerror}')
   if args.json:
     _check_file(parser, args.json, '--json')
+  if args.scheduler:
+    try:
+      executor.check_scheduler(args.scheduler)
+    except ValueError as e:
+      parser.error(str(e))
   args.cases = list(experiment.CASES) if args.case == 'ALL' else [args.case]
   args.seeds = list(range(args.seed, args.seed + args.runs))
   try:
@@ -146,7 +154,8 @@ def run_all(args, progress):
       progress.set_postfix_str(f'{unfinished} not finished', refresh=False)
     progress.update()
 
-  with executor.mapped(run_job, remote, min(args.workers, len(remote))) as finished:
+  with executor.mapped(run_job, remote, min(args.workers, len(remote)), args.scheduler,
+                       key=lambda job: f'wall-{job[0]}-{job[1]}') as finished:
     if rendered:
       from vimaxson_mj import video
       recorder = video.Recorder(args.render, args.frame_every)

@@ -1,6 +1,12 @@
-"""Shared fixtures for the world tests."""
+"""Shared fixtures: world scenes, and a real Dask cluster on loopback."""
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
+
+import os
+import socket
+import subprocess
+import sys
+import time
 
 import pytest
 
@@ -11,3 +17,61 @@ from world_scenes import Stage
 def make_scene():
   """Builds a `world_scenes.Stage` from a layout."""
   return Stage
+
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.dirname(sys.executable)
+
+
+def _free_port():
+  """A TCP port free on loopback now."""
+  with socket.socket() as s:
+    s.bind(('127.0.0.1', 0))
+    return s.getsockname()[1]
+
+
+def _wait_for_workers(address, count, seconds=60):
+  """Blocks until the scheduler at `address` has `count` workers."""
+  from dask import distributed
+  deadline = time.time() + seconds
+  while True:
+    try:
+      with distributed.Client(address, timeout=5) as client:
+        client.wait_for_workers(count, timeout=max(1, deadline - time.time()))
+      return
+    except (OSError, TimeoutError):
+      if time.time() > deadline:
+        raise
+      time.sleep(0.5)
+
+
+def _stop(procs):
+  """Terminates `procs`, killing any that do not end within 15 s."""
+  for proc in procs:
+    proc.terminate()
+  for proc in procs:
+    try:
+      proc.wait(timeout=15)
+    except subprocess.TimeoutExpired:
+      proc.kill()
+
+
+@pytest.fixture
+def dask_cluster(tmp_path):
+  """The address of a real `dask scheduler` with one `dask worker` of 2 processes."""
+  pytest.importorskip('dask.distributed')
+  port = _free_port()
+  address = f'tcp://127.0.0.1:{port}'
+  logs = open(tmp_path / 'dask.log', 'w')
+  procs = [subprocess.Popen(
+      [os.path.join(BIN, 'dask'), 'scheduler', '--host', '127.0.0.1', '--port', str(port),
+       '--no-dashboard'], stdout=logs, stderr=logs, cwd=str(tmp_path))]
+  try:
+    procs.append(subprocess.Popen(
+        [os.path.join(BIN, 'dask'), 'worker', address, '--nworkers', '2', '--nthreads',
+         '1', '--no-dashboard'], stdout=logs, stderr=logs, cwd=ROOT))
+    _wait_for_workers(address, 2)
+    yield address
+  finally:
+    _stop(procs)
+    logs.close()

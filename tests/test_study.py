@@ -4,7 +4,6 @@ import vimaxson_mj  # noqa: F401
 
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -221,49 +220,9 @@ def test_killed_study_resumes_with_one_row_per_run(tmp_path):
 
 # ---- Dask ---------------------------------------------------------------------------
 
-def _free_port():
-  with socket.socket() as s:
-    s.bind(('127.0.0.1', 0))
-    return s.getsockname()[1]
-
-
-def test_dask_cluster_gives_the_same_table(tmp_path, reference):
-  pytest.importorskip('dask.distributed')
-  from dask import distributed
-  port = _free_port()
-  address = f'tcp://127.0.0.1:{port}'
-  logs = open(tmp_path / 'dask.log', 'w')
-  scheduler = subprocess.Popen(
-      [os.path.join(BIN, 'dask'), 'scheduler', '--host', '127.0.0.1', '--port', str(port),
-       '--no-dashboard'], stdout=logs, stderr=logs, cwd=str(tmp_path))
-  worker = None
-  try:
-    worker = subprocess.Popen(
-        [os.path.join(BIN, 'dask'), 'worker', address, '--nworkers', '2', '--nthreads',
-         '1', '--no-dashboard'], stdout=logs, stderr=logs, cwd=ROOT)
-    deadline = time.time() + 60
-    while True:
-      try:
-        with distributed.Client(address, timeout=5) as client:
-          client.wait_for_workers(2, timeout=max(1, deadline - time.time()))
-        break
-      except (OSError, TimeoutError):
-        if time.time() > deadline:
-          raise
-        time.sleep(0.5)
-    _, rows = study.run(_tiny(tmp_path, count=2), scheduler=address)
-    assert study.comparable(rows) == reference
-  finally:
-    for proc in (worker, scheduler):
-      if proc is not None:
-        proc.terminate()
-    for proc in (worker, scheduler):
-      if proc is not None:
-        try:
-          proc.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-          proc.kill()
-    logs.close()
+def test_dask_cluster_gives_the_same_table(tmp_path, reference, dask_cluster):
+  _, rows = study.run(_tiny(tmp_path, count=2), scheduler=dask_cluster)
+  assert study.comparable(rows) == reference
 
 
 # ---- report -------------------------------------------------------------------------

@@ -127,3 +127,20 @@ def test_figure8_summary_counts_the_paper_claims():
   assert 'two largest of the 12 in 2 of 2' in lines[1]
   assert 'both above 0.9 in 2 of 2' in lines[2]
   assert 'a weight above 0.5 at the end in 1 of 3 seeds' in lines[3]
+
+
+def test_a_dask_cluster_gives_the_same_results(tmp_path, dask_cluster):
+  argv = ['--case', 'A', '--runs', '2', '--wall-length', '1', '--max-steps', '600',
+          '--quiet']
+  here, there = tmp_path / 'here.json', tmp_path / 'there.json'
+  wall.main(argv + ['--workers', '1', '--json', str(here)])
+  wall.main(argv + ['--scheduler', dask_cluster, '--json', str(there)])
+  runs = [json.loads(p.read_text())['cases']['A']['runs_detail'] for p in (here, there)]
+  assert runs[0] == runs[1]
+
+
+def test_a_bad_scheduler_address_is_refused_before_running(capsys):
+  with pytest.raises(SystemExit) as e:
+    wall.parse_args(['--scheduler', 'localhost:8786'])
+  assert e.value.code == 2
+  assert 'like tcp://HOST:PORT' in capsys.readouterr().err

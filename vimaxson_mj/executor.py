@@ -74,6 +74,17 @@ def _results(done, futures, on_error, where):
     yield job, result
 
 
+def check_scheduler(address):
+  """Raises ValueError unless `address` is a Dask scheduler address and Dask is here."""
+  if not address.startswith(('tcp://', 'tls://', 'inproc://', 'ws://')):
+    raise ValueError(f'--scheduler must be an address like tcp://HOST:PORT, got '
+                     f'{address!r}')
+  try:
+    import dask.distributed  # noqa: F401
+  except ImportError:
+    raise ValueError("--scheduler needs Dask: pip install 'vimaxson-mj[study]'") from None
+
+
 def progress(total, quiet=False, initial=0):
   """A progress bar of `total` runs on stderr (`initial` done before); off when `quiet`."""
   return tqdm.tqdm(total=total, initial=initial, desc='runs', unit='run', file=sys.stderr,

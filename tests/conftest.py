@@ -3,6 +3,7 @@
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -46,30 +47,33 @@ def _wait_for_workers(address, count, seconds=60):
 
 
 def _stop(procs):
-  """Terminates `procs`, killing any that do not end within 15 s."""
-  for proc in procs:
-    proc.terminate()
+  """Kills each of `procs` with its process group (a worker's nannies and processes)."""
   for proc in procs:
     try:
-      proc.wait(timeout=15)
-    except subprocess.TimeoutExpired:
-      proc.kill()
+      os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+      pass
+    proc.wait(timeout=15)
 
 
-@pytest.fixture
-def dask_cluster(tmp_path):
-  """The address of a real `dask scheduler` with one `dask worker` of 2 processes."""
+@pytest.fixture(scope='session')
+def dask_cluster(tmp_path_factory):
+  """The address of a real `dask scheduler` with one `dask worker` of 2 processes
+  (one cluster for the session: starting and stopping one takes about 10 s)."""
   pytest.importorskip('dask.distributed')
   port = _free_port()
   address = f'tcp://127.0.0.1:{port}'
+  tmp_path = tmp_path_factory.mktemp('dask')
   logs = open(tmp_path / 'dask.log', 'w')
   procs = [subprocess.Popen(
       [os.path.join(BIN, 'dask'), 'scheduler', '--host', '127.0.0.1', '--port', str(port),
-       '--no-dashboard'], stdout=logs, stderr=logs, cwd=str(tmp_path))]
+       '--no-dashboard'], stdout=logs, stderr=logs, cwd=str(tmp_path),
+      start_new_session=True)]
   try:
     procs.append(subprocess.Popen(
         [os.path.join(BIN, 'dask'), 'worker', address, '--nworkers', '2', '--nthreads',
-         '1', '--no-dashboard'], stdout=logs, stderr=logs, cwd=ROOT))
+         '1', '--no-dashboard'], stdout=logs, stderr=logs, cwd=ROOT,
+        start_new_session=True))
     _wait_for_workers(address, 2)
     yield address
   finally:

@@ -13,15 +13,12 @@ environment's time limit.
 """
 
 import numpy as np
-from dm_control import composer
-from dm_env import specs
 
+from vimaxson_mj import base_task
 from vimaxson_mj import chain as chain_lib
-from vimaxson_mj import contract
 from vimaxson_mj import drives
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import physics_params as physics_params_lib
-from vimaxson_mj import scene as scene_lib
 from vimaxson_mj import vocabulary
 
 #: The wall scene holds no food or water, so the drives rest at 0 (section 5 is about
@@ -29,7 +26,7 @@ from vimaxson_mj import vocabulary
 WALL_DRIVES = drives.DriveParams(initial=(0.0, 0.0, 0.0), hunger_rate=0.0, thirst_rate=0.0)
 
 
-class WallBuilding(composer.Task):
+class WallBuilding(base_task.DiscoTechTask):
   """Build a wall that joins the green marker to the brown one (or of `wall_length` discs)."""
 
   def __init__(self, layout=None, wall_length=None, wall_colour='green',
@@ -55,12 +52,7 @@ class WallBuilding(composer.Task):
     self.wall_length = wall_length
     self.wall_colour = wall_colour
     self._half_width = corridor_half_width or 2.5 * layout.agent_radius
-    self.scene = scene_lib.Scene(layout, physics_params, drive_params, xml_dir)
-    self.layout = self.scene.layout
-    self.world = self.scene.world
-    self.set_timesteps(control_timestep=physics_params_lib.CONTROL_TIMESTEP,
-                       physics_timestep=physics_params.physics_timestep)
-    self.scene.enable_observables()
+    super().__init__(layout, physics_params, drive_params, xml_dir)
     v = layout.vocabulary
     self._brown = v.sense_type_index('brown')
     self._green = v.sense_type_index('green')
@@ -68,9 +60,6 @@ class WallBuilding(composer.Task):
     self._material = np.array([d.kind == 'material' for d in self.scene.discs])
     self._ends = [self._marker_index(c) for c in ('brown', 'green')]
     self._radius = np.array([d.radius for d in self.scene.discs])
-    self._action_spec = specs.BoundedArray(
-        shape=(len(v.actions),), dtype=np.float64, name='action',
-        minimum=np.zeros(len(v.actions)), maximum=contract.action_maximum(v))
 
   def _marker_index(self, colour):
     """Disc index of the marker of `colour`."""
@@ -78,35 +67,12 @@ class WallBuilding(composer.Task):
                 if d.kind == 'marker' and d.colour == colour)
 
   @property
-  def root_entity(self):
-    return self.scene.arena
-
-  @property
-  def observables(self):
-    return self.scene.observables()
-
-  @property
   def ends(self):
     """Disc indices of the brown and the green end markers."""
     return list(self._ends)
 
-  @property
-  def agents(self):
-    return self.scene.agents
-
-  def action_spec(self, physics):
-    """One action spec per agent: [TL deg, TR deg, MF units] then interaction triggers."""
-    return [self._action_spec for _ in self.scene.agents]
-
-  def get_reward_spec(self):
-    return [specs.Array(shape=(), dtype=np.float64, name='reward')
-            for _ in self.scene.agents]
-
-  def after_compile(self, physics, random_state):
-    self.world.after_compile(physics)
-
   def initialize_episode(self, physics, random_state):
-    self.world.initialize_episode(physics, random_state)
+    super().initialize_episode(physics, random_state)
     ends = self.world.positions(physics)[self._ends]
     axis = ends[1] - ends[0]
     self._length = np.linalg.norm(axis)
@@ -116,12 +82,6 @@ class WallBuilding(composer.Task):
     self._new = 0
     self.wall = np.zeros(0, dtype=int)
     self.complete = False
-
-  def before_step(self, physics, action, random_state):
-    self.world.apply_actions(physics, action, random_state)
-
-  def before_substep(self, physics, action, random_state):
-    self.world.before_substep(physics)
 
   def after_step(self, physics, random_state):
     found = self.find_wall(physics)

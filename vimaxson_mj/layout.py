@@ -160,6 +160,33 @@ def wall_layout(n_red=32, brown=WALL_BROWN, green=WALL_GREEN, n_agents=2,
                 agent_region=agent_region, **kwargs)
 
 
+#: The forage scene's counts (model choice): enough food that one agent rarely walks far
+#: for a meal, fewer water pools (drinking leaves them in place), sharp objects between.
+FORAGE_FOOD, FORAGE_WATER, FORAGE_SHARP = 6, 4, 6
+#: Food and water added to the wall scene when the drives are on (model choice).
+SURVIVAL_FOOD, SURVIVAL_WATER = 4, 4
+
+
+def survival_groups(n_food, n_water, n_sharp=0):
+  """Food, water and sharp discs scattered over the whole arena (outside keep-outs)."""
+  return (DiscGroup('food', count=n_food), DiscGroup('water', count=n_water),
+          DiscGroup('sharp', count=n_sharp))
+
+
+def forage_layout(n_food=FORAGE_FOOD, n_water=FORAGE_WATER, n_sharp=FORAGE_SHARP,
+                  n_agents=1, **kwargs):
+  """The forage scene: food, water and sharp objects scattered, agents anywhere."""
+  return Layout(groups=survival_groups(n_food, n_water, n_sharp), n_agents=n_agents,
+                **kwargs)
+
+
+def wall_survival_layout(n_food=SURVIVAL_FOOD, n_water=SURVIVAL_WATER, **kwargs):
+  """`wall_layout(**kwargs)` with food and water scattered outside the corridor."""
+  layout = wall_layout(**kwargs)
+  return dataclasses.replace(layout,
+                             groups=layout.groups + survival_groups(n_food, n_water))
+
+
 def _fixed_xy(group):
   """The (x, y) of a one-disc group's fixed position, or None if it is a distribution."""
   value = group.positions[0] if group.positions else None

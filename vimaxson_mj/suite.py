@@ -11,6 +11,8 @@ from dm_control import composer
 from dm_control.rl import control
 
 from vimaxson_mj import building
+from vimaxson_mj import drives
+from vimaxson_mj import forage
 from vimaxson_mj import layout as layout_lib
 
 DEFAULT_TIME_LIMIT = 600.0  # seconds of simulated time = 12000 control steps.
@@ -27,7 +29,21 @@ def _wall_solo(**kwargs):
   return _wall(n_agents=1, **kwargs)
 
 
-_TASKS = {('discotech', 'wall'): _wall, ('discotech', 'wall_solo'): _wall_solo}
+def _wall_survival(n_agents=2, **kwargs):
+  """The wall with food and water in the arena and the drives on (they rise)."""
+  kwargs.setdefault('layout', layout_lib.wall_survival_layout(n_agents=n_agents))
+  kwargs.setdefault('drive_params', drives.DriveParams())
+  return building.WallBuilding(**kwargs)
+
+
+def _forage(n_agents=1, **kwargs):
+  """Food, water and sharp objects; rewarded for low drives (`forage.Forage`)."""
+  kwargs.setdefault('layout', layout_lib.forage_layout(n_agents=n_agents))
+  return forage.Forage(**kwargs)
+
+
+_TASKS = {('discotech', 'wall'): _wall, ('discotech', 'wall_solo'): _wall_solo,
+          ('discotech', 'wall_survival'): _wall_survival, ('discotech', 'forage'): _forage}
 ALL_TASKS = tuple(sorted(_TASKS))
 
 

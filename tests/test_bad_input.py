@@ -8,6 +8,7 @@ import pytest
 from dm_control.rl import control
 
 from vimaxson_mj import building
+from vimaxson_mj import drives
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import mjcf_files
 from vimaxson_mj import render
@@ -44,6 +45,53 @@ def test_unknown_colour_in_layout():
 def test_unknown_kind_in_layout():
   with pytest.raises(ValueError, match="unknown object kind 'rock'"):
     layout_lib.Layout(groups=(layout_lib.DiscGroup('rock'),))
+
+
+@pytest.mark.parametrize('kwargs,named', [
+    ({'hunger_rate': -1e-4}, 'hunger_rate must lie in \\[0, 1\\], got -0.0001'),
+    ({'thirst_rate': float('nan')}, 'thirst_rate must lie in \\[0, 1\\], got nan'),
+    ({'pain_decay': -0.5}, 'pain_decay must lie in \\[0, 1\\], got -0.5'),
+    ({'initial': (0.2, float('nan'), 0.0)}, 'initial must lie in \\[0, 1\\]'),
+    ({'eat_relief': 'lots'}, "eat_relief must be a number in \\[0, 1\\], got 'lots'"),
+])
+def test_bad_drive_parameters_named(kwargs, named):
+  with pytest.raises(ValueError, match=f'drive parameter {named}'):
+    drives.DriveParams(**kwargs)
+
+
+def test_unknown_kind_in_the_forage_task_named():
+  with pytest.raises(ValueError, match="unknown object kind 'poison'"):
+    suite.load('discotech', 'forage', task_kwargs={
+        'layout': layout_lib.Layout(groups=(layout_lib.DiscGroup('poison', count=3),),
+                                    n_agents=1)})
+
+
+@pytest.mark.parametrize('kwargs,named', [
+    ({'n_food': -1}, 'food group: count must be a whole number >= 0, got -1'),
+    ({'n_water': float('nan')}, 'water group: count must be a whole number >= 0, got nan'),
+    ({'n_sharp': 2.5}, 'sharp group: count must be a whole number >= 0, got 2.5'),
+])
+def test_bad_forage_counts_named(kwargs, named):
+  with pytest.raises(ValueError, match=named):
+    layout_lib.forage_layout(**kwargs)
+
+
+def test_bad_wall_survival_counts_named():
+  with pytest.raises(ValueError, match='food group: count must be a whole number >= 0'):
+    layout_lib.wall_survival_layout(n_food=-2)
+  with pytest.raises(ValueError, match='water group: count must be a whole number >= 0'):
+    suite.load('discotech', 'wall_survival', task_kwargs={
+        'layout': layout_lib.wall_survival_layout(n_water=1.5)})
+
+
+def test_forage_without_food_is_allowed_but_an_empty_arena_is_refused():
+  """Survival may be impossible (a study may want it): hunger then only rises."""
+  env = suite.load('discotech', 'forage', task_kwargs={
+      'random': 0, 'layout': layout_lib.forage_layout(n_food=0)})
+  env.reset()
+  assert 'food' not in [d.kind for d in env.task.scene.discs]
+  with pytest.raises(ValueError, match='at least one disc: every group is empty'):
+    layout_lib.forage_layout(n_food=0, n_water=0, n_sharp=0)
 
 
 def test_crowded_layout_fails_not_hangs():

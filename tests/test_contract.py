@@ -6,6 +6,7 @@ import vimaxson_mj  # noqa: F401
 import os
 
 import numpy as np
+import pytest
 
 from vimaxson_mj import brain
 from vimaxson_mj import contract
@@ -13,8 +14,9 @@ from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import suite
 
 
-def test_the_environment_observes_exactly_the_contract():
-  env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
+@pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
+def test_the_environment_observes_exactly_the_contract(domain, task):
+  env = suite.load(domain, task, task_kwargs={'random': 0})
   vocab = env.task.layout.vocabulary
   shapes = contract.observation_shapes(vocab)
   for obs in env.reset().observation:

@@ -7,6 +7,7 @@ from vimaxson_mj import drives
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import vocabulary
 from world_scenes import small_layout
+from world_scenes import touch as _touch
 
 EXTRA = (layout_lib.DiscGroup('food', count=1, region=(1.0, 1.0, 1.8, 1.8)),
          layout_lib.DiscGroup('water', count=1, region=(1.0, 1.0, 1.8, 1.8)),
@@ -22,16 +23,6 @@ def scene(make_scene):
   s.place_agent(1, 0.0, -1.0, np.pi / 2)    # looking north at agent 0
   s.step()
   return s
-
-
-def _touch(scene, disc, agent=0, bearing=0.0):
-  """Puts `disc` just inside agent's contact skin, ahead of it, and lets it settle."""
-  w = scene.world
-  xy = w.positions(scene.physics)[w.n_discs + agent]
-  h = w.headings(scene.physics)[agent] + bearing
-  dist = w.radius[disc] + w.radius[w.n_discs + agent] + 0.0055   # skin: 2 x 3 mm
-  scene.place_disc(disc, xy[0] + dist * np.cos(h), xy[1] + dist * np.sin(h))
-  return scene.step()
 
 
 def _performed(ts, scene, name, agent=0):

@@ -72,8 +72,8 @@ def test_every_element_named_and_two_cameras(domain, task):
   assert model.ncam >= 2
 
 
-def _rollout(seed, steps):
-  env = suite.load('discotech', 'wall', task_kwargs={'random': seed})
+def _rollout(domain, task, seed, steps):
+  env = suite.load(domain, task, task_kwargs={'random': seed})
   ts = env.reset()
   rng = np.random.default_rng(123)
   trace = [np.concatenate([np.ravel(v) for o in ts.observation for v in o.values()])]
@@ -83,15 +83,17 @@ def _rollout(seed, steps):
   return np.array(trace), env
 
 
-def test_same_seed_bit_identical_over_hundreds_of_steps():
-  a, _ = _rollout(7, 300)
-  b, _ = _rollout(7, 300)
+@pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
+def test_same_seed_bit_identical_over_hundreds_of_steps(domain, task):
+  a, _ = _rollout(domain, task, 7, 300)
+  b, _ = _rollout(domain, task, 7, 300)
   np.testing.assert_array_equal(a, b)
 
 
-def test_different_seeds_give_different_layouts():
-  env_a = suite.load('discotech', 'wall', task_kwargs={'random': 1})
-  env_b = suite.load('discotech', 'wall', task_kwargs={'random': 2})
+@pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
+def test_different_seeds_give_different_layouts(domain, task):
+  env_a = suite.load(domain, task, task_kwargs={'random': 1})
+  env_b = suite.load(domain, task, task_kwargs={'random': 2})
   env_a.reset(), env_b.reset()
   xa = env_a.task.world.positions(env_a.physics)
   xb = env_b.task.world.positions(env_b.physics)
@@ -101,8 +103,9 @@ def test_different_seeds_give_different_layouts():
   np.testing.assert_array_equal(xa[~movable], xb[~movable])
 
 
-def test_restore_state_with_warmstart_is_bit_identical():
-  env = suite.load('discotech', 'wall', task_kwargs={'random': 4})
+@pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
+def test_restore_state_with_warmstart_is_bit_identical(domain, task):
+  env = suite.load(domain, task, task_kwargs={'random': 4})
   env.reset()
   rng = np.random.default_rng(5)
   for _ in range(20):
@@ -129,7 +132,8 @@ def test_restore_state_with_warmstart_is_bit_identical():
 def test_unknown_names_raise_with_valid_ones():
   with pytest.raises(ValueError, match="valid domains are \\['discotech'\\]"):
     suite.load('nope', 'wall')
-  with pytest.raises(ValueError, match="valid tasks are \\['wall', 'wall_solo'\\]"):
+  valid = "valid tasks are \\['forage', 'wall', 'wall_solo', 'wall_survival'\\]"
+  with pytest.raises(ValueError, match=valid):
     suite.load('discotech', 'nope')
 
 
@@ -137,8 +141,8 @@ def test_per_agent_specs():
   env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
   assert len(env.action_spec()) == 2
   assert len(env.observation_spec()) == 2
-  solo = suite.load('discotech', 'wall_solo', task_kwargs={'random': 0})
-  assert len(solo.action_spec()) == 1
+  for task, n_agents in (('wall_solo', 1), ('wall_survival', 2), ('forage', 1)):
+    assert len(suite.load('discotech', task).action_spec()) == n_agents, task
   v = env.task.layout.vocabulary
   assert env.action_spec()[0].shape == (len(v.actions),)
   assert env.observation_spec()[0]['vision'].shape == (4 * len(v.sense_types),)

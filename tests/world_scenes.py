@@ -20,11 +20,23 @@ def small_layout(extra=(), n_agents=1, n_red=2, **kwargs):
   return layout_lib.Layout(groups=groups, n_agents=n_agents, **kwargs)
 
 
-class Stage:
-  """A wall environment with helpers to place things and act (not `scene.Scene`, the MJCF)."""
+def touch(stage, disc, agent=0, bearing=0.0):
+  """Puts `disc` just inside `agent`'s contact skin, at `bearing` from its heading, and
+  steps once so that it settles."""
+  w = stage.world
+  xy = w.positions(stage.physics)[w.n_discs + agent]
+  h = w.headings(stage.physics)[agent] + bearing
+  dist = w.radius[disc] + w.radius[w.n_discs + agent] + 0.0055   # skin: 2 x 3 mm
+  stage.place_disc(disc, xy[0] + dist * np.cos(h), xy[1] + dist * np.sin(h))
+  return stage.step()
 
-  def __init__(self, layout, seed=0, **task_kwargs):
-    self.task = building.WallBuilding(layout=layout, **task_kwargs)
+
+class Stage:
+  """A task's environment with helpers to place things and act (not `scene.Scene`, the
+  MJCF); the task is a `task_type` (default: the wall) on `layout`."""
+
+  def __init__(self, layout, seed=0, task_type=building.WallBuilding, **task_kwargs):
+    self.task = task_type(layout=layout, **task_kwargs)
     self.env = composer.Environment(self.task, random_state=seed,
                                     strip_singleton_obs_buffer_dim=True)
     self.timestep = self.env.reset()

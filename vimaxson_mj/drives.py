@@ -29,7 +29,11 @@ class DriveParams:
 
   def __post_init__(self):
     for field in dataclasses.fields(self):
-      value = np.asarray(getattr(self, field.name), dtype=float)
+      try:
+        value = np.asarray(getattr(self, field.name), dtype=float)
+      except (TypeError, ValueError):
+        raise ValueError(f'drive parameter {field.name} must be a number in [0, 1], '
+                         f'got {getattr(self, field.name)!r}') from None
       if not np.all(np.isfinite(value)) or np.any(value < 0) or np.any(value > 1):
         raise ValueError(f'drive parameter {field.name} must lie in [0, 1], '
                          f'got {getattr(self, field.name)}')

@@ -55,8 +55,10 @@ class DiscGroup:
       vocabulary.check_colour(self.colour, palette)
     elif self.colour is not None:
       raise ValueError(f'{self.kind} discs have no palette colour (got {self.colour!r})')
-    if self.count < 0:
-      raise ValueError(f'{self.kind} group: count must be >= 0, got {self.count}')
+    if (isinstance(self.count, bool) or not isinstance(self.count, (int, np.integer))
+        or self.count < 0):
+      raise ValueError(f'{self.kind} group: count must be a whole number >= 0, got '
+                       f'{self.count!r}')
     if self.positions is not None and len(self.positions) != self.count:
       raise ValueError(f'{self.kind} group: {len(self.positions)} positions for '
                        f'{self.count} discs')
@@ -98,6 +100,8 @@ class Layout:
       raise ValueError(f'sensor_range must be > 0, got {self.sensor_range}')
     for group in self.groups:
       group.check(self.palette)
+    if not any(g.count for g in self.groups):
+      raise ValueError('a layout needs at least one disc: every group is empty')
     _check_region(self.agent_region, 'agent_region')
     for region in self.keep_out:
       _check_region(region, 'keep_out')

@@ -55,8 +55,10 @@ class DiscGroup:
       vocabulary.check_colour(self.colour, palette)
     elif self.colour is not None:
       raise ValueError(f'{self.kind} discs have no palette colour (got {self.colour!r})')
-    if self.count < 0:
-      raise ValueError(f'{self.kind} group: count must be >= 0, got {self.count}')
+    if (isinstance(self.count, bool) or not isinstance(self.count, (int, np.integer))
+        or self.count < 0):
+      raise ValueError(f'{self.kind} group: count must be a whole number >= 0, got '
+                       f'{self.count!r}')
     if self.positions is not None and len(self.positions) != self.count:
       raise ValueError(f'{self.kind} group: {len(self.positions)} positions for '
                        f'{self.count} discs')
@@ -98,6 +100,8 @@ class Layout:
       raise ValueError(f'sensor_range must be > 0, got {self.sensor_range}')
     for group in self.groups:
       group.check(self.palette)
+    if not any(g.count for g in self.groups):
+      raise ValueError('a layout needs at least one disc: every group is empty')
     _check_region(self.agent_region, 'agent_region')
     for region in self.keep_out:
       _check_region(region, 'keep_out')
@@ -158,6 +162,33 @@ def wall_layout(n_red=32, brown=WALL_BROWN, green=WALL_GREEN, n_agents=2,
   return Layout(groups=groups, palette=palette, n_agents=n_agents,
                 arena_half_size=arena_half_size, keep_out=(corridor,),
                 agent_region=agent_region, **kwargs)
+
+
+#: The forage scene's counts (model choice): enough food that one agent rarely walks far
+#: for a meal, fewer water pools (drinking leaves them in place), sharp objects between.
+FORAGE_FOOD, FORAGE_WATER, FORAGE_SHARP = 6, 4, 6
+#: Food and water added to the wall scene when the drives are on (model choice).
+SURVIVAL_FOOD, SURVIVAL_WATER = 4, 4
+
+
+def survival_groups(n_food, n_water, n_sharp=0):
+  """Food, water and sharp discs scattered over the whole arena (outside keep-outs)."""
+  return (DiscGroup('food', count=n_food), DiscGroup('water', count=n_water),
+          DiscGroup('sharp', count=n_sharp))
+
+
+def forage_layout(n_food=FORAGE_FOOD, n_water=FORAGE_WATER, n_sharp=FORAGE_SHARP,
+                  n_agents=1, **kwargs):
+  """The forage scene: food, water and sharp objects scattered, agents anywhere."""
+  return Layout(groups=survival_groups(n_food, n_water, n_sharp), n_agents=n_agents,
+                **kwargs)
+
+
+def wall_survival_layout(n_food=SURVIVAL_FOOD, n_water=SURVIVAL_WATER, **kwargs):
+  """`wall_layout(**kwargs)` with food and water scattered outside the corridor."""
+  layout = wall_layout(**kwargs)
+  return dataclasses.replace(layout,
+                             groups=layout.groups + survival_groups(n_food, n_water))
 
 
 def _fixed_xy(group):

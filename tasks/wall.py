@@ -59,6 +59,9 @@ def build_parser():
                       "or none (default %(default)s)")
   p.add_argument('--teacher-forward', action='store_true',
                  help='give the teacher Move_Forward approach weights')
+  p.add_argument('--repeat-demonstration', action='store_true',
+                 help="the experimenter's oracle: show the teacher's pass again when the "
+                      'learner did not see it whole (off by default)')
   p.add_argument('--arena', default=experiment.Settings.arena,
                  choices=tuple(experiment.ARENAS), help='the arena (default %(default)s)')
   p.add_argument('--scenario', default='default', choices=experiment.SCENARIOS,
@@ -116,7 +119,7 @@ def parse_args(argv=None):
     args.settings = experiment.Settings(
         wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
         exploration=args.exploration, teacher_forward=args.teacher_forward,
-        arena=args.arena)
+        arena=args.arena, repeat_demonstration=args.repeat_demonstration)
   except ValueError as e:
     parser.error(str(e))
   return args

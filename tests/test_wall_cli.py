@@ -144,3 +144,14 @@ def test_a_bad_scheduler_address_is_refused_before_running(capsys):
     wall.parse_args(['--scheduler', 'localhost:8786'])
   assert e.value.code == 2
   assert 'like tcp://HOST:PORT' in capsys.readouterr().err
+
+
+def test_the_table_says_when_the_repeat_oracle_was_on(tmp_path, capsys):
+  argv = ['--case', 'B', '--runs', '1', '--wall-length', '1', '--max-steps', '600',
+          '--quiet', '--workers', '1']
+  assert not experiment.Settings().repeat_demonstration      # off by default
+  wall.main(argv)
+  assert 'repeat oracle' not in capsys.readouterr().out
+  wall.main(argv + ['--repeat-demonstration', '--json', str(tmp_path / 'r.json')])
+  assert "The experimenter's repeat oracle was on" in capsys.readouterr().out
+  assert json.loads((tmp_path / 'r.json').read_text())['settings']['repeat_demonstration']

@@ -9,9 +9,9 @@ Protocol (docs/readings.md, "The experiment"):
 * **C** - as B, but when the observed pass ends the teacher is removed and the learner
   finishes the wall alone.
 
-A physical follower cannot always keep the teacher in view, so with
-``Settings.repeat_demonstration`` (the default) a pass the learner did not see whole is
-shown again (`protocol`: the phase machine and its reading of "seen whole").
+A physical follower cannot always keep the teacher in view; with
+``Settings.repeat_demonstration`` (an experimenter's oracle, off by default) a pass the
+learner did not see whole is shown again (`protocol`: the phase machine and its reading of "seen whole").
 ``RunResult.demonstrations`` counts the passes shown; ``figure7_first_pass`` says
 whether the first pass alone gave the Figure 7 table of docs/readings.md.
 
@@ -92,7 +92,9 @@ class Settings:
   scenario: str = 'default'
   arena: str = 'north-south'
   n_unused_goals: int = 8
-  repeat_demonstration: bool = True
+  #: The experimenter's oracle (off by default): show the pass again when the learner
+  #: did not see it whole (judged against the teacher's ground-truth events).
+  repeat_demonstration: bool = False
   #: Exploration noise (brain.agent.Params): which motion outputs get it, and how much
   #: (learner; the teacher keeps brain.agent.TEACHER_NOISE under the same rule).
   exploration: str = 'turns'

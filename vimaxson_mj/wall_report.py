@@ -90,6 +90,11 @@ def table(doc):
       lines.append(f'\nFigure 7 networks, case {case}: {first}/{e["runs"]} seeds after the '
                    f'first observed pass, {final}/{e["runs"]} when the learner stopped '
                    f'observing')
+  if doc['settings'].get('repeat_demonstration'):
+    shown = [n for e in doc['cases'].values() for n in e.get('demonstrations') or [] if n]
+    lines.append(f"\nThe experimenter's repeat oracle was on (--repeat-demonstration): "
+                 f'{sum(n > 1 for n in shown)} of {len(shown)} learners were shown more '
+                 f'than one pass')
   return '\n'.join(lines)
 
 

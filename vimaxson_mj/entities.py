@@ -7,18 +7,21 @@ from dm_control import composer
 
 from vimaxson_mj import mjcf_files
 from vimaxson_mj import names
+from vimaxson_mj import physics_params
 from vimaxson_mj import vocabulary
 
 _WALL_THICKNESS = 0.05
 _WALL_HALF_HEIGHT = 0.06
 _CAMERA_MARGIN = 1.08
-#: Thrust and grip bound of an agent's drive (N): enough to reach full speed in about
-#: three control steps, and to push a resting disc along slowly.
-DRIVE_FORCE = 60.0
+_DEFAULTS = physics_params.PhysicsParams()
+#: Thrust and grip bound of an agent's drive (N; `PhysicsParams.drive_force`): enough to
+#: reach full speed in about three control steps, and to push a resting disc slowly.
+DRIVE_FORCE = _DEFAULTS.drive_force
 #: Time constant (s) of the agents' velocity servos.
 SERVO_TIME_CONSTANT = 0.01
-#: Viscous floor drag on a resting disc (N s/m); a held disc is lifted clear of it.
-FLOOR_DAMPING = 600.0
+#: Viscous floor drag on a resting disc (N s/m; `PhysicsParams.floor_damping`); a held
+#: disc is lifted clear of it.
+FLOOR_DAMPING = _DEFAULTS.floor_damping
 #: Contact margin of every agent and disc (metres): a pair touches, and pushes, once
 #: its surfaces are closer than the sum of their margins.
 TOUCH_MARGIN = 0.003  # the top-down camera frames the arena with this slack.
@@ -153,7 +156,8 @@ class Disc(_DiscShaped):
   """A disc of some kind and colour; fixed discs have no joints."""
 
   def _build(self, name, kind, colour=None, radius=0.08, fixed=False,
-             damping=FLOOR_DAMPING, mass=0.5, friction=0.0, xml_dir=None):
+             damping=FLOOR_DAMPING, mass=_DEFAULTS.disc_mass,
+             friction=_DEFAULTS.floor_friction, xml_dir=None):
     """Loads disc.xml, scales it to `radius` and removes the joints of a fixed disc.
 
     `damping` (N s/m) and `friction` (N, dry friction) act on the slide joints: the floor.

@@ -54,12 +54,10 @@ class WallBuilding(base_task.DiscoTechTask):
     self._half_width = corridor_half_width or 2.5 * layout.agent_radius
     super().__init__(layout, physics_params, drive_params, xml_dir)
     v = layout.vocabulary
-    self._brown = v.sense_type_index('brown')
-    self._green = v.sense_type_index('green')
     self._wall_type = None if wall_colour is None else v.sense_type_index(wall_colour)
-    self._material = np.array([d.kind == 'material' for d in self.scene.discs])
+    self._material = self.world.objects.of_kind('material')
     self._ends = [self._marker_index(c) for c in ('brown', 'green')]
-    self._radius = np.array([d.radius for d in self.scene.discs])
+    self._radius = self.world.radius[:self.world.n_discs]
 
   def _marker_index(self, colour):
     """Disc index of the marker of `colour`."""
@@ -93,7 +91,7 @@ class WallBuilding(base_task.DiscoTechTask):
   def find_wall(self, physics):
     """The `chain.Wall` of the discs laid now, listed from the green end."""
     xy = self.world.positions(physics)[:self.world.n_discs]
-    return chain_lib.Wall(self.laid_discs(physics), xy, self._radius, self._ends[::-1])
+    return chain_lib.Wall(self._laid(xy), xy, self._radius, self._ends[::-1])
 
   def ends_xy(self, physics):
     """(2, 2) positions of the brown and the green end markers."""
@@ -101,7 +99,10 @@ class WallBuilding(base_task.DiscoTechTask):
 
   def laid_discs(self, physics):
     """Indices of the discs now laid in the wall."""
-    xy = self.world.positions(physics)[:self.world.n_discs]
+    return self._laid(self.world.positions(physics)[:self.world.n_discs])
+
+  def _laid(self, xy):
+    """Indices of the discs laid in the wall, the discs being at (N, 2) `xy`."""
     # The corridor's frame: unit axis from brown to green, and its normal.
     local = (xy - self._origin) @ self._frame                  # (N, 2): along, across
     ok = ((local[:, 0] > 0) & (local[:, 0] < self._length)

@@ -44,8 +44,7 @@ def strays(run):
   """Indices of the resting green material discs that are not in the wall."""
   world, v = run.world, run.world.vocabulary
   green = v.sense_type_index('green')
-  material = np.array([d.kind == 'material' for d in world.discs])
-  ok = material & (world.types[:world.n_discs] == green)
+  ok = world.objects.of_kind('material') & (world.types[:world.n_discs] == green)
   ok[run.task.wall] = False
   ok[world.held[world.held >= 0]] = False
   return np.flatnonzero(ok)
@@ -129,7 +128,8 @@ class BrownLearning:
       return
     if not self._named:
       self.goal, self._named = self._goal_of(run.learner), True
-    if self.goal is None or run.learner.state_summary()['goal'] != self.goal:
+    active = run.learner.active_goal
+    if self.goal is None or active is None or run.learner.nodes.goals[active] != self.goal:
       return
     vocab = run.task.layout.vocabulary
     vision = run.timestep.observation[self._index]['vision']

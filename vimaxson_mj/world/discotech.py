@@ -52,6 +52,7 @@ class World:
     self.actuation = actuation_lib.Actuation(self.vocabulary, self.n_agents,
                                              layout.agent_radius, control_timestep,
                                              physics_params)
+    self._sharp = self.vocabulary.sense_type_index('sharp')
     self._noise = np.random.default_rng(0)
     self.binding = self._sensing = self._grasps = self._interactions = None
 
@@ -103,8 +104,7 @@ class World:
       if triggers[a].any():
         self._interactions.perform(physics, a, triggers[a], current, random_state)
     self._grasps.centre(physics, self.held)
-    sharp = self.vocabulary.sense_type_index('sharp')
-    drives_lib.drift(self.drives, self.drive_params, current.touching[:, sharp])
+    drives_lib.drift(self.drives, self.drive_params, current.touching[:, self._sharp])
     self.state.step_count += 1
     self._sensing.invalidate()
 

@@ -300,17 +300,3 @@ class Run:
     for observer in self.observers:
       fields.update(observer.fields(self))
     return RunResult(**fields)
-
-
-def figure8_trace(seed, settings=Settings(), max_steps=60000):
-  """Figures 8-9: the brown goal's 12 weights over its first FIGURE8_STEPS learning steps.
-
-  Runs case C (the learner alone after one observed pass) past the wall's completion,
-  until the learner has had FIGURE8_STEPS steps with its brown goal active and brown in
-  view, or `max_steps`. Returns (trace (n, 12), the brown goal's name, the Run).
-  """
-  run = Run('C', seed, dataclasses.replace(settings, max_steps=max_steps,
-                                           wall_length=settings.n_red))
-  while run.step_count < max_steps and len(run.brown_learning.trace) < FIGURE8_STEPS:
-    run.step()
-  return np.array(run.brown_learning.trace), run.brown_learning.goal, run

@@ -224,14 +224,33 @@ def test_the_brain_imports_no_physics():
   subprocess.run([sys.executable, '-c', code], check=True, cwd=root)
 
 
-def test_a_sequence_goal_beats_a_saturated_drive():
+def test_an_urgent_drive_takes_control_from_a_sequence_goal_and_gives_it_back():
   learner = brain.make_learner(V, np.random.default_rng(0), mode='imitate')
   learner.networks.sequence.table.set('Null', 'g1', 1.0)
-  learner.act(obs_for(body=[(0, 1.0)], vision=[(V.vision_slice('red'), 0.5)]))
-  assert learner.state_summary()['goal'] == 'g1'
+  red = [(V.vision_slice('red'), 0.5)]
+  learner.act(obs_for(body=[(0, 0.59)], vision=red))
+  assert learner.state_summary()['goal'] == 'g1'            # below DRIVE_URGENT: building
+  learner.act(obs_for(body=[(0, 0.6)], vision=red))
+  assert learner.state_summary()['goal'] == 'Hunger'        # at it: the need wins the tie
+  learner.act(obs_for(body=[(0, 0.1)], vision=red))
+  assert learner.state_summary()['goal'] == 'g1'            # after a meal: building again
   learner.networks.sequence.table.set('Null', 'g1', 0.0)
-  learner.act(obs_for(body=[(0, 0.7)], vision=[(V.vision_slice('red'), 0.5)]))
-  assert learner.state_summary()['goal'] == 'Hunger'
+  learner.act(obs_for(body=[(0, 0.3)], vision=red))
+  assert learner.state_summary()['goal'] == 'Hunger'        # nothing else to do
+
+
+def test_reflexes_eat_and_drink_what_the_body_touches_and_drop_for_an_urgent_need():
+  teacher = brain.make_teacher(brain.WALL_SEQUENCE, V, np.random.default_rng(0))
+  ti = V.sense_type_index
+  act = teacher.act(obs_for(touching=[(ti('food'), 1.0)]))
+  assert act[A('eat')] == 1.0 and act[A('drink')] == 0.0
+  act = teacher.act(obs_for(touching=[(ti('water'), 1.0)], holding=[(ti('red'), 1.0)]))
+  assert act[A('drink')] == 1.0 and act[A('drop')] == 0.0   # holding red, not hungry
+  act = teacher.act(obs_for(holding=[(ti('red'), 1.0)], body=[(1, 0.7)]))
+  assert teacher.state_summary()['goal'] == 'Thirst' and act[A('drop')] == 1.0
+  act = teacher.act(obs_for(holding=[(ti('red'), 1.0)], body=[(1, 0.3)]))
+  assert teacher.state_summary()['goal'] == 'Approach_Brown' and act[A('drop')] == 0.0
+  assert not any(c in ('Eat', 'Drink') for _, c, _ in teacher.networks.interaction.nonzero())
 
 
 def test_exploration_must_be_a_known_rule():

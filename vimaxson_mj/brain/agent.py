@@ -15,17 +15,17 @@ Modes (paper section 5):
 Value learning from drives and vicarious learning run in ``observe`` and ``imitate``.
 
 One step (``act``): detect own state -> drive/vicarious Value learning and emotes ->
-(observe) teacher state and Algorithm 1 | (imitate/perform) goals G = S[d] + drives (+
-Vicarious), Policy learning on the last step's reinforcement, Policy forward pass, wander
-when idle -> action vector.
+(observe) teacher state and Algorithm 1 | (imitate/perform) goals G = S[d] + drive goals (+
+Vicarious), Policy learning on the last step's reinforcement, the goal in control
+(``arbitration``), Policy forward pass, wander when idle, interactions plus the innate
+``reflexes`` -> action vector.
 
 Model choices (see brain/README.md): a goal node is *active* when its activation exceeds
 ``GOAL_ACTIVE`` = 0.05; with no active goal, or when the Policy output is below
 ``IDLE_OUTPUT`` = 0.01 on every movement node, the agent wanders (``wander``) and the step
-is not credited to the Policy. The maximally active goal is the one credited by Policy
-learning; on a tie the goal later in the bank wins, so a goal the Sequence Network drives
-(activation 1) beats a drive that has saturated at 1 (the world's hunger reaches 1 after
-8000 steps) — otherwise a learner stops learning its sequence goals once hungry.
+is not credited to the Policy. The goal in control is the one credited by Policy
+learning: a drive takes control from a sequence goal once its level reaches
+``arbitration.DRIVE_URGENT`` (0.6) and gives it back after a meal or a drink.
 
 Exploration noise (model choice; the paper describes none): ``exploration``.
 """
@@ -35,11 +35,13 @@ import dataclasses
 import numpy as np
 
 from vimaxson_mj.brain import adapter as adapter_lib
+from vimaxson_mj.brain import arbitration
 from vimaxson_mj.brain import exploration as exploration_lib
 from vimaxson_mj.brain import follow as follow_lib
 from vimaxson_mj.brain import networks as networks_lib
 from vimaxson_mj.brain import nodes as nodes_lib
 from vimaxson_mj.brain import policy as policy_lib
+from vimaxson_mj.brain import reflexes as reflexes_lib
 from vimaxson_mj.brain import sequence as sequence_lib
 from vimaxson_mj.brain import value as value_lib
 from vimaxson_mj.brain import vicarious as vicarious_lib
@@ -68,6 +70,7 @@ class Params:
   goal_active: float = GOAL_ACTIVE
   idle_output: float = IDLE_OUTPUT
   follow_distance: float = follow_lib.FOLLOW_DISTANCE
+  drive_urgent: float = arbitration.DRIVE_URGENT
 
   def __post_init__(self):
     explored_outputs(self.exploration)
@@ -103,6 +106,8 @@ class Agent:
     self._reinf = np.zeros(n_sensors)
     self._motion = np.zeros(3)
     self._no_interaction = np.zeros(len(nodes.interactions))
+    self.reflexes = reflexes_lib.Reflexes(self.vocabulary, nodes.interactions)
+    self._drive_goals = np.zeros(len(nodes_lib.DRIVES))
     self._credit = None          # (goal, output) of the last policy-driven movement
     self.detection = 0           # the agent's D (teacher's state while observing)
     self.own_detection = 0
@@ -201,7 +206,8 @@ class Agent:
     self.detection = d
     g = self.goals
     np.copyto(g, n.sequence.forward(d))
-    g[:len(nodes_lib.DRIVES)] += p.body
+    nd = len(nodes_lib.DRIVES)
+    g[:nd] += arbitration.drive_goals(p.body, self.params.drive_urgent, self._drive_goals)
     if n.value.weights[self._vic].any():
       g[self._vic] += self.vicarious.level
     if self._mode == 'imitate' and self._credit is not None:
@@ -211,25 +217,31 @@ class Agent:
       policy_lib.policy_learning(n.policy.weights, self._reinf, goal, out,
                                  self.params.policy_rate)
     self._credit = None
-    best = len(g) - 1 - int(g[::-1].argmax())       # ties: the later goal in the bank
+    best = arbitration.in_control(g, nd)
     if g[best] <= self.params.goal_active:
       self.active_goal = None
-      return self._wander(), n.interaction.forward(d)
+      return self._wander(), self._interactions(p, d)
     self.active_goal = best
     valued = n.value.weights[best] != 0
     if valued.any() and not p.vision[valued].any():
       # Nothing this goal cares about is in view: search instead of obeying the random
       # weights of sensors the goal does not value.
-      return self._wander(), n.interaction.forward(d)
+      return self._wander(), self._interactions(p, d)
     out = n.policy.forward(p.vision, g)
     if out.max() < self.params.idle_output:
-      return self._wander(), n.interaction.forward(d)
+      return self._wander(), self._interactions(p, d)
     motion = self._motion
     motion[:] = out
     explore(self.rng, motion, self.params)
     self._credit = (best, int(motion.argmax()))
     self.motion_source = 'policy'
-    return motion, n.interaction.forward(d)
+    return motion, self._interactions(p, d)
+
+  def _interactions(self, p, d):
+    """The Interaction Network's outputs for state `d` plus the innate reflexes."""
+    drive = arbitration.is_drive(self.active_goal, len(nodes_lib.DRIVES))
+    return self.reflexes.apply(self.networks.interaction.forward(d), p.touching,
+                               p.holding, drive)
 
   def _wander(self):
     """Innate wander movement (no credit to the Policy); bouts alternate their direction."""

@@ -1,0 +1,39 @@
+"""Which goal is in control: drives against the goal sequence (model choice).
+
+The paper gives every goal node to the second-order Policy Network and credits the
+maximally active one; it does not say how a need competes with a construction goal.
+Here a drive's goal node is active in proportion to its level and saturates at
+``DRIVE_URGENT``:
+
+    G_drive = min(1, level / DRIVE_URGENT)
+
+A sequence goal is active at 1, so a drive takes control from construction when it
+reaches ``DRIVE_URGENT`` (0.6) and gives it back when relieved below it. Eating or
+drinking relieves 0.5 (`vimaxson_mj.drives.DriveParams`), so one meal leaves a need well
+below the threshold and the agent returns to building: it neither starves while food
+is in reach nor keeps snacking. Ties go to a drive (an urgent need wins over a goal at
+the same activation); among the other goals, to the later goal in the bank.
+"""
+
+import numpy as np
+
+DRIVE_URGENT = 0.6
+
+
+def drive_goals(levels, urgent=DRIVE_URGENT, out=None):
+  """Goal activations of the drives at `levels` in [0, 1]: min(1, level / urgent)."""
+  out = np.divide(levels, urgent, out=out)
+  return np.minimum(out, 1.0, out=out)
+
+
+def in_control(goals, n_drives):
+  """Index of the goal in control: the most active; ties to a drive, then the later goal."""
+  top = goals.max()
+  if n_drives and goals[:n_drives].max() >= top > 0:
+    return int(goals[:n_drives].argmax())
+  return len(goals) - 1 - int(goals[::-1].argmax())
+
+
+def is_drive(goal, n_drives):
+  """Whether goal index `goal` is one of the drives."""
+  return goal is not None and goal < n_drives

@@ -6,7 +6,8 @@
 The study file names the cases, the seeds, fixed [settings] and a [grid] (or [sample])
 of parameters; see vimaxson_mj/study/. Every run is appended to OUTPUT/results.csv as
 soon as it finishes, so a study that is interrupted resumes where it stopped when started
-again. At the end the table is also written as Parquet (with pyarrow), each swept
+again; OUTPUT/.lock keeps a second process from running the study into the same
+folder meanwhile. Ctrl-C keeps every finished row (exit status 130). At the end the table is also written as Parquet (with pyarrow), each swept
 parameter's metrics are plotted with 95% intervals per case, and OUTPUT/report.md
 summarises the study.
 """
@@ -19,6 +20,7 @@ import time
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
 from vimaxson_mj import executor
+from vimaxson_mj import outputs
 from vimaxson_mj import study as study_lib
 
 #: Parquet, plots and report.md of a study (vimaxson_mj/study/report.py).
@@ -38,8 +40,11 @@ def build_parser():
                  help="local worker processes (default: the study's, else the cores)")
   p.add_argument('--scheduler', metavar='tcp://HOST:PORT',
                  help='run on this Dask distributed scheduler instead of local processes')
+  executor.add_timeout_flag(p)
   p.add_argument('--retry-failed', action='store_true',
-                 help='run again the runs recorded with an error')
+                 help='run again the runs recorded with an error (the default)')
+  p.add_argument('--keep-failed', action='store_true',
+                 help='do not run again the runs recorded with an error')
   p.add_argument('--rerun-stale', action='store_true',
                  help='run again the runs whose rows other simulation code made')
   p.add_argument('--prune', action='store_true',
@@ -70,15 +75,11 @@ def parse_args(argv=None):
       executor.check_scheduler(args.scheduler)
     except ValueError as e:
       parser.error(str(e))
-  out = args.loaded.output
-  if os.path.exists(out) and not os.path.isdir(out):
-    parser.error(f'output {out!r} exists and is not a directory')
+  if args.retry_failed and args.keep_failed:
+    parser.error('--retry-failed and --keep-failed contradict each other')
   try:
-    os.makedirs(out, exist_ok=True)
-  except OSError as e:
-    parser.error(f'cannot create output folder {out!r}: {e.strerror}')
-  try:
-    study_lib.check_columns(out)
+    outputs.check_folder(args.loaded.output, 'output folder')
+    study_lib.check_columns(args.loaded.output)
   except ValueError as e:
     parser.error(str(e))
   return args
@@ -103,10 +104,19 @@ def counter(progress, skipped=0):
 def main(argv=None):
   """Runs the study (what is not done yet) and writes its table, plots and report."""
   args = parse_args(argv)
+  try:
+    with study_lib.locked(args.loaded.output):
+      return _main(args)
+  except study_lib.Locked as e:
+    sys.exit(f'error: {e}')
+
+
+def _main(args):
+  """main() holding the study folder's lock."""
   study = args.loaded
   start = time.time()
   table = study_lib.Table(study.output)
-  if args.retry_failed:
+  if not args.keep_failed:
     table.drop_failed()
   if args.prune:
     table.keep_only({j.run_id for j in study.jobs})
@@ -125,23 +135,29 @@ def main(argv=None):
                      f'on {where}\n')
   progress = executor.progress(len(study.jobs), args.quiet, initial=skipped)
   del table
+  csv_path = os.path.join(study.output, study_lib.RESULTS_CSV)
   try:
     _, rows = study_lib.run(study, workers=args.workers, scheduler=args.scheduler,
-                            on_row=counter(progress, skipped))
-  except (OSError, TimeoutError) as e:
-    if not args.scheduler:
-      raise
+                            on_row=counter(progress, skipped),
+                            scheduler_timeout=args.scheduler_timeout)
+  except (KeyboardInterrupt, executor.SchedulerError) as e:
     progress.close()
-    sys.exit(f'cannot reach the Dask scheduler {args.scheduler}: {e} (finished runs are '
-             f'kept; start the study again to resume)')
+    done = len(ids & study_lib.Table(study.output).done_ids)
+    kept = (f'{done} of {len(study.jobs)} runs done, kept in {csv_path}; start the study '
+            'again to resume')
+    if isinstance(e, KeyboardInterrupt):
+      sys.stderr.write(f'interrupted: {kept}\n')
+      sys.exit(130)
+    sys.exit(f'error: {e} ({kept})')
   progress.close()
   if not args.no_report:
     text = finish(study, rows, time.time() - start)
     print(text)
-  print(f'{len(rows)} rows in {os.path.join(study.output, study_lib.RESULTS_CSV)}; '
-        f'{sum(bool(r["error"]) for r in rows)} failed; {time.time() - start:.1f} s')
+  failed = sum(bool(r['error']) for r in rows)
+  print(f'{len(rows)} rows in {csv_path}; {failed} failed'
+        f'{" (a rerun runs them again)" if failed else ""}; {time.time() - start:.1f} s')
   return rows
 
 
 if __name__ == '__main__':
-  main()
+  sys.exit(1 if any(r['error'] for r in main()) else 0)

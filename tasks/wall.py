@@ -7,18 +7,21 @@ A run is one episode of a case (A: teacher alone; B: learner observes one pass, 
 teacher and learner build; C: learner observes one pass, then builds alone); its time to
 build is the control steps from the episode's start until the wall is complete. Runs of
 several seeds go to worker processes; the rendered runs (the first seed of each case)
-run in this process and are written to one video.
+run in this process and are written to one video. Ctrl-C stops at once and writes the
+runs finished so far to --json, marked incomplete (exit status 130).
 """
 
 import argparse
 import json
 import os
+import sys
 import time
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
 from vimaxson_mj import executor
 from vimaxson_mj import experiment
+from vimaxson_mj import outputs
 from vimaxson_mj import wall_report
 
 
@@ -70,7 +73,9 @@ def build_parser():
                  help='video of the first seed of each case (top-down, with overlay)')
   p.add_argument('--frame-every', type=_positive('--frame-every'), default=20,
                  help='take a video frame every K control steps (default 20)')
-  p.add_argument('--json', metavar='PATH', help='write the results as JSON')
+  p.add_argument('--json', metavar='PATH',
+                 help="write the results as JSON ('-': to standard output, the table "
+                      'and messages then to standard error)')
   p.add_argument('--out', metavar='DIR',
                  help="write the table, Figure 7, 8, 9 and 10 images and CSV into DIR")
   p.add_argument('--workers', type=_positive('--workers'), default=os.cpu_count() or 1,
@@ -78,36 +83,36 @@ def build_parser():
   p.add_argument('--scheduler', metavar='tcp://HOST:PORT',
                  help='run on this Dask distributed scheduler instead of local processes '
                       '(a rendered run stays here)')
+  executor.add_timeout_flag(p)
   p.add_argument('--quiet', action='store_true', help='no progress bar')
   return p
 
 
-def _check_file(parser, path, flag, suffix=None):
-  """parser.error unless `path` can be written (and ends with `suffix`)."""
-  from vimaxson_mj import render
-  if suffix and not path.lower().endswith(suffix):
-    parser.error(f'{flag} must end in {suffix}, got {path!r}')
-  try:
-    render.check_writable(path, what=flag)
-  except ValueError as e:
-    parser.error(str(e))
+def _check_outputs(args):
+  """ValueError unless every output can be written now, each to its own file."""
+  if args.render and not args.render.lower().endswith('.mp4'):
+    raise ValueError(f'--render must end in .mp4, got {args.render!r}')
+  if args.render:
+    outputs.check(args.render, '--render')
+  if args.out:
+    outputs.check_folder(args.out, '--out')
+  if args.json and args.json != outputs.STDOUT:
+    outputs.check(args.json, '--json')
+  named = {'--render': args.render, '--json': args.json}
+  if args.out:
+    named.update({f'--out {name}': os.path.join(args.out, name)
+                  for name in wall_report.FIGURE_FILES})
+  outputs.distinct(named)
 
 
 def parse_args(argv=None):
   """Parses and checks every flag before any simulation starts."""
   parser = build_parser()
   args = parser.parse_args(argv)
-  if args.render:
-    _check_file(parser, args.render, '--render', '.mp4')
-  if args.out:
-    if os.path.exists(args.out) and not os.path.isdir(args.out):
-      parser.error(f'--out {args.out!r} exists and is not a directory')
-    try:
-      os.makedirs(args.out, exist_ok=True)
-    except OSError as e:
-      parser.error(f'--out: cannot create {args.out!r}: {e.strerror}')
-  if args.json:
-    _check_file(parser, args.json, '--json')
+  try:
+    _check_outputs(args)
+  except ValueError as e:
+    parser.error(str(e))
   if args.scheduler:
     try:
       executor.check_scheduler(args.scheduler)
@@ -138,7 +143,8 @@ def run_job(job):
 def run_all(args, progress):
   """Every (case, seed) run; rendered ones here, the rest in workers.
 
-  Returns ({case: [result dict per seed]}, {(case, seed): Figure 7 networks record}).
+  Returns ({case: [result dict per seed]}, {(case, seed): Figure 7 networks record},
+  interrupted): after Ctrl-C the runs not finished are None and `interrupted` is true.
   """
   settings = args.settings
   results = {c: [None] * len(args.seeds) for c in args.cases}
@@ -157,45 +163,100 @@ def run_all(args, progress):
       progress.set_postfix_str(f'{unfinished} not finished', refresh=False)
     progress.update()
 
-  with executor.mapped(run_job, remote, min(args.workers, len(remote)), args.scheduler,
-                       key=lambda job: f'wall-{job[0]}-{job[1]}') as finished:
-    if rendered:
-      from vimaxson_mj import video
-      recorder = video.Recorder(args.render, args.frame_every)
-      try:
-        for case, seed in rendered:
-          run = experiment.Run(case, seed, settings)
-          recorder.watch(run)
-          record(case, seed, (run.run(on_step=recorder).as_dict(),
-                              run.figure7_networks.record))
-      finally:
-        recorder.close()
-    for (case, seed, _), outcome in finished:
-      record(case, seed, outcome)
-  return results, records
+  try:
+    with executor.mapped(run_job, remote, min(args.workers, len(remote)), args.scheduler,
+                         key=lambda job: f'wall-{job[0]}-{job[1]}',
+                         scheduler_timeout=args.scheduler_timeout) as finished:
+      if rendered:
+        render_runs(args, rendered, record)
+      for (case, seed, _), outcome in finished:
+        record(case, seed, outcome)
+  except KeyboardInterrupt:
+    return results, records, True
+  return results, records, False
+
+
+def render_runs(args, rendered, record):
+  """The `rendered` (case, seed) runs, here, into the video (which replaces the file at
+  --render only once complete); `record(case, seed, outcome)` takes each."""
+  from vimaxson_mj import video
+  recorder = video.Recorder(args.render, args.frame_every)
+  try:
+    for case, seed in rendered:
+      run = experiment.Run(case, seed, args.settings)
+      recorder.watch(run)
+      record(case, seed, (run.run(on_step=recorder).as_dict(),
+                          run.figure7_networks.record))
+  except BaseException:
+    recorder.close(keep=False)
+    raise
+  recorder.close()
+
+
+def finished_only(results):
+  """`results` without the runs that did not finish (cases with none left out)."""
+  kept = {c: [r for r in runs if r is not None] for c, runs in results.items()}
+  return {c: runs for c, runs in kept.items() if runs}
+
+
+def write_json(path, doc):
+  """Writes `doc` as JSON to `path` (atomically; '-': standard output)."""
+  with outputs.atomic(path) as f:
+    json.dump(doc, f, indent=1)
+    f.write('\n')
+
+
+def interrupted(args, results, start):
+  """After Ctrl-C: the finished runs to --json, marked incomplete; one line on stderr."""
+  planned = len(args.cases) * len(args.seeds)
+  kept = finished_only(results)
+  done = sum(len(runs) for runs in kept.values())
+  where = 'nothing written (no --json)'
+  if args.json:
+    doc, _ = wall_report.summarize(kept, args.seeds, args.settings)
+    doc['incomplete'] = {
+        'runs_finished': done, 'runs_planned': planned,
+        'missing': [[c, s] for c, runs in results.items()
+                    for s, r in zip(args.seeds, runs) if r is None]}
+    doc['wall_clock_seconds'] = round(time.time() - start, 1)
+    write_json(args.json, doc)
+    where = (f'kept in {"standard output" if args.json == outputs.STDOUT else args.json}'
+             ' (marked incomplete)')
+  video = '; no video written' if args.render else ''
+  sys.stderr.write(f'interrupted: {done} of {planned} runs finished, {where}; '
+                   f'{planned - done} dropped{video}\n')
+  return 130
 
 
 def main(argv=None):
   """Runs the experiment and writes what the flags ask for."""
   args = parse_args(argv)
+  say = sys.stderr if args.json == outputs.STDOUT else sys.stdout
   start = time.time()
   progress = executor.progress(len(args.cases) * len(args.seeds), args.quiet)
-  results, records = run_all(args, progress)
+  try:
+    results, records, stopped = run_all(args, progress)
+  except executor.SchedulerError as e:
+    progress.close()
+    sys.exit(f'error: {e}')
   progress.close()
+  if stopped:
+    sys.exit(interrupted(args, results, start))
   doc, traces = wall_report.summarize(results, args.seeds, args.settings)
   doc['wall_clock_seconds'] = round(time.time() - start, 1)
-  print(wall_report.table(doc))
+  print(wall_report.table(doc), file=say)
   for line in wall_report.unfinished_lines(doc, args.max_steps, args.wall_length):
-    print(line)
+    print(line, file=say)
   if args.json:
-    with open(args.json, 'w') as f:
-      json.dump(doc, f, indent=1)
+    write_json(args.json, doc)
   if args.out:
-    wall_report.write_figures(args.out, doc, traces, records)
-    print(f'figures and table written to {args.out}/')
+    summary = wall_report.write_figures(args.out, doc, traces, records)
+    if summary:
+      print(summary, file=say)
+    print(f'figures and table written to {args.out}/', file=say)
   if args.render:
-    print(f'video written to {args.render}')
-  print(f'done in {time.time() - start:.1f} s')
+    print(f'video written to {args.render}', file=say)
+  print(f'done in {time.time() - start:.1f} s', file=say)
   return doc
 
 

@@ -135,8 +135,12 @@ def test_unwritable_video_path(tmp_path):
   locked.mkdir()
   locked.chmod(0o500)
   try:
-    if os.access(locked, os.W_OK):
-      pytest.skip('running as a user who can write anywhere')
+    try:
+      (locked / 'probe').write_text('')
+      pytest.skip('running as a user who can write anywhere (root): tests/test_faults.py '
+                  'refuses a folder that refuses files for everyone')
+    except PermissionError:
+      pass
     with pytest.raises(ValueError, match='not writable'):
       render.VideoWriter(str(locked / 'v.mp4'))
   finally:

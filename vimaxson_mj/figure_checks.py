@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-from vimaxson_mj import render
+from vimaxson_mj import outputs
 
 
 def png_path(path, what):
@@ -16,7 +16,7 @@ def png_path(path, what):
   path = os.fspath(path)
   if not path.lower().endswith('.png'):
     raise ValueError(f'{what} path must end in .png, got {path!r}')
-  return render.check_writable(path, what)
+  return outputs.check(path, what)
 
 
 def is_int(value):

@@ -15,6 +15,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
 from vimaxson_mj import figure_checks
+from vimaxson_mj import outputs
 
 DPI = 150
 CASE_TITLES = {'A': 'A: teacher alone', 'B': 'B: teacher and learner',
@@ -255,6 +256,12 @@ def pixel_of(fig, ax, xy):
   return int(round(x)), int(round(height - y))
 
 
+def save(fig, path):
+  """Writes `fig` as a PNG at `path` (atomically: the whole image or the old file)."""
+  with outputs.atomic(path, 'wb') as f:
+    fig.savefig(f, dpi=DPI, format='png')
+
+
 def figure10(path, panels, title=None):
   """Draws the paper's Figure 10 (completed walls of cases A, B, C) as a PNG at `path`.
 
@@ -265,5 +272,5 @@ def figure10(path, panels, title=None):
   """
   path_out = figure_checks.png_path(path, 'figure')
   fig = figure10_figure(panels, title)
-  fig.savefig(path_out, dpi=DPI)
+  save(fig, path_out)
   return path

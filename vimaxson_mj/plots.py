@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 from matplotlib.font_manager import FontProperties
 from PIL import Image
 
-from vimaxson_mj import render
+from vimaxson_mj import outputs
 
 DPI = 72                 # one point is one pixel
 DARK = '#1e1e1e'
@@ -225,7 +225,7 @@ def bar_chart(path, labels, values, errors=None, title='', ylabel='', width=600,
   """
   _check_size(width, height)
   labels, values, errors = _check_bars(labels, values, errors)
-  render.check_writable(path, 'bar chart')
+  outputs.check(path, 'bar chart')
   size = float(np.clip(min(width, height * 1.5) / 600 * 12, 8, 16))
   fig = _figure(width, height, layout='constrained')
   ax = fig.add_subplot()
@@ -245,5 +245,6 @@ def bar_chart(path, labels, values, errors=None, title='', ylabel='', width=600,
   ax.yaxis.grid(True, color=GRID)
   ax.set_axisbelow(True)
   ax.spines[['top', 'right']].set_visible(False)
-  Image.fromarray(_pixels(fig), 'RGB').save(path, format='PNG')
+  with outputs.atomic(path, 'wb') as f:
+    Image.fromarray(_pixels(fig), 'RGB').save(f, format='PNG')
   return path

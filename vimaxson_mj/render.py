@@ -14,6 +14,7 @@ import numpy as np
 
 from vimaxson_mj import gl
 from vimaxson_mj import names
+from vimaxson_mj import outputs
 
 VISIBLE_GEOM_GROUPS = (0, 1, 2)
 
@@ -108,21 +109,12 @@ class Renderer:
     self.close()
 
 
-def check_writable(path, what='video'):
-  """Raises ValueError unless a file (a `what`) can be written at `path`."""
-  path = os.path.abspath(path)
-  folder = os.path.dirname(path)
-  if os.path.isdir(path):
-    raise ValueError(f'{what} path {path} is a directory')
-  if not os.path.isdir(folder):
-    raise ValueError(f'cannot write {what} {path}: folder {folder} does not exist')
-  if not os.access(folder, os.W_OK):
-    raise ValueError(f'cannot write {what} {path}: folder {folder} is not writable')
-  return path
-
-
 class VideoWriter:
-  """Writes RGB frames to an mp4 file (H.264 through imageio-ffmpeg)."""
+  """Writes RGB frames to an mp4 file (H.264 through imageio-ffmpeg).
+
+  The frames go to a temporary file beside `path`, renamed to `path` by ``close()``: an
+  interrupted video never replaces the file there (``close(keep=False)`` drops it).
+  """
 
   def __init__(self, path, fps=20, quality=7):
     """Opens `path` for writing; fails at once when it cannot be written."""
@@ -130,10 +122,15 @@ class VideoWriter:
       raise ValueError(f'video path must end in .mp4, got {path!r}')
     if fps <= 0:
       raise ValueError(f'fps must be positive, got {fps}')
-    self.path = check_writable(path)
-    self._writer = imageio.get_writer(self.path, fps=fps, codec='libx264',
-                                      quality=quality, macro_block_size=16,
-                                      ffmpeg_log_level='error')
+    self.path = outputs.check(path, 'video')
+    self._partial = outputs.Partial(self.path)
+    try:
+      self._writer = imageio.get_writer(self._partial.path, fps=fps, codec='libx264',
+                                        quality=quality, macro_block_size=16,
+                                        ffmpeg_log_level='error')
+    except BaseException:
+      self._partial.discard()
+      raise
     self.frames = 0
 
   def add(self, frame):
@@ -141,12 +138,16 @@ class VideoWriter:
     self._writer.append_data(np.asarray(frame))
     self.frames += 1
 
-  def close(self):
-    """Finishes the file."""
+  def close(self, keep=True):
+    """Finishes the file and renames it to `path`; with `keep` false removes it."""
     self._writer.close()
+    if keep:
+      self._partial.commit()
+    else:
+      self._partial.discard()
 
   def __enter__(self):
     return self
 
-  def __exit__(self, *exc):
-    self.close()
+  def __exit__(self, kind, *_):
+    self.close(keep=kind is None)

@@ -60,11 +60,11 @@ class Recorder:
                                 colour=(255, 255, 255), background=(40, 40, 60, 255))
     self.writer.add(overlay.hstack_panel(image, np.concatenate([panel, status])))
 
-  def close(self):
-    """Finishes the video."""
+  def close(self, keep=True):
+    """Finishes the video (renamed to its path; with `keep` false, removed)."""
     if self._renderer is not None:
       self._renderer.close()
-    self.writer.close()
+    self.writer.close(keep)
 
 
 def overlay_lines(run):

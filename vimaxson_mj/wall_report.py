@@ -13,6 +13,7 @@ import imageio
 import numpy as np
 
 from vimaxson_mj import experiment
+from vimaxson_mj import outputs
 from vimaxson_mj import stats
 
 PAPER = {'A': 10152.5, 'B': 6672.0, 'C': 15969.6}
@@ -172,18 +173,32 @@ def unfinished_lines(doc, max_steps, wall_length):
   return lines
 
 
+#: The files `write_figures` writes into its folder.
+FIGURE_FILES = ('table.md', 'figure7.txt', 'figure7.png', 'figure8_9.csv', 'figure8.png',
+                'figure9.png', 'figure10.png')
+
+
 def write_figures(out, doc, traces, figure7):
   """The table, Figures 7-10 and the Figures 8-9 CSV into `out`, drawn from the run
-  records (`figure7`: {(case, seed): the run's `observers.Figure7Networks` record})."""
+  records (`figure7`: {(case, seed): the run's `observers.Figure7Networks` record});
+  returns the Figures 8-9 summary lines (None without them)."""
+  os.makedirs(out, exist_ok=True)
+  summary = _figures(out, doc, traces, figure7)
+  outputs.write_text(os.path.join(out, 'table.md'),
+                     table(doc) + '\n\n' + '\n'.join(drop_geometry(doc)) + '\n' +
+                     (f'\n{summary}\n' if summary else ''))
+  return summary
+
+
+def _figures(out, doc, traces, figure7):
+  """Figures 7-10 and the Figures 8-9 CSV into `out`; returns the Figures 8-9 summary
+  (None without learner runs or traces)."""
   from vimaxson_mj import figures
   from vimaxson_mj import weight_figures
-  os.makedirs(out, exist_ok=True)
-  with open(os.path.join(out, 'table.md'), 'w') as f:
-    f.write(table(doc) + '\n\n' + '\n'.join(drop_geometry(doc)) + '\n')
   figures.figure10(os.path.join(out, 'figure10.png'), figure10_runs(doc))
   learner_cases = [c for c in doc['cases'] if c in ('B', 'C')]
   if not learner_cases:
-    return
+    return None
   first = doc['cases'][learner_cases[0]]['runs_detail'][0]
   write_figure7(out, first, figure7.get((first['case'], first['seed'])))
   # Figures 8-9 from the learner-alone runs (C) if there are any, else from B.
@@ -192,8 +207,8 @@ def write_figures(out, doc, traces, figure7):
   kept = [(r['seed'], r['brown_goal'], np.array(t)) for r, t in zip(runs, traces[case])
           if len(t)]
   if not kept:
-    return
-  with open(os.path.join(out, 'figure8_9.csv'), 'w', newline='') as f:
+    return None
+  with outputs.atomic(os.path.join(out, 'figure8_9.csv'), newline='') as f:
     w = csv.writer(f)
     w.writerow(['case', 'seed', 'goal', 'learning_step'] + list(FIGURE8_LABELS))
     for seed, goal, trace in kept:
@@ -203,10 +218,7 @@ def write_figures(out, doc, traces, figure7):
                             os.path.join(out, 'figure9.png'),
                             [t for _, _, t in kept], goal_names=[g for _, g, _ in kept],
                             seeds=[s for s, _, _ in kept])
-  summary = '\n'.join(figure8_summary([t for _, _, t in kept]))
-  print(summary)
-  with open(os.path.join(out, 'table.md'), 'a') as f:
-    f.write(f'\n{summary}\n')
+  return '\n'.join(figure8_summary([t for _, _, t in kept]))
 
 
 def write_figure7(out, result, record):
@@ -214,7 +226,7 @@ def write_figure7(out, result, record):
   result and `observers.Figure7Networks` record (text only if it never stopped)."""
   from vimaxson_mj import plots
   head = f"case {result['case']}, seed {result['seed']}, "
-  with open(os.path.join(out, 'figure7.txt'), 'w') as f:
+  with outputs.atomic(os.path.join(out, 'figure7.txt')) as f:
     if record is None:
       f.write(head + f"the learner never stopped observing in {result['steps_run']} "
               'steps\n')
@@ -222,6 +234,7 @@ def write_figure7(out, result, record):
     f.write(head + f"after {record['demonstrations']} observed pass(es), "
             f"{record['steps']} steps; matches docs/readings.md: {result['figure7']}\n\n"
             f"{result['networks']}\n")
-  imageio.imwrite(os.path.join(out, 'figure7.png'), plots.network_panel(
-      record['sequence'], record['interaction'], 480, 400,
-      title=f"Figure 7: learner after observing (seed {result['seed']})"))
+  with outputs.atomic(os.path.join(out, 'figure7.png'), 'wb') as f:
+    imageio.imwrite(f, plots.network_panel(
+        record['sequence'], record['interaction'], 480, 400,
+        title=f"Figure 7: learner after observing (seed {result['seed']})"), format='png')

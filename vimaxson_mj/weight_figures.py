@@ -145,8 +145,8 @@ def figures8_9(path8, path9, traces, goal_names=None, seeds=None, split=250):
     who = ', '.join(parts or ['one seed']) + f', {longest} learning steps recorded'
   else:
     who = ''
-  _weights_figure(arrays, 1, split, 'Figure 8', who).savefig(out8, dpi=DPI)
+  figures.save(_weights_figure(arrays, 1, split, 'Figure 8', who), out8)
   if out9 is None:
     return path8, None
-  _weights_figure(arrays, split + 1, longest, 'Figure 9', who).savefig(out9, dpi=DPI)
+  figures.save(_weights_figure(arrays, split + 1, longest, 'Figure 9', who), out9)
   return path8, path9

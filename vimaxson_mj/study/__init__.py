@@ -15,6 +15,8 @@ from vimaxson_mj.study.columns import Metrics
 from vimaxson_mj.study.columns import PARAMETERS
 from vimaxson_mj.study.columns import TIMING_COLUMNS
 from vimaxson_mj.study.columns import coerce
+from vimaxson_mj.study.lock import Locked
+from vimaxson_mj.study.lock import locked
 from vimaxson_mj.study.report import finish
 from vimaxson_mj.study.runner import code_version
 from vimaxson_mj.study.runner import failed_row

@@ -9,6 +9,7 @@ import os
 
 import numpy as np
 
+from vimaxson_mj import outputs
 from vimaxson_mj import stats
 from vimaxson_mj.study import table
 
@@ -215,6 +216,5 @@ def finish(study, rows, elapsed=None, plots=True):
   table.write_parquet(rows, os.path.join(study.output, 'results.parquet'))
   paths = plot(study, rows, study.output) if plots else []
   text = markdown(study, rows, paths, elapsed)
-  with open(os.path.join(study.output, 'report.md'), 'w') as f:
-    f.write(text)
+  outputs.write_text(os.path.join(study.output, 'report.md'), text)
   return text

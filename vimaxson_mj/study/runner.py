@@ -77,11 +77,13 @@ def failed_row(job, message):
 
 
 def run(study, workers=1, scheduler=None, retry_failed=False, prune=False,
-        rerun_stale=False, on_row=None):
+        rerun_stale=False, on_row=None, scheduler_timeout=executor.SCHEDULER_TIMEOUT):
   """Runs the study's jobs that have no row yet; returns (Table, rows of this study).
 
   `retry_failed` runs crashed runs again; `prune` drops rows of runs not in the study;
-  `rerun_stale` runs again the runs whose rows another code version made.
+  `rerun_stale` runs again the runs whose rows another code version made. A run whose
+  worker process died is started again (`executor.RETRIES` times) before its row records
+  the death.
   """
   table = table_lib.Table(study.output)
   if retry_failed:
@@ -93,7 +95,8 @@ def run(study, workers=1, scheduler=None, retry_failed=False, prune=False,
   done = table.done_ids
   todo = [j for j in study.jobs if j.run_id not in done]
   with executor.mapped(run_job, todo, workers, scheduler, on_error=failed_row,
-                       key=lambda job: f'run-{job.run_id}') as results:
+                       key=lambda job: f'run-{job.run_id}',
+                       scheduler_timeout=scheduler_timeout) as results:
     for _, row in results:
       table.append(row)
       if on_row is not None:

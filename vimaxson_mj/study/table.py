@@ -8,6 +8,7 @@ cells are not of their column's type and a second row of a run are left out on r
 import csv
 import os
 
+from vimaxson_mj import outputs
 from vimaxson_mj.study import columns
 
 RESULTS_CSV = 'results.csv'
@@ -58,14 +59,10 @@ class Table:
 
   def _rewrite(self):
     """Writes the header and the rows afresh (atomically)."""
-    tmp = self.path + '.tmp'
-    with open(tmp, 'w', newline='') as f:
+    with outputs.atomic(self.path, newline='') as f:
       writer = csv.writer(f)
       writer.writerow(columns.COLUMNS)
       writer.writerows(_cells(row) for row in self.rows)
-      f.flush()
-      os.fsync(f.fileno())
-    os.replace(tmp, self.path)
 
   @property
   def done_ids(self):
@@ -130,5 +127,6 @@ def write_parquet(rows, path):
   types = {int: pa.int64(), float: pa.float64(), bool: pa.bool_(), str: pa.string()}
   schema = pa.schema([(c, types[k.type]) for c, k in columns.COLUMN_KINDS.items()])
   table = pa.table({c: [r.get(c) for r in rows] for c in columns.COLUMNS}, schema=schema)
-  pq.write_table(table, path)
+  with outputs.atomic_path(path) as partial:
+    pq.write_table(table, partial)
   return True

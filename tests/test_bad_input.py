@@ -94,13 +94,10 @@ def test_forage_without_food_is_allowed_but_an_empty_arena_is_refused():
     layout_lib.forage_layout(n_food=0, n_water=0, n_sharp=0)
 
 
-def test_crowded_layout_fails_not_hangs():
-  lay = layout_lib.wall_layout(n_red=40, brown=(-0.3, 0.3), green=(0.3, 0.3),
-                               arena_half_size=0.7, material_region=None,
-                               agent_region=None)
-  env = suite.load('discotech', 'wall', task_kwargs={'layout': lay, 'random': 0})
-  with pytest.raises(ValueError, match='too crowded'):
-    env.reset()
+def test_crowded_layout_fails_when_made():
+  with pytest.raises(ValueError, match='too many discs to scatter: 40 red would cover'):
+    layout_lib.wall_layout(n_red=40, brown=(-0.3, 0.3), green=(0.3, 0.3),
+                           arena_half_size=0.7, material_region=None, agent_region=None)
 
 
 @pytest.fixture(scope='module')

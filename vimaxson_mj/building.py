@@ -51,7 +51,7 @@ class WallBuilding(base_task.DiscoTechTask):
     layout_lib.check_wall(layout, wall_length)
     self.wall_length = wall_length
     self.wall_colour = wall_colour
-    self._half_width = corridor_half_width or 2.5 * layout.agent_radius
+    self._half_width = corridor_half_width or layout_lib.LAID_HALF_WIDTH * layout.agent_radius
     super().__init__(layout, physics_params, drive_params, xml_dir)
     v = layout.vocabulary
     self._wall_type = None if wall_colour is None else v.sense_type_index(wall_colour)

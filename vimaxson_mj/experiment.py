@@ -109,19 +109,28 @@ class Settings:
                        f'{self.wall_length}')
     if self.max_steps < 1:
       raise ValueError(f'max_steps must be >= 1, got {self.max_steps}')
+    derived = self.n_red is None and self.wall_length is not None
     if self.n_red is None:
       n_red = (WALL_RED if self.wall_length is None else 4 * self.wall_length + 4)
       object.__setattr__(self, 'n_red', n_red)
     if self.n_red < 0:
       raise ValueError(f'n_red must be >= 0, got {self.n_red}')
+    if self.n_unused_goals < 0:
+      raise ValueError(f'n_unused_goals must be >= 0, got {self.n_unused_goals}')
     if self.scenario not in SCENARIOS:
       raise ValueError(f'unknown scenario {self.scenario!r}: valid are {list(SCENARIOS)}')
     if self.arena not in ARENAS:
       raise ValueError(f'unknown arena {self.arena!r}: valid are {list(ARENAS)}')
     brain.agent.explored_outputs(self.exploration)
-    if not self.learner_noise >= 0:
-      raise ValueError(f'learner_noise must be >= 0, got {self.learner_noise}')
-    layout_lib.check_wall(scene_layout(self, 1), self.wall_length)
+    if not 0 <= self.learner_noise < float('inf'):
+      raise ValueError(f'learner_noise must be >= 0 and finite, got {self.learner_noise}')
+    try:
+      layout_lib.check_wall(scene_layout(self, 1), self.wall_length)
+    except ValueError as e:
+      if not derived:
+        raise
+      raise ValueError(f'wall_length {self.wall_length} brings {self.n_red} red discs (4 '
+                       f'per wall disc + 4; set n_red to choose): {e}') from None
 
 
 def scene_layout(settings, n_agents):

@@ -16,6 +16,28 @@ from vimaxson_mj import chain
 from vimaxson_mj import vocabulary
 
 Region = Tuple[float, float, float, float]  # x_min, y_min, x_max, y_max
+#: The largest share of a region that its scattered discs (each with half the spawn
+#: clearance round it) may cover. Random placement jams near 0.5: the wall's 32 red discs
+#: cover 0.42 of their band and always fit; 36 cover 0.48 and failed in 2 of 3 seeds.
+MAX_FILL = 0.45
+#: How far from the line between the ends a laid disc's centre may lie, in agent radii
+#: (`building`'s corridor).
+LAID_HALF_WIDTH = 2.5
+#: Discs per square metre of a hexagonal packing, times the disc radius squared.
+HEX_DENSITY = 1 / (2 * np.sqrt(3))
+
+
+def _plain_xy(value):
+  """A fixed position as an (x, y) float array, or None for a distribution."""
+  if isinstance(value, variation.Variation):
+    return None
+  try:
+    xy = np.asarray(value, dtype=float)
+  except (TypeError, ValueError):
+    raise ValueError(f'a disc position must be (x, y), got {value!r}') from None
+  if xy.shape != (2,):
+    raise ValueError(f'a disc position must be (x, y), got {value!r}')
+  return xy
 
 
 def _check_region(region, what):
@@ -64,6 +86,10 @@ class DiscGroup:
                        f'{self.count} discs')
     if self.fixed and self.positions is None:
       raise ValueError(f'{self.kind} group: fixed discs need positions')
+    for value in self.positions or ():
+      xy = _plain_xy(value)
+      if xy is not None and not np.all(np.isfinite(xy)):
+        raise ValueError(f'{self.kind} group: position {tuple(value)} is not finite')
     if self.radius is not None and self.radius <= 0:
       raise ValueError(f'{self.kind} group: radius must be > 0, got {self.radius}')
     _check_region(self.region, f'{self.kind} group')
@@ -105,6 +131,51 @@ class Layout:
     _check_region(self.agent_region, 'agent_region')
     for region in self.keep_out:
       _check_region(region, 'keep_out')
+    self._check_positions()
+    self._check_room()
+
+  def _check_positions(self):
+    """ValueError for a disc given a position outside the arena."""
+    for group in self.groups:
+      r = self.disc_radius_of(group)
+      for value in group.positions or ():
+        xy = _plain_xy(value)
+        if xy is not None and np.any(np.abs(xy) > self.arena_half_size - r):
+          raise ValueError(f'a {group.colour or group.kind} {group.kind} at '
+                           f'({xy[0]:g}, {xy[1]:g}) '
+                           f'is not inside the arena (half size {self.arena_half_size} m, '
+                           f'disc radius {r} m)')
+
+  def _check_room(self):
+    """ValueError when the discs scattered in a region cannot all fit there."""
+    scattered = {}
+    for group in self.groups:
+      if group.positions is None and group.count:
+        scattered.setdefault(group.region, []).append(group)
+    for region, groups in scattered.items():
+      need = sum(g.count * np.pi * (self.disc_radius_of(g) + self.spawn_clearance / 2) ** 2
+                 for g in groups)
+      room = self._free_area(region, max(self.disc_radius_of(g) for g in groups))
+      if need > MAX_FILL * room:
+        names = ', '.join(f'{g.count} {g.colour or g.kind}' for g in groups)
+        where = f'region {region}' if region else 'the arena'
+        raise ValueError(f'too many discs to scatter: {names} would cover '
+                         f'{need / room:.0%} of {where} ({room:.2f} m2 free); random '
+                         f'placement needs them under {MAX_FILL:.0%}: at most '
+                         f'{int(MAX_FILL * room / need * sum(g.count for g in groups))} fit')
+
+  def _free_area(self, region, radius):
+    """The area (m2) that discs of `radius` scattered in `region` can cover: the box
+    their centres may take, grown by a radius, less the keep-out boxes in it."""
+    half = self.arena_half_size - self.reach_inset - radius - self.spawn_clearance
+    box = np.array(region or (-half, -half, half, half), dtype=float)
+    box = np.r_[np.maximum(box[:2], -half), np.minimum(box[2:], half)]
+    grow = radius + self.spawn_clearance / 2
+    box += np.r_[-grow, -grow, grow, grow]
+    area = _area(box)
+    for k in self.keep_out:
+      area -= _area(np.r_[np.maximum(box[:2], k[:2]), np.minimum(box[2:], k[2:])])
+    return max(area, 0.0)
 
   @property
   def vocabulary(self):
@@ -193,12 +264,14 @@ def wall_survival_layout(n_food=SURVIVAL_FOOD, n_water=SURVIVAL_WATER, **kwargs)
 
 def _fixed_xy(group):
   """The (x, y) of a one-disc group's fixed position, or None if it is a distribution."""
-  value = group.positions[0] if group.positions else None
-  try:
-    xy = np.asarray(value, dtype=float)
-  except (TypeError, ValueError):
-    return None
-  return xy if xy.shape == (2,) else None
+  return _plain_xy(group.positions[0]) if group.positions else None
+
+
+def wall_room(layout, distance):
+  """The most discs that can lie in the corridor between ends `distance` apart, where a
+  disc counts as laid (`building`: within 2.5 agent radii of the line), packed tight."""
+  area = distance * 2 * LAID_HALF_WIDTH * layout.agent_radius
+  return int(area * HEX_DENSITY / layout.disc_radius ** 2)
 
 
 def check_wall(layout, wall_length=None):
@@ -206,14 +279,18 @@ def check_wall(layout, wall_length=None):
   built in `layout`: both end markers inside the arena, apart, and enough material."""
   markers = {g.colour: g for g in layout.groups if g.kind == 'marker'}
   material = sum(g.count for g in layout.groups if g.kind == 'material')
-  if wall_length is not None:
-    if material < wall_length:
-      raise ValueError(f'a wall of {wall_length} discs needs as many material discs; the '
-                       f'layout has {material}')
-    return
+  if wall_length is not None and material < wall_length:
+    raise ValueError(f'a wall of {wall_length} discs needs as many material discs; the '
+                     f'layout has {material}')
   ends = [_fixed_xy(markers[c]) for c in ('brown', 'green')]
   if any(e is None for e in ends):
     return                      # drawn per episode: checked when placed
+  if wall_length is not None:
+    most = wall_room(layout, float(np.linalg.norm(ends[1] - ends[0])))
+    if wall_length > most:
+      raise ValueError(f'a wall of {wall_length} discs does not fit between the ends: the '
+                       f'corridor where discs count as laid holds at most {most}')
+    return
   radii = [layout.disc_radius_of(markers[c]) for c in ('brown', 'green')]
   for colour, xy, r in zip(('brown', 'green'), ends, radii):
     if not np.all(np.isfinite(xy)) or np.any(np.abs(xy) > layout.arena_half_size - r):
@@ -227,6 +304,11 @@ def check_wall(layout, wall_length=None):
   if material < need:
     raise ValueError(f'a complete wall between ends {distance:.2f} m apart needs at least '
                      f'{need} material discs; the layout has {material}')
+
+
+def _area(box):
+  """The area of an (x0, y0, x1, y1) box, 0 when empty."""
+  return float(max(box[2] - box[0], 0) * max(box[3] - box[1], 0))
 
 
 def _inside(point, region):

@@ -6,6 +6,7 @@ step) is fixed; the physics timestep must divide it.
 """
 
 import dataclasses
+import math
 
 MODES = ('dynamic', 'ideal')
 CONTROL_TIMESTEP = 0.05  # s: one paper time step
@@ -39,6 +40,10 @@ class PhysicsParams:
   disc_radius: float = None         # m; None keeps the layout's (0.08; agents 0.12)
 
   def __post_init__(self):
+    for field in dataclasses.fields(self):
+      value = getattr(self, field.name)
+      if isinstance(value, float) and not math.isfinite(value):
+        raise ValueError(f'{field.name} must be finite, got {value}')
     if self.mode not in MODES:
       raise ValueError(f'unknown mode {self.mode!r}: modes are {list(MODES)}')
     positive = ('disc_mass', 'drive_force', 'physics_timestep', 'grip_time_constant')

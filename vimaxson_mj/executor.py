@@ -184,6 +184,9 @@ def _after_death(pool, jobs, on_error, retries, pending, running, deaths, error)
   """A worker died: rebuilds the pool and queues the jobs in flight again (first),
   yielding (job, failure) for those out of retries."""
   pool.close(kill=True)
+  sys.stderr.write(f'a worker process died ({type(error).__name__}); the pool is rebuilt '
+                   f'and the {len(running)} job(s) in flight are started again (each at '
+                   f'most {retries} times)\n')
   for i in sorted(running.values(), reverse=True):
     deaths[i] += 1
     if deaths[i] > retries:

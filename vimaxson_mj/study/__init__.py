@@ -15,6 +15,7 @@ from vimaxson_mj.study.columns import Metrics
 from vimaxson_mj.study.columns import PARAMETERS
 from vimaxson_mj.study.columns import TIMING_COLUMNS
 from vimaxson_mj.study.columns import coerce
+from vimaxson_mj.study.lock import LOCK_FILE
 from vimaxson_mj.study.lock import Locked
 from vimaxson_mj.study.lock import locked
 from vimaxson_mj.study.report import finish

@@ -31,6 +31,12 @@ def _free_port():
     return s.getsockname()[1]
 
 
+def _listening(port):
+  """Whether something accepts connections on loopback `port`."""
+  with socket.socket() as s:
+    return s.connect_ex(('127.0.0.1', port)) == 0
+
+
 def _wait_for_workers(address, count, seconds=60):
   """Blocks until the scheduler at `address` has `count` workers."""
   from dask import distributed
@@ -54,6 +60,25 @@ def _stop(procs):
     except ProcessLookupError:
       pass
     proc.wait(timeout=15)
+
+
+@pytest.fixture
+def idle_scheduler(tmp_path):
+  """The address of a real `dask scheduler` with no worker."""
+  pytest.importorskip('dask.distributed')
+  port = _free_port()
+  proc = subprocess.Popen(
+      [os.path.join(BIN, 'dask'), 'scheduler', '--host', '127.0.0.1', '--port', str(port),
+       '--no-dashboard'], cwd=str(tmp_path), start_new_session=True,
+      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+  try:
+    deadline = time.time() + 60
+    while not _listening(port):
+      assert proc.poll() is None and time.time() < deadline, 'the scheduler did not start'
+      time.sleep(0.1)
+    yield f'tcp://127.0.0.1:{port}'
+  finally:
+    _stop([proc])
 
 
 @pytest.fixture(scope='session')

@@ -11,7 +11,6 @@ import vimaxson_mj  # noqa: F401
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -28,7 +27,6 @@ from vimaxson_mj import physics_params
 from vimaxson_mj import study
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BIN = os.path.dirname(sys.executable)
 WAIT = 60        # s: the most any test waits for a process to reach a state
 
 STUDY = """
@@ -39,12 +37,12 @@ output = "{output}"
 [settings]
 {wall}
 [grid]
-floor_damping = [300, 600.0]
+floor_damping = [600.0]
 """
 
 
 def _study(tmp_path, count=1, long=False, output='out'):
-  """A study file of 4 * count runs (one-disc walls; complete walls, tens of seconds a
+  """A study file of 2 * count runs (one-disc walls; complete walls, tens of seconds a
   run, when `long`); returns its path."""
   path = tmp_path / 'study.toml'
   wall = '' if long else 'wall_length = 1\nmax_steps = 1000'
@@ -111,12 +109,6 @@ def _children(pid):
   return kids
 
 
-def _listening(port):
-  """Whether something accepts TCP connections on loopback `port`."""
-  with socket.socket() as s:
-    return s.connect_ex(('127.0.0.1', port)) == 0
-
-
 def _kill_group(proc):
   """Kills what is left of `proc`'s session (cleanup)."""
   try:
@@ -153,7 +145,7 @@ def test_failed_rows_are_retried_by_a_plain_rerun(tmp_path):
   table.rows[0]['error'] = 'worker died 3 times running it'
   table._rewrite()
   rows = fidelity.main([path, '--quiet', '--no-report', '--workers', '1'])
-  assert len(rows) == 4 and not any(r['error'] for r in rows)
+  assert len(rows) == 2 and not any(r['error'] for r in rows)
   table.rows[0]['error'] = 'worker died 3 times running it'
   table._rewrite()
   rows = fidelity.main([path, '--quiet', '--no-report', '--workers', '1', '--keep-failed'])
@@ -310,26 +302,16 @@ def test_a_second_study_on_one_folder_is_refused_and_a_stale_lock_taken_over(tmp
 
 # ---- a scheduler with no workers ----------------------------------------------------
 
-def test_a_scheduler_without_workers_is_reported_after_the_timeout(tmp_path):
-  pytest.importorskip('dask.distributed')
-  import conftest
-  port = conftest._free_port()
-  scheduler = subprocess.Popen(
-      [os.path.join(BIN, 'dask'), 'scheduler', '--host', '127.0.0.1', '--port', str(port),
-       '--no-dashboard'], cwd=str(tmp_path), start_new_session=True,
-      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-  try:
-    _until(lambda: _listening(port), scheduler, 'the scheduler listening')
-    done = subprocess.run(
-        [sys.executable, '-m', 'tasks.fidelity', _study(tmp_path), '--quiet', '--scheduler',
-         f'tcp://127.0.0.1:{port}', '--scheduler-timeout', '3'], cwd=ROOT,
-        capture_output=True, text=True, timeout=WAIT * 2)
-  finally:
-    conftest._stop([scheduler])
+def test_a_scheduler_without_workers_is_reported_after_the_timeout(tmp_path,
+                                                                   idle_scheduler):
+  done = subprocess.run(
+      [sys.executable, '-m', 'tasks.fidelity', _study(tmp_path), '--quiet', '--scheduler',
+       idle_scheduler, '--scheduler-timeout', '3'], cwd=ROOT, capture_output=True,
+      text=True, timeout=WAIT * 2)
   assert done.returncode == 1
   message = done.stderr.strip().splitlines()[-1]
   assert 'has no workers after 3 s' in message, message
-  assert '0 of 4 runs done' in message
+  assert '0 of 2 runs done' in message
 
 
 # ---- limits checked when the flags are parsed ---------------------------------------

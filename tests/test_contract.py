@@ -19,10 +19,10 @@ def test_the_environment_observes_exactly_the_contract(domain, task):
   env = suite.load(domain, task, task_kwargs={'random': 0})
   vocab = env.task.layout.vocabulary
   shapes = contract.observation_shapes(vocab)
-  for obs in env.reset().observation:
+  for obs in env.task.per_agent(env.reset().observation):
     assert list(obs) == list(contract.OBSERVATION_KEYS)
     assert {k: v.shape for k, v in obs.items()} == shapes
-  spec = env.action_spec()[0]
+  spec = env.task.per_agent(env.action_spec())[0]
   np.testing.assert_array_equal(spec.maximum, contract.action_maximum(vocab))
   assert spec.shape == (len(vocab.actions),)
 

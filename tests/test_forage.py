@@ -78,7 +78,7 @@ def test_touching_a_sharp_object_raises_pain_and_lowers_the_reward(stage):
 
 def test_forage_defaults_one_agent_and_takes_more():
   env = suite.load('discotech', 'forage', task_kwargs={'random': 0})
-  assert len(env.action_spec()) == 1
+  assert env.action_spec().shape == (len(env.task.layout.vocabulary.actions),)
   assert env.task.layout.n_agents == 1
   kinds = [d.kind for d in env.task.scene.discs]
   assert {k: kinds.count(k) for k in set(kinds)} == {

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from vimaxson_mj import contract
 from vimaxson_mj import drives
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import vocabulary
@@ -12,6 +13,8 @@ from world_scenes import touch as _touch
 EXTRA = (layout_lib.DiscGroup('food', count=1, region=(1.0, 1.0, 1.8, 1.8)),
          layout_lib.DiscGroup('water', count=1, region=(1.0, 1.0, 1.8, 1.8)),
          layout_lib.DiscGroup('sharp', count=1, region=(1.0, 1.0, 1.8, 1.8)))
+#: Agent 0's row in agent 1's per-agent arrays (its own is row 0).
+ZERO_IN_ONE = contract.agent_row(2, 1, 0)
 
 
 @pytest.fixture
@@ -132,8 +135,8 @@ def test_events_seen_only_inside_field_of_view(scene):
   v = scene.vocabulary
   pick, red_t = v.interactions.index('pick_up'), v.sense_type_index('red')
   assert ts.observation[0]['events'][0, pick, red_t] == 1       # own event
-  assert ts.observation[1]['events'][0, pick, red_t] == 1       # agent 1 looks at it
-  assert ts.observation[1]['emotes'][0, 0] == 1
+  assert ts.observation[1]['events'][ZERO_IN_ONE, pick, red_t] == 1  # agent 1 looks at it
+  assert ts.observation[1]['emotes'][ZERO_IN_ONE, 0] == 1
   scene.step(scene.action(drop=1))
   scene.place_agent(1, 0.0, -1.0, -np.pi / 2)                   # agent 1 turns away
   _touch(scene, red)
@@ -141,8 +144,8 @@ def test_events_seen_only_inside_field_of_view(scene):
   assert ts.observation[0]['events'][0, pick, red_t] == 1
   assert ts.observation[1]['events'].sum() == 0
   assert ts.observation[1]['emotes'].sum() == 0
-  assert ts.observation[1]['others_visible'][0] == 0
-  assert ts.observation[1]['others_holding'][0].sum() == 0
+  assert ts.observation[1]['others_visible'][ZERO_IN_ONE] == 0
+  assert ts.observation[1]['others_holding'][ZERO_IN_ONE].sum() == 0
 
 
 def test_every_detection_input_reachable(scene):
@@ -154,11 +157,11 @@ def test_every_detection_input_reachable(scene):
   red = scene.disc_of('material', 'red')
   ts = _touch(scene, red)
   assert ts.observation[0]['touching'][red_t] == 1
-  assert ts.observation[1]['others_touching'][0, red_t] == 1
+  assert ts.observation[1]['others_touching'][ZERO_IN_ONE, red_t] == 1
   ts = scene.step(scene.action(pick_up=1))
   assert ts.observation[0]['holding'][red_t] == 1
   assert ts.observation[0]['touching'][red_t] == 0               # a held disc is not touched
-  assert ts.observation[1]['others_holding'][0, red_t] == 1
+  assert ts.observation[1]['others_holding'][ZERO_IN_ONE, red_t] == 1
   # Carry the disc into the brown marker: move the agent so the held disc meets brown.
   brown = scene.disc_of('marker', 'brown')
   w, p = scene.world, scene.physics
@@ -168,4 +171,4 @@ def test_every_detection_input_reachable(scene):
                             * (w.radius[red] + w.radius[brown] + 0.002)))
   ts = scene.step()
   assert ts.observation[0]['carry_bump'][brown_t] == 1
-  assert ts.observation[1]['others_carry_bump'][0, brown_t] == 1
+  assert ts.observation[1]['others_carry_bump'][ZERO_IN_ONE, brown_t] == 1

@@ -7,8 +7,11 @@ import numpy as np
 import pytest
 from absl.testing import absltest
 from absl.testing import parameterized
+from dm_control.rl import control
+from dm_env import specs
 from dm_env import test_utils
 
+from vimaxson_mj import contract
 from vimaxson_mj import suite
 
 
@@ -20,10 +23,9 @@ class ContractTest(test_utils.EnvironmentTestMixin):
                       environment_kwargs={'time_limit': 0.5})
 
   def make_action_sequence(self):
-    spec = self.environment.action_spec()
     rng = np.random.default_rng(0)
     for _ in range(40):  # 0.5 s is 10 control steps: this crosses episode ends.
-      yield [rng.uniform(s.minimum, s.maximum) for s in spec]
+      yield _random_actions(self.environment, rng)
 
 
 def _contract_case(domain, task):
@@ -36,7 +38,16 @@ for _domain, _task in suite.ALL_TASKS:
 
 
 def _random_actions(env, rng):
-  return [rng.uniform(s.minimum, s.maximum) for s in env.action_spec()]
+  """Uniform random actions in the task's form (one array, or a list of one per agent)."""
+  task = env.task
+  return task.in_form(rng.uniform(s.minimum, s.maximum)
+                      for s in task.per_agent(env.action_spec()))
+
+
+def _flat(task, observation):
+  """Every agent's observation arrays, concatenated."""
+  return np.concatenate([np.ravel(v) for o in task.per_agent(observation)
+                         for v in o.values()])
 
 
 @pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
@@ -46,7 +57,7 @@ def test_observations_finite_and_match_spec(domain, task):
   ts = env.reset()
   rng = np.random.default_rng(1)
   for _ in range(30):
-    for obs, spec in zip(ts.observation, specs):
+    for obs, spec in zip(env.task.per_agent(ts.observation), env.task.per_agent(specs)):
       assert obs.keys() == spec.keys()
       for key, value in obs.items():
         spec[key].validate(value)
@@ -76,10 +87,10 @@ def _rollout(domain, task, seed, steps):
   env = suite.load(domain, task, task_kwargs={'random': seed})
   ts = env.reset()
   rng = np.random.default_rng(123)
-  trace = [np.concatenate([np.ravel(v) for o in ts.observation for v in o.values()])]
+  trace = [_flat(env.task, ts.observation)]
   for _ in range(steps):
     ts = env.step(_random_actions(env, rng))
-    trace.append(np.concatenate([np.ravel(v) for o in ts.observation for v in o.values()]))
+    trace.append(_flat(env.task, ts.observation))
   return np.array(trace), env
 
 
@@ -137,12 +148,116 @@ def test_unknown_names_raise_with_valid_ones():
     suite.load('discotech', 'nope')
 
 
-def test_per_agent_specs():
+def test_per_agent_specs_in_soccers_form():
   env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
-  assert len(env.action_spec()) == 2
-  assert len(env.observation_spec()) == 2
-  for task, n_agents in (('wall_solo', 1), ('wall_survival', 2), ('forage', 1)):
-    assert len(suite.load('discotech', task).action_spec()) == n_agents, task
+  assert len(env.action_spec()) == len(env.observation_spec()) == len(env.reward_spec()) == 2
+  assert len(suite.load('discotech', 'wall_survival').action_spec()) == 2
+  assert len(suite.load('discotech', 'forage', task_kwargs={'n_agents': 3}).action_spec()) == 3
   v = env.task.layout.vocabulary
   assert env.action_spec()[0].shape == (len(v.actions),)
+  assert env.action_spec()[0].name.split('\t') == list(v.actions)
   assert env.observation_spec()[0]['vision'].shape == (4 * len(v.sense_types),)
+
+
+@pytest.mark.parametrize('task', ['wall_solo', 'forage'])
+def test_single_agent_tasks_in_dm_controls_single_agent_form(task):
+  env = suite.load('discotech', task, task_kwargs={'random': 0})
+  v = env.task.layout.vocabulary
+  assert isinstance(env.action_spec(), specs.BoundedArray)
+  assert env.action_spec().shape == (len(v.actions),)
+  assert env.action_spec().name.split('\t') == list(v.actions)
+  assert env.reward_spec().shape == ()
+  assert set(env.observation_spec()) == set(contract.OBSERVATION_KEYS)
+  ts = env.reset()
+  assert set(ts.observation) == set(contract.OBSERVATION_KEYS)
+  ts = env.step(np.zeros(len(v.actions)))
+  assert np.shape(ts.reward) == () and np.isfinite(ts.reward)
+  with pytest.raises(ValueError, match=r'one agent: expected one action of shape \(14,\)'):
+    env.step([np.zeros(len(v.actions))])
+
+
+def test_observation_specs_are_bounded_to_zero_one():
+  env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
+  for spec in env.observation_spec()[0].values():
+    assert isinstance(spec, specs.BoundedArray), spec.name
+    assert np.all(spec.minimum == 0) and np.all(spec.maximum == 1), spec.name
+
+
+@pytest.mark.parametrize('time_limit,steps', [(1.5, 30), (0.05, 1), (0.07, 2)])
+def test_episode_lasts_exactly_time_limit_over_control_timestep(time_limit, steps):
+  # 1.5 s: physics time after 30 steps falls just short of 1.5 (composer alone gives 31).
+  env = suite.load('discotech', 'wall_solo', task_kwargs={'random': 0},
+                   environment_kwargs={'time_limit': time_limit})
+  for _ in range(2):
+    ts, count = env.reset(), 0
+    while not ts.last():
+      ts = env.step(np.zeros(env.action_spec().shape))
+      count += 1
+    assert count == steps
+    assert ts.discount == 1.0          # a time limit truncates: the discount stays 1
+  assert env.step(np.zeros(env.action_spec().shape)).first()
+
+
+def test_default_episode_is_12000_steps():
+  assert suite.step_limit(suite.DEFAULT_TIME_LIMIT, 0.05) == 12000
+  assert suite.step_limit(float('inf'), 0.05) == float('inf')
+  with pytest.raises(ValueError, match='time_limit must be > 0'):
+    suite.step_limit(0.0, 0.05)
+
+
+def test_load_takes_suites_visualize_reward_and_refuses_what_does_not_apply():
+  suite.load('discotech', 'wall_solo', visualize_reward=False)
+  with pytest.raises(ValueError, match='visualize_reward=True is not supported'):
+    suite.load('discotech', 'wall_solo', visualize_reward=True)
+  with pytest.raises(ValueError, match=r"\['n_sub_steps'\] do not apply here: valid are"):
+    suite.load('discotech', 'wall_solo', environment_kwargs={'n_sub_steps': 2})
+  env = suite.load('discotech', 'wall_solo', task_kwargs={'random': 0},
+                   environment_kwargs={'fixed_initial_state': True})
+  first = env.reset().observation['vision'].copy()
+  env.step(np.zeros(env.action_spec().shape))
+  np.testing.assert_array_equal(env.reset().observation['vision'], first)
+
+
+def test_actions_from_any_iterable_in_agent_order():
+  a = suite.load('discotech', 'wall', task_kwargs={'random': 5})
+  b = suite.load('discotech', 'wall', task_kwargs={'random': 5})
+  a.reset(), b.reset()
+  rng = np.random.default_rng(0)
+  for _ in range(5):
+    actions = _random_actions(a, rng)
+    ts_a = a.step(actions)
+    ts_b = b.step({'player_0': actions[0], 'player_1': actions[1]}.values())
+    np.testing.assert_array_equal(_flat(a.task, ts_a.observation),
+                                  _flat(b.task, ts_b.observation))
+  b.step(iter(actions))
+  b.step(np.stack(actions))
+  with pytest.raises(ValueError, match=r'agent order, got a dict \(pass its values\(\)\)'):
+    b.step({'player_0': actions[0], 'player_1': actions[1]})
+
+
+def test_agent_rows_are_relative_to_the_observer():
+  env = suite.load('discotech', 'forage', task_kwargs={'random': 2, 'n_agents': 3})
+  for observer, obs in enumerate(env.reset().observation):
+    senses = env.task.world.senses(env.physics)
+    order = contract.agent_order(3, observer)
+    assert order[0] == observer and sorted(order) == [0, 1, 2]
+    assert obs['others_visible'][0] == 1                  # itself, always in view
+    for key in contract.AGENT_KEYS:
+      np.testing.assert_array_equal(obs[key], getattr(senses, key)[observer][order])
+      np.testing.assert_array_equal(contract.to_agent_order(obs, observer)[key],
+                                    getattr(senses, key)[observer])
+    for agent in range(3):
+      assert order[contract.agent_row(3, observer, agent)] == agent
+
+
+def test_a_diverged_episode_refuses_to_step_until_reset():
+  env = suite.load('discotech', 'wall_solo', task_kwargs={'random': 0})
+  env.reset()
+  zero = np.zeros(env.action_spec().shape)
+  env.physics.data.qvel[0] = np.nan
+  with pytest.raises(control.PhysicsError, match='physics diverged at control step 1'):
+    env.step(zero)
+  with pytest.raises(RuntimeError, match=r'diverged at control step 1 .*call reset\(\)'):
+    env.step(zero)
+  assert env.reset().first()
+  assert env.step(zero).mid()

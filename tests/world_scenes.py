@@ -33,13 +33,14 @@ def touch(stage, disc, agent=0, bearing=0.0):
 
 class Stage:
   """A task's environment with helpers to place things and act (not `scene.Scene`, the
-  MJCF); the task is a `task_type` (default: the wall) on `layout`."""
+  MJCF); the task is a `task_type` (default: the wall) on `layout`. Its timesteps hold
+  per-agent lists of observations and rewards whatever the task's form."""
 
   def __init__(self, layout, seed=0, task_type=building.WallBuilding, **task_kwargs):
     self.task = task_type(layout=layout, **task_kwargs)
     self.env = composer.Environment(self.task, random_state=seed,
                                     strip_singleton_obs_buffer_dim=True)
-    self.timestep = self.env.reset()
+    self.timestep = self._lists(self.env.reset())
     self.world = self.task.world
     self.vocabulary = layout.vocabulary
 
@@ -73,8 +74,14 @@ class Stage:
     """Steps with one action per agent (zeros for agents not given)."""
     n = self.world.n_agents
     acts = list(actions) + [np.zeros(len(self.vocabulary.actions))] * (n - len(actions))
-    self.timestep = self.env.step(acts)
+    self.timestep = self._lists(self.env.step(self.task.in_form(acts)))
     return self.timestep
+
+  def _lists(self, timestep):
+    """`timestep` with per-agent lists of observations and rewards."""
+    reward = None if timestep.reward is None else self.task.per_agent(timestep.reward)
+    return timestep._replace(observation=self.task.per_agent(timestep.observation),
+                             reward=reward)
 
   def obs(self, agent=0):
     return self.timestep.observation[agent]

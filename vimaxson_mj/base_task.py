@@ -1,8 +1,13 @@
 """What every DiscoTech task shares: the scene, per-agent specs and the world's hooks.
 
-A task subclasses `DiscoTechTask` and adds its reward and its end (`get_reward`,
+A task subclasses `DiscoTechTask` and adds its reward and its end (`agent_rewards`,
 `should_terminate_episode`, and `after_step` for what it tracks); the scene, the
 observables, the action and reward specs and the physics hooks come from here.
+
+The form follows dm_control: a task of one agent has one action spec, one observation
+dict and a scalar reward (as `dm_control.suite`); a task of several has a list of each,
+one entry per agent (as `dm_control.locomotion.soccer`). `per_agent` and `in_form`
+convert between a task's form and per-agent lists.
 """
 
 import numpy as np
@@ -26,8 +31,9 @@ class DiscoTechTask(composer.Task):
                        physics_timestep=physics_params.physics_timestep)
     self.scene.enable_observables()
     v = layout.vocabulary
+    self.multi_agent = layout.n_agents > 1
     self._action_spec = specs.BoundedArray(
-        shape=(len(v.actions),), dtype=np.float64, name='action',
+        shape=(len(v.actions),), dtype=np.float64, name='\t'.join(v.actions),
         minimum=np.zeros(len(v.actions)), maximum=contract.action_maximum(v))
 
   @property
@@ -36,19 +42,44 @@ class DiscoTechTask(composer.Task):
 
   @property
   def observables(self):
-    return self.scene.observables()
+    return self.in_form(self.scene.observables())
 
   @property
   def agents(self):
     return self.scene.agents
 
+  def per_agent(self, value):
+    """`value` (an observation, reward or action in this task's form) as a per-agent list."""
+    return list(value) if self.multi_agent else [value]
+
+  def in_form(self, values):
+    """Per-agent `values` in this task's form: the list, or a single agent's value."""
+    values = list(values)
+    return values if self.multi_agent else values[0]
+
   def action_spec(self, physics):
-    """One action spec per agent: [TL deg, TR deg, MF units] then interaction triggers."""
-    return [self._action_spec for _ in self.scene.agents]
+    """Per agent: [TL deg, TR deg, MF units] then interaction triggers (in this form)."""
+    return self.in_form(self._action_spec for _ in self.scene.agents)
 
   def get_reward_spec(self):
-    return [specs.Array(shape=(), dtype=np.float64, name='reward')
-            for _ in self.scene.agents]
+    return self.in_form(specs.Array(shape=(), dtype=np.float64, name='reward')
+                        for _ in self.scene.agents)
+
+  def get_reward(self, physics):
+    return self.in_form(self.agent_rewards(physics))
+
+  def agent_rewards(self, physics):
+    """Each agent's reward for the last control step (a task defines it)."""
+    raise NotImplementedError
+
+  def _single_action(self, action):
+    """A single agent's `action`, its shape checked (ValueError says what was expected)."""
+    shape = np.shape(action)
+    if shape != self._action_spec.shape:
+      raise ValueError(f'this task has one agent: expected one action of shape '
+                       f'{self._action_spec.shape} = {self._action_spec.name.split()}, '
+                       f'got shape {shape}')
+    return action
 
   def after_compile(self, physics, random_state):
     self.world.after_compile(physics)
@@ -57,6 +88,8 @@ class DiscoTechTask(composer.Task):
     self.world.initialize_episode(physics, random_state)
 
   def before_step(self, physics, action, random_state):
+    if not self.multi_agent:
+      action = [self._single_action(action)]
     self.world.apply_actions(physics, action, random_state)
 
   def before_substep(self, physics, action, random_state):

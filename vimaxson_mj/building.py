@@ -112,7 +112,7 @@ class WallBuilding(base_task.DiscoTechTask):
     ok[self.world.held[self.world.held >= 0]] = False
     return np.flatnonzero(ok)
 
-  def get_reward(self, physics):
+  def agent_rewards(self, physics):
     return [np.float64(self._new) for _ in self.scene.agents]
 
   def done(self):

@@ -5,8 +5,13 @@ brain's adapter reads them (`brain.adapter`) and the task's action spec bounds t
 action; each takes the keys, shapes and action layout from here.
 
 V = ``Vocabulary(palette, n_agents)``, T = len(V.sense_types), I = len(V.interactions), N = V.n_agents). The
-environment's observation is a list with one dict per agent (in the wall task agent 0 is
-the teacher, agent 1 the learner). Each dict holds float64 arrays:
+environment's observation is one dict per agent (a list, as in dm_control's soccer; a
+single agent's task gives the dict itself); in the wall task agent 0 is the teacher,
+agent 1 the learner. Every array indexed by agent (``events``, ``emotes``, ``others_*``)
+is ordered relative to its observer, as soccer's teammate observations are: row 0 is the
+observer itself, then the other agents in index order (`agent_order`, `agent_row`), so a
+policy shared by all agents reads itself in row 0. Each dict holds float64 arrays, all
+in [0, 1]:
 
 ==================================================  ============  ==============================
 key                                                 shape         meaning
@@ -39,9 +44,9 @@ key                                                 shape         meaning
                                                                   this step
 ``others_touching/holding/carry_bump``              (N, T) each   tactile state of every agent,
                                                                   zero rows for agents not in
-                                                                  view; own row = own state
+                                                                  view; own row (0) = own state
 ``others_visible``                                  (N,)          1 where agent n is in view
-                                                                  (own row 1)
+                                                                  (own row, 0, is 1)
 ``body``                                            (3,)          hunger, thirst, pain in [0, 1]
 ``performed``                                       (I + 2,)      own interactions and emotes
                                                                   performed on the last step
@@ -62,6 +67,11 @@ OBSERVATION_KEYS = ('vision', 'touching', 'holding', 'carry_bump', 'events', 'em
                     'others_visible', 'body', 'performed')
 #: The keys a brain perceives: all but ``performed`` (the world's record of the last step).
 PERCEPT_KEYS = OBSERVATION_KEYS[:-1]
+#: The keys whose leading axis is an agent, in the observer's order (`agent_order`).
+AGENT_KEYS = ('events', 'emotes', 'others_touching', 'others_holding', 'others_carry_bump',
+              'others_visible')
+#: Every observation entry lies in [OBSERVATION_BOUNDS[0], OBSERVATION_BOUNDS[1]].
+OBSERVATION_BOUNDS = (0.0, 1.0)
 #: Upper bounds of an action's motion part: turn_left, turn_right (deg), move_forward
 #: (units); every bound below is 0.
 MOTION_LIMITS = (motion.MAX_TURN_DEG, motion.MAX_TURN_DEG, motion.MAX_FORWARD_UNITS)
@@ -80,3 +90,33 @@ def observation_shapes(vocabulary):
 def action_maximum(vocabulary):
   """Upper bounds of one agent's action: the motion limits, then 1 for every trigger."""
   return np.r_[MOTION_LIMITS, np.ones(len(vocabulary.actions) - len(MOTION_LIMITS))]
+
+
+def agent_order(n_agents, observer):
+  """(N,) the agent in each row of `observer`'s per-agent arrays: itself, then the others."""
+  if not 0 <= observer < n_agents:
+    raise ValueError(f'observer {observer} out of range for {n_agents} agents')
+  return np.r_[observer, np.delete(np.arange(n_agents), observer)]
+
+
+def agent_row(n_agents, observer, agent):
+  """The row of `agent` in `observer`'s per-agent arrays (0 for the observer itself)."""
+  return int(np.flatnonzero(agent_order(n_agents, observer) == agent)[0])
+
+
+def to_observer(observation, observer):
+  """`observation` with its agent rows (AGENT_KEYS) moved from agent order to `observer`'s."""
+  return _reorder(observation, observer, inverse=False)
+
+
+def to_agent_order(observation, observer):
+  """`observer`'s `observation` with its agent rows (AGENT_KEYS) back in agent order."""
+  return _reorder(observation, observer, inverse=True)
+
+
+def _reorder(observation, observer, inverse):
+  """A copy of `observation` whose AGENT_KEYS arrays are permuted by `agent_order`."""
+  order = agent_order(len(observation['others_visible']), observer)
+  if inverse:
+    order = np.argsort(order)
+  return {k: (np.asarray(v)[order] if k in AGENT_KEYS else v) for k, v in observation.items()}

@@ -245,7 +245,8 @@ class Run:
     """One control step of every agent, the protocol's phase changes and the records."""
     n_actions = len(self.task.layout.vocabulary.actions)
     self.commands = [agent.act(o) if agent is not None else None
-                     for agent, o in zip(self.agents, self.timestep.observation)]
+                     for agent, o in zip(self.agents,
+                                         self.task.per_agent(self.timestep.observation))]
     actions = [np.zeros(n_actions) if c is None else c for c in self.commands]
     if self.phase in protocol_lib.JUDGED:
       # The learner has now seen the observation holding the teacher's drop.
@@ -253,7 +254,7 @@ class Run:
         self._end_observation()
       if not self.world.active[TEACHER]:
         actions[TEACHER] = np.zeros(n_actions)
-    self.timestep = self.env.step(actions)
+    self.timestep = self.env.step(self.task.in_form(actions))
     self.step_count += 1
     self._after_step()
 

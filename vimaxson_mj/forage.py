@@ -36,5 +36,5 @@ class Forage(base_task.DiscoTechTask):
     super().__init__(layout or layout_lib.forage_layout(), physics_params, drive_params,
                      xml_dir)
 
-  def get_reward(self, physics):
+  def agent_rewards(self, physics):
     return reward(self.world.drives)

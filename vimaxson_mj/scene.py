@@ -2,7 +2,10 @@
 
 import dataclasses
 
+import numpy as np
+
 from dm_control.composer.observation import observable
+from dm_env import specs
 
 from vimaxson_mj import contract
 from vimaxson_mj import drives
@@ -36,9 +39,10 @@ class Scene:
     self.world = world_lib.World(layout, self.agents, self.discs, self.welds,
                                  control_timestep, drive_params,
                                  physics_params=physics_params)
+    shapes = contract.observation_shapes(layout.vocabulary)
     for a, agent in enumerate(self.agents):
       for key in contract.OBSERVATION_KEYS:
-        agent.observables.add_observable(key, observable.Generic(self._sense(a, key)))
+        agent.observables.add_observable(key, _Bounded(self._sense(a, key), shapes[key]))
 
   def _add_agents(self, control_timestep, xml_dir):
     """Attaches the layout's agents, their servos bounded a little above full speed."""
@@ -79,8 +83,14 @@ class Scene:
             for a, agent in enumerate(self.agents)]
 
   def _sense(self, agent, key):
-    """An observable callable reading one of `agent`'s senses."""
+    """An observable callable reading one of `agent`'s senses (agent rows in its order)."""
     world = self.world
+    if key in contract.AGENT_KEYS:
+      order = contract.agent_order(len(self.agents), agent)
+
+      def read_rows(physics):
+        return getattr(world.senses(physics), key)[agent][order]
+      return read_rows
 
     def read(physics):
       return getattr(world.senses(physics), key)[agent]
@@ -95,3 +105,16 @@ class Scene:
     for agent in self.agents:
       for obs in agent.observables.as_dict().values():
         obs.enabled = True
+
+
+class _Bounded(observable.Generic):
+  """A Generic observable whose spec says its bounds (`contract.OBSERVATION_BOUNDS`)."""
+
+  def __init__(self, raw_observation_callable, shape):
+    super().__init__(raw_observation_callable)
+    low, high = contract.OBSERVATION_BOUNDS
+    self._spec = specs.BoundedArray(shape, np.float64, low, high)
+
+  @property
+  def array_spec(self):
+    return self._spec

@@ -3,10 +3,16 @@
     env = vimaxson_mj.suite.load('discotech', 'wall', task_kwargs={'random': 0})
 
 ``task_kwargs['random']`` seeds the environment (an int or a numpy RandomState);
-other task kwargs go to the task's constructor, ``environment_kwargs`` to
-``composer.Environment``.
+other task kwargs go to the task's constructor, ``environment_kwargs`` (those of
+``ENVIRONMENT_KWARGS``) to ``composer.Environment``. A task of one agent has dm_control's
+single-agent form (one action spec, one observation dict, a scalar reward), a task of
+several soccer's lists (`base_task`). An episode lasts exactly ``time_limit /
+control_timestep`` control steps, as in ``dm_control.rl.control``.
 """
 
+import math
+
+import dm_env
 from dm_control import composer
 from dm_control.rl import control
 
@@ -16,6 +22,12 @@ from vimaxson_mj import forage
 from vimaxson_mj import layout as layout_lib
 
 DEFAULT_TIME_LIMIT = 600.0  # seconds of simulated time = 12000 control steps.
+#: The `composer.Environment` arguments that apply here. Not offered: ``n_sub_steps``
+#: (the control step is the paper's), ``strip_singleton_obs_buffer_dim`` (always on: the
+#: observation shapes are `contract`'s), ``raise_exception_on_physics_error`` (always
+#: on: a diverged episode raises and says where).
+ENVIRONMENT_KWARGS = ('time_limit', 'max_reset_attempts', 'recompile_mjcf_every_episode',
+                      'fixed_initial_state', 'delayed_observation_padding', 'legacy_step')
 
 
 def _wall(n_agents=2, **kwargs):
@@ -47,8 +59,13 @@ _TASKS = {('discotech', 'wall'): _wall, ('discotech', 'wall_solo'): _wall_solo,
 ALL_TASKS = tuple(sorted(_TASKS))
 
 
-def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None):
-  """Builds the composer Environment for (`domain_name`, `task_name`)."""
+def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
+         visualize_reward=False):
+  """Builds the composer Environment for (`domain_name`, `task_name`).
+
+  `visualize_reward` is dm_control.suite's argument: True is refused, since no object here
+  changes colour with the reward (the discs' colours are what the agents see).
+  """
   key = (domain_name, task_name)
   if key not in _TASKS:
     domains = sorted({d for d, _ in ALL_TASKS})
@@ -56,23 +73,62 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None):
       raise ValueError(f'unknown domain {domain_name!r}: valid domains are {domains}')
     raise ValueError(f'unknown task {task_name!r} in domain {domain_name!r}: valid tasks '
                      f'are {[t for d, t in ALL_TASKS if d == domain_name]}')
+  if visualize_reward:
+    raise ValueError('visualize_reward=True is not supported: the discs\' colours are what '
+                     'the agents see, so none is recoloured by the reward')
   task_kwargs = dict(task_kwargs or {})
   random_state = task_kwargs.pop('random', None)
   environment_kwargs = dict(environment_kwargs or {})
+  unknown = sorted(set(environment_kwargs) - set(ENVIRONMENT_KWARGS))
+  if unknown:
+    raise ValueError(f'environment_kwargs {unknown} do not apply here: valid are '
+                     f'{list(ENVIRONMENT_KWARGS)}')
   environment_kwargs.setdefault('time_limit', DEFAULT_TIME_LIMIT)
-  environment_kwargs.setdefault('strip_singleton_obs_buffer_dim', True)
   task = _TASKS[key](**task_kwargs)
   return Environment(task, random_state=random_state, **environment_kwargs)
 
 
 class Environment(composer.Environment):
-  """A composer Environment whose physics errors say where the episode diverged."""
+  """A composer Environment with episodes of exactly ``time_limit / control_timestep``
+  steps, and physics errors that say where the episode diverged and end it until reset."""
+
+  def __init__(self, task, time_limit=float('inf'), **kwargs):
+    """As `composer.Environment`, observations unbuffered (`contract`'s shapes)."""
+    super().__init__(task, time_limit=time_limit, strip_singleton_obs_buffer_dim=True,
+                     **kwargs)
+    self._step_limit = step_limit(time_limit, task.control_timestep)
+    self._step_count = 0
+    self._diverged = None
+
+  def reset(self):
+    self._step_count = 0
+    self._diverged = None
+    return super().reset()
 
   def step(self, action):
+    if self._diverged is not None:
+      raise RuntimeError(f'{self._diverged}; call reset() before stepping again')
+    if self._reset_next_step:
+      return super().step(action)        # composer's reset on the step after the last
     try:
-      return super().step(action)
+      timestep = super().step(action)
     except control.PhysicsError as e:
-      raise control.PhysicsError(
-          f'physics diverged at control step {self.task.world.step_count} '
-          f'(t={self.physics.data.time:.3f}s); the episode is over, call reset(). '
-          f'Cause: {e}') from e
+      self._diverged = (f'physics diverged at control step {self.task.world.step_count} '
+                        f'(t={self.physics.data.time:.3f}s)')
+      raise control.PhysicsError(f'{self._diverged}; the episode is over, call reset(). '
+                                 f'Cause: {e}') from e
+    self._step_count += 1
+    if timestep.mid() and self._step_count >= self._step_limit:
+      self._reset_next_step = True
+      timestep = timestep._replace(step_type=dm_env.StepType.LAST)
+    return timestep
+
+
+def step_limit(time_limit, control_timestep):
+  """Control steps in `time_limit` seconds (inf for inf; a fraction of a step rounds up)."""
+  if time_limit == float('inf'):
+    return float('inf')
+  if not time_limit > 0:
+    raise ValueError(f'time_limit must be > 0 seconds, got {time_limit}')
+  steps = time_limit / control_timestep
+  return max(1, round(steps) if math.isclose(steps, round(steps)) else math.ceil(steps))

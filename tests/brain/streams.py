@@ -9,6 +9,7 @@ touched exactly as the world's rules say.
 
 import numpy as np
 
+from vimaxson_mj import contract
 from vimaxson_mj.brain import adapter as adapter_lib
 
 
@@ -20,16 +21,17 @@ def frame(vocabulary, observer, actor, touching=(), holding=None, carry_bump=(),
   """
   obs = adapter_lib.empty_observation(vocabulary, observer)
   ti = vocabulary.sense_type_index
+  row = contract.agent_row(vocabulary.n_agents, observer, actor)
   if visible:
-    obs['others_visible'][actor] = 1.0
+    obs['others_visible'][row] = 1.0
     for t in touching:
-      obs['others_touching'][actor, ti(t)] = 1.0
+      obs['others_touching'][row, ti(t)] = 1.0
     if holding is not None:
-      obs['others_holding'][actor, ti(holding)] = 1.0
+      obs['others_holding'][row, ti(holding)] = 1.0
     for t in carry_bump:
-      obs['others_carry_bump'][actor, ti(t)] = 1.0
+      obs['others_carry_bump'][row, ti(t)] = 1.0
     for interaction, t in events:
-      obs['events'][actor, vocabulary.interactions.index(interaction), ti(t)] = 1.0
+      obs['events'][row, vocabulary.interactions.index(interaction), ti(t)] = 1.0
   return obs
 
 
@@ -85,7 +87,7 @@ class SymbolicWorld:
     touching, holding, bump = self._tactile()
     own = frame(v, i, i, touching, holding, bump, self.events)
     for key in ('touching', 'holding', 'carry_bump'):
-      own[key][:] = own[f'others_{key}'][i]
+      own[key][:] = own[f'others_{key}'][0]        # its own row
     return own
 
   def learner_observation(self):

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import streams
+from vimaxson_mj import contract
 from vimaxson_mj import vocabulary
 from vimaxson_mj import brain
 from vimaxson_mj.brain import adapter
@@ -14,12 +15,13 @@ A = V.action_index
 
 
 def obs_for(index=1, **arrays):
-  """An empty observation of agent `index` with some arrays' entries set."""
-  obs = adapter.empty_observation(V, index)
+  """An empty observation of agent `index` with some arrays' entries set (agent rows
+  given in agent order, then put in the observer's order as the world does)."""
+  obs = contract.to_agent_order(adapter.empty_observation(V, index), index)
   for key, entries in arrays.items():
     for where, value in entries:
       obs[key][where] = value
-  return obs
+  return contract.to_observer(obs, index)
 
 
 def test_action_layout_and_ranges():

@@ -3,6 +3,7 @@
 import numpy as np
 
 import streams
+from vimaxson_mj import contract
 from vimaxson_mj import vocabulary
 from vimaxson_mj import brain
 
@@ -19,10 +20,11 @@ WALL_TABLE = (                      # event, Sequence row, Interaction, Value co
 def feed(learner, frames):
   """Feeds observation frames to `learner`; returns the learning goal before each event."""
   fallen = []
+  row = contract.agent_row(learner.vocabulary.n_agents, learner.index, learner.teacher)
   for obs in frames:
     goal = learner.state_summary()['learning_goal']
     learner.act(obs)
-    if obs['events'][learner.teacher].any() and learner.state_summary()['learning_goal'] != goal:
+    if obs['events'][row].any() and learner.state_summary()['learning_goal'] != goal:
       fallen.append(goal)
   return fallen
 
@@ -96,11 +98,12 @@ def unrelated(n_frames=4):
   frames = []
   for k in range(n_frames):
     obs = streams.frame(V3, 1, 0, visible=False)
-    obs['others_visible'][2] = 1.0
-    obs['others_holding'][2, V3.sense_type_index('blue')] = 1.0
+    row = contract.agent_row(3, 1, 2)
+    obs['others_visible'][row] = 1.0
+    obs['others_holding'][row, V3.sense_type_index('blue')] = 1.0
     if k % 2:
-      obs['events'][2, V3.interactions.index('pick_up'), V3.sense_type_index('blue')] = 1.0
-      obs['events'][2, V3.interactions.index('colour_red'), V3.sense_type_index('red')] = 1.0
+      obs['events'][row, V3.interactions.index('pick_up'), V3.sense_type_index('blue')] = 1.0
+      obs['events'][row, V3.interactions.index('colour_red'), V3.sense_type_index('red')] = 1.0
     frames.append(obs)
   return frames
 

@@ -34,6 +34,9 @@ class Adapter:
     self.n_actions = len(vocabulary.actions)
     self.n_interactions = len(vocabulary.interactions)
     self._scale = np.array(contract.MOTION_LIMITS)
+    # The observation row of each agent, or None where the rows are in agent order.
+    rows = np.argsort(contract.agent_order(vocabulary.n_agents, index))
+    self._rows = None if np.array_equal(rows, np.arange(len(rows))) else rows
 
   def check(self, observation):
     """Raises ValueError naming the first missing key or wrongly shaped array."""
@@ -52,9 +55,14 @@ class Adapter:
                          f'and {self.vocabulary.n_agents} agents')
 
   def percept(self, observation):
-    """The Percept (views of the observation's arrays) after checking the observation."""
+    """The Percept after checking the observation: its arrays, the per-agent ones
+    (`contract.AGENT_KEYS`, observer first) put back in agent order, as the brain
+    addresses agents by index."""
     self.check(observation)
-    return Percept(*(observation[k] for k, _ in self._items))
+    if self._rows is None:
+      return Percept(*(observation[k] for k, _ in self._items))
+    return Percept(*(observation[k][self._rows] if k in contract.AGENT_KEYS
+                     else observation[k] for k, _ in self._items))
 
   def action(self, motion, interactions, grin, grimace):
     """Action vector from motion activations (3,), interaction activations (I,), emotes."""
@@ -71,8 +79,9 @@ class Adapter:
 
 
 def empty_observation(vocabulary, index):
-  """An all-zero observation dict for agent `index` (own row visible), for tests and tools."""
+  """An all-zero observation dict for agent `index` (own row, 0, visible), for tests and
+  tools."""
   Adapter(vocabulary, index)            # checks the index
   obs = {k: np.zeros(s) for k, s in contract.observation_shapes(vocabulary).items()}
-  obs['others_visible'][index] = 1.0
+  obs['others_visible'][contract.agent_row(vocabulary.n_agents, index, index)] = 1.0
   return obs

@@ -7,6 +7,8 @@ thrust and yaw servos (`motion`), optionally with relative Gaussian actuator noi
 touches nothing.
 """
 
+import collections.abc
+
 import mujoco
 import numpy as np
 
@@ -30,7 +32,16 @@ class Actuation:
     self.ideal = physics_params.mode == 'ideal'
 
   def check(self, actions):
-    """Returns the actions as an (A, n_actions) array; ValueError names what is wrong."""
+    """Returns the actions as an (A, n_actions) array; ValueError names what is wrong.
+
+    `actions`: any iterable of per-agent actions in agent order (a list, a tuple, an
+    array, a generator, a dict's values), not a dict itself.
+    """
+    if isinstance(actions, collections.abc.Mapping):
+      raise ValueError(f'expected the {self._n_agents} per-agent actions in agent order, '
+                       f'got a {type(actions).__name__} (pass its values())')
+    if not isinstance(actions, np.ndarray) and isinstance(actions, collections.abc.Iterable):
+      actions = list(actions)
     try:
       out = np.asarray(actions, dtype=float)
     except (TypeError, ValueError):
@@ -46,7 +57,7 @@ class Actuation:
   def _explain_bad_actions(self, actions):
     """Raises ValueError saying how `actions` fails to be one action per agent."""
     n = self._n_agents
-    if not isinstance(actions, (list, tuple, np.ndarray)) or len(actions) != n:
+    if not isinstance(actions, (list, np.ndarray)) or len(actions) != n:
       length = len(actions) if hasattr(actions, '__len__') else '?'
       raise ValueError(f'expected a list of {n} per-agent actions, got '
                        f'{type(actions).__name__} of length {length}')

@@ -1,0 +1,19 @@
+"""Small wall scenes for the Gymnasium and PettingZoo adapter tests."""
+
+import dataclasses
+
+from vimaxson_mj import experiment
+from vimaxson_mj import layout as layout_lib
+
+
+def small_wall(n_agents, n_red=6):
+  """The small arena's wall layout (a 2.4 m square, ends 0.8 m apart)."""
+  return layout_lib.wall_layout(n_agents=n_agents, n_red=n_red, **experiment.ARENAS['small'])
+
+
+def finished_wall(n_agents):
+  """Task kwargs of a one-disc wall whose disc lies laid beside the green end from the
+  start: the first step finishes it."""
+  lay = small_wall(n_agents, n_red=4)
+  laid = layout_lib.DiscGroup('material', colour='green', positions=((0.0, 0.43),))
+  return {'layout': dataclasses.replace(lay, groups=lay.groups + (laid,)), 'wall_length': 1}

@@ -1,14 +1,18 @@
 """Chooses the OpenGL backend for offscreen rendering before MuJoCo loads one.
 
-When ``MUJOCO_GL`` is unset, EGL is taken if its library loads, else OSMesa; a user's
-own ``MUJOCO_GL`` is always respected. Whether the backend really renders is checked
-when the first renderer is made (``vimaxson_mj.render``).
+When ``MUJOCO_GL`` is unset and no X display is set (``DISPLAY``), EGL is taken if its
+library loads, else OSMesa. With a display, the choice is left to MuJoCo and dm_control
+(GLFW), so that `dm_control.viewer` can open its window and offscreen frames still
+render. A user's own ``MUJOCO_GL`` is always respected. Whether the backend really
+renders is checked when the first renderer is made (``vimaxson_mj.render``).
 """
 
 import ctypes
 import os
 
 BACKENDS = ('egl', 'osmesa')
+#: What MuJoCo and dm_control use under an X display when MUJOCO_GL is unset.
+DISPLAY_BACKEND = 'glfw'
 _LIBRARIES = {'egl': ('libEGL.so.1', 'libEGL.so'),
               'osmesa': ('libOSMesa.so.8', 'libOSMesa.so.6', 'libOSMesa.so')}
 
@@ -27,6 +31,8 @@ def available(backend):
 def choose_backend():
   """Sets MUJOCO_GL (and PYOPENGL_PLATFORM) when unset; returns the backend in use."""
   chosen = os.environ.get('MUJOCO_GL')
+  if not chosen and os.environ.get('DISPLAY'):
+    return DISPLAY_BACKEND
   if not chosen:
     chosen = next((b for b in BACKENDS if available(b)), None)
     if chosen is None:

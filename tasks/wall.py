@@ -69,6 +69,9 @@ def build_parser():
                  choices=tuple(experiment.ARENAS), help='the arena (default %(default)s)')
   p.add_argument('--scenario', default='default', choices=experiment.SCENARIOS,
                  help="'stray-green' puts a green disc on the way to brown (section 6.1)")
+  p.add_argument('--conjunctive', default='none', choices=experiment.CONJUNCTIVE,
+                 help='conjunctive detection (section 6.2): for no agent, the learner '
+                      'only, or all agents (default %(default)s)')
   p.add_argument('--render', metavar='PATH.mp4',
                  help='video of the first seed of each case (top-down, with overlay)')
   p.add_argument('--frame-every', type=_positive('--frame-every'), default=20,
@@ -124,7 +127,8 @@ def parse_args(argv=None):
     args.settings = experiment.Settings(
         wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
         exploration=args.exploration, teacher_forward=args.teacher_forward,
-        arena=args.arena, repeat_demonstration=args.repeat_demonstration)
+        arena=args.arena, repeat_demonstration=args.repeat_demonstration,
+        conjunctive=args.conjunctive)
   except ValueError as e:
     parser.error(str(e))
   return args

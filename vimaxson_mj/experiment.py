@@ -48,6 +48,8 @@ from vimaxson_mj import records
 from vimaxson_mj import suite
 
 CASES = ('A', 'B', 'C')
+#: Which agents detect conjunctively (Settings.conjunctive).
+CONJUNCTIVE = ('none', 'learner', 'all')
 SCENARIOS = ('default', 'stray-green')
 #: Arenas (wall_layout arguments). 'north-south' (default): the ends on a north-south
 #: line, red discs in a band behind the brown end, agents anywhere in the south. 'east-west': the ends
@@ -101,6 +103,8 @@ class Settings:
   learner_noise: float = brain.agent.LEARNER_NOISE
   #: The teacher's hand-set Policy: with Move_Forward approach weights, or turning only.
   teacher_forward: bool = False
+  #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
+  conjunctive: str = 'none'
   physics_params: PhysicsParams = PhysicsParams()
 
   def __post_init__(self):
@@ -122,6 +126,9 @@ class Settings:
     if self.arena not in ARENAS:
       raise ValueError(f'unknown arena {self.arena!r}: valid are {list(ARENAS)}')
     brain.agent.explored_outputs(self.exploration)
+    if self.conjunctive not in CONJUNCTIVE:
+      raise ValueError(f'unknown conjunctive {self.conjunctive!r}: valid are '
+                       f'{list(CONJUNCTIVE)}')
     if not 0 <= self.learner_noise < float('inf'):
       raise ValueError(f'learner_noise must be >= 0 and finite, got {self.learner_noise}')
     try:
@@ -161,15 +168,21 @@ def canonical_networks(learner):
   return per_goal, sorted((r, c) for r, c, _ in inter)
 
 
-def figure7_networks():
-  """docs/readings.md's table in the form of `canonical_networks`."""
-  per_goal = sorted(((row,), (colour,)) for _, row, _, colour in FIGURE7)
-  return per_goal, sorted(pair for _, _, pair, _ in FIGURE7)
+def figure7_networks(nodes=None):
+  """docs/readings.md's table in the form of `canonical_networks`; for `nodes` with
+  conjunctive detection its carry-bump states are the conjunctions (teacher.conjoin)."""
+  rename = {}
+  if nodes is not None and nodes.conjunctive:
+    rename = {k: v[0] for k, v in
+              brain.teacher.conjunctive_names(brain.WALL_SEQUENCE, nodes).items()}
+  name = lambda state: rename.get(state, state)
+  per_goal = sorted(((name(row),), (colour,)) for _, row, _, colour in FIGURE7)
+  return per_goal, sorted((name(a), b) for _, _, (a, b), _ in FIGURE7)
 
 
 def matches_figure7(learner):
   """Whether the learner's networks are exactly the Figure 7 table (up to goal names)."""
-  return canonical_networks(learner) == figure7_networks()
+  return canonical_networks(learner) == figure7_networks(learner.nodes)
 
 
 def goal_valuing(learner, sense_type):
@@ -209,14 +222,15 @@ class Run:
         brain.WALL_SEQUENCE, vocab, rngs[1], index=TEACHER,
         params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
                                   exploration=settings.exploration),
-        forward_drive=settings.teacher_forward)
+        forward_drive=settings.teacher_forward, conjunctive=settings.conjunctive == 'all')
     self.learner = None
     if n_agents == 2:
       self.learner = brain.make_learner(vocab, rngs[2], index=LEARNER, teacher=TEACHER,
                                         params=brain.agent.Params(
                                             noise=settings.learner_noise,
                                             exploration=settings.exploration),
-                                        n_unused=settings.n_unused_goals, mode='observe')
+                                        n_unused=settings.n_unused_goals, mode='observe',
+                                        conjunctive=settings.conjunctive != 'none')
     self.timestep = self.env.reset()
     self.step_count = 0
     self.finished_at = None

@@ -296,13 +296,14 @@ def check_rng(rng):
 
 
 def make_learner(vocabulary, rng, index=1, teacher=0, n_unused=nodes_lib.MIN_UNUSED_GOALS,
-                 mode='observe', params=None):
-  """A learner as in section 5: Policy weights uniform in [0, 0.1), all else 0."""
+                 mode='observe', params=None, conjunctive=False):
+  """A learner as in section 5: Policy weights uniform in [0, 0.1), all else 0;
+  `conjunctive` gives it conjunctive detection (section 6.2)."""
   if n_unused < nodes_lib.MIN_UNUSED_GOALS:
     raise ValueError(f'a learner needs at least {nodes_lib.MIN_UNUSED_GOALS} un-used goal '
                      f'nodes, got {n_unused}')
   check_rng(rng)
-  nodes = nodes_lib.Nodes(vocabulary, n_unused=n_unused)
+  nodes = nodes_lib.Nodes(vocabulary, n_unused=n_unused, conjunctive=bool(conjunctive))
   shape = (len(nodes.sensors), len(nodes.goals), len(nodes.outputs))
   policy = rng.uniform(0.0, INITIAL_POLICY_MAX, shape)
   return Agent(nodes, index, rng, mode=mode, teacher=teacher, params=params, policy=policy)

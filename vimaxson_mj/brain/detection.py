@@ -11,6 +11,11 @@ one detection node is active, by the rule of docs/readings.md:
 3. ``Touching_X`` if the body touches a disc of type X; else
 4. ``Null``.
 
+With conjunctive detection (``Nodes(conjunctive=True)``, the paper's future work of
+section 6.2) rule 1 names the held type too: ``Carry_Bump_X_Holding_Y`` (the held disc is
+of type Y), so that "bumped green while holding brown" and "bumped green while holding
+red" are two states the Sequence and Interaction Networks can tell apart.
+
 Model choice (tie-break): when several types qualify at the same level (e.g. the held disc
 bumps a brown and a green disc at once), the type that comes first in sense-type order
 wins, i.e. palette order, then food, water, sharp. The rule is memoryless, as an innate
@@ -41,6 +46,8 @@ class Detection:
     kinds = (2, 1, 0)  # positions of Carry_Bump, Holding, Touching in DETECTION_KINDS
     self._map = np.array([1 + kind * n + t for kind in kinds for t in range(n)])
     self._buf = np.zeros(3 * n, dtype=bool)
+    self._conjunctive = nodes.conjunctive
+    self._first_conjunction = 1 + 3 * n
     self.rows = tuple(f'{k}:{t}' for k in ('touching', 'holding', 'carry_bump')
                       for t in nodes.tactile_types)
     self.cols = nodes.detection
@@ -57,7 +64,15 @@ class Detection:
       buf[:2 * n] = False
     np.greater(touching[idx], THRESHOLD, out=buf[2 * n:])
     k = int(buf.argmax())
-    return int(self._map[k]) if buf[k] else 0
+    if not buf[k]:
+      return 0
+    if self._conjunctive and k < n:
+      return self._conjunction(k, int(held.argmax()))
+    return int(self._map[k])
+
+  def _conjunction(self, bumped, held):
+    """Index of ``Carry_Bump_<bumped>_Holding_<held>`` (tactile-type positions)."""
+    return self._first_conjunction + bumped * (self._n - 1) + held - (held > bumped)
 
   def name(self, index):
     """Name of detection node `index` (``None`` for the unknown state -1)."""

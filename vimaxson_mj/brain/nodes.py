@@ -9,7 +9,8 @@ spells a colour or an interaction by hand.
 * goal nodes: ``Hunger``, ``Thirst``, ``Pain``, ``Vicarious``, then named approach goals
   (``Approach_Red``), then the bank of un-used goal nodes ``g1 .. gN``;
 * detection nodes: ``Null``, ``Touching_X``, ``Holding_X``, ``Carry_Bump_X`` for every
-  non-agent sense type X (the palette colours, then food, water, sharp);
+  non-agent sense type X (the palette colours, then food, water, sharp); with
+  ``conjunctive`` (section 6.2) also ``Carry_Bump_X_Holding_Y`` for every X != Y;
 * output nodes: ``Turn_Left``, ``Turn_Right``, ``Move_Forward``;
 * interaction output nodes: ``Pick_Up``, ``Drop``, ``Colour_X``, ``Eat``, ``Drink``;
 * emotive output nodes: ``Grin``, ``Grimace``.
@@ -30,6 +31,13 @@ MIN_UNUSED_GOALS = 8
 def node_name(action_name):
   """Paper-style node name of a vocabulary action, e.g. ``pick_up`` -> ``Pick_Up``."""
   return '_'.join(part.capitalize() for part in action_name.split('_'))
+
+
+def conjunction(bump_type, held_type):
+  """Name of a conjunctive detection node, e.g. (green, brown) ->
+  ``Carry_Bump_Green_Holding_Brown``."""
+  return (f'{detection_node("Carry_Bump", bump_type)}_'
+          f'{detection_node("Holding", held_type)}')
 
 
 def approach_goal(sense_type):
@@ -58,6 +66,7 @@ class Nodes:
   vocabulary: vocab.Vocabulary
   approach: tuple = ()
   n_unused: int = MIN_UNUSED_GOALS
+  conjunctive: bool = False
 
   def __post_init__(self):
     object.__setattr__(self, 'approach', tuple(self.approach))
@@ -105,9 +114,17 @@ class Nodes:
 
   @functools.cached_property
   def detection(self):
-    """Detection node names: Null, then Touching_X, Holding_X, Carry_Bump_X."""
-    return (NULL,) + tuple(detection_node(k, t) for k in DETECTION_KINDS
-                           for t in self.tactile_types)
+    """Detection node names: Null, then Touching_X, Holding_X, Carry_Bump_X, then (with
+    ``conjunctive``) the conjunctions Carry_Bump_X_Holding_Y, X-major."""
+    simple = (NULL,) + tuple(detection_node(k, t) for k in DETECTION_KINDS
+                             for t in self.tactile_types)
+    return simple + tuple(conjunction(x, y) for x, y in self.conjunction_pairs)
+
+  @functools.cached_property
+  def conjunction_pairs(self):
+    """(bumped type, held type) of each conjunctive node, in bank order; () if simple."""
+    types = self.tactile_types
+    return tuple((x, y) for x in types for y in types if x != y) if self.conjunctive else ()
 
   @functools.cached_property
   def outputs(self):

@@ -85,16 +85,53 @@ def set_approach_policy(policy, goal, sense_type, forward_drive=False):
     policy.weights[base + offset, g, out] = w
 
 
-def make_teacher(sequence, vocabulary, rng, index=0, params=None, forward_drive=False):
+def conjunctive_names(sequence, nodes):
+  """{``Carry_Bump_X`` state of `sequence`: its ``Carry_Bump_X_Holding_Y`` states}, one for
+  every Y whose ``Holding_Y`` state approaches X (the disc held when X is bumped);
+  ValueError if no goal approaches X while holding."""
+  held_type = {nodes_lib.detection_node('Holding', t): t for t in nodes.tactile_types}
+  bump_type = {nodes_lib.detection_node('Carry_Bump', t): t for t in nodes.tactile_types}
+  holders = {}
+  for state, target in sequence.goals:
+    if state in held_type and held_type[state] != target:
+      holders.setdefault(target, []).append(held_type[state])
+  names = {}
+  for state in dict.fromkeys(s for s, _ in sequence.goals + sequence.interactions):
+    if state in bump_type:
+      bumped = bump_type[state]
+      if not holders.get(bumped):
+        raise ValueError(f'{state}: no goal approaches {bumped} while holding a disc, so '
+                         'conjunctive detection cannot tell what is held when it is bumped')
+      names[state] = [nodes_lib.conjunction(bumped, h) for h in holders[bumped]]
+  return names
+
+
+def conjoin(sequence, nodes):
+  """`sequence` for conjunctive detection: each ``Carry_Bump_X`` state replaced by its
+  `conjunctive_names`."""
+  names = conjunctive_names(sequence, nodes)
+  split = lambda state: names.get(state, [state])
+  return GoalSequence(
+      goals=tuple((c, t) for s, t in sequence.goals for c in split(s)),
+      interactions=tuple((c, a) for s, a in sequence.interactions for c in split(s)))
+
+
+def make_teacher(sequence, vocabulary, rng, index=0, params=None, forward_drive=False,
+                 conjunctive=False):
   """A teacher agent (mode 'perform') whose networks encode `sequence`.
 
-  `forward_drive` adds the Move_Forward approach weights (module docstring).
+  `forward_drive` adds the Move_Forward approach weights (module docstring);
+  `conjunctive` gives it conjunctive detection (`conjoin` rewrites the sequence).
   """
   if not isinstance(sequence, GoalSequence):
     raise ValueError(f'sequence must be a GoalSequence, got {type(sequence).__name__}')
-  if not isinstance(forward_drive, (bool, np.bool_)):
-    raise ValueError(f'forward_drive must be True or False, got {forward_drive!r}')
-  nodes = nodes_lib.Nodes(vocabulary, approach=sequence.targets(), n_unused=0)
+  for name, flag in (('forward_drive', forward_drive), ('conjunctive', conjunctive)):
+    if not isinstance(flag, (bool, np.bool_)):
+      raise ValueError(f'{name} must be True or False, got {flag!r}')
+  nodes = nodes_lib.Nodes(vocabulary, approach=sequence.targets(), n_unused=0,
+                          conjunctive=bool(conjunctive))
+  if conjunctive:
+    sequence = conjoin(sequence, nodes)
   params = params or agent_lib.Params(noise=agent_lib.TEACHER_NOISE)
   teacher = agent_lib.Agent(nodes, index, rng, mode='perform', params=params)
   n = teacher.networks

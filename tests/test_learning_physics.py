@@ -49,3 +49,20 @@ def test_the_learner_alone_lays_discs_into_the_wall(observed):
   goal = experiment.goal_valuing(run.learner, 'brown')
   weights = run.learner.figure8(goal, 'brown')
   assert max(weights[0], weights[10]) > 0.3      # BAL->TL or BAR->TR; they start < 0.1
+
+
+def test_a_conjunctive_learner_learns_the_conjunctive_figure7_in_one_pass():
+  """Section 6.2: with conjunctive detection Algorithm 1 learns the wall from one pass,
+  the carry-bump states naming the held disc (Carry_Bump_Brown_Holding_Red, ...)."""
+  settings = experiment.Settings(arena='small', n_red=10, max_steps=3000,
+                                 conjunctive='learner')
+  run = experiment.Run('C', 0, settings)
+  while run.phase is not protocol.Phase.BUILD and run.step_count < 3000:
+    run.step()
+  assert run.phase is protocol.Phase.BUILD and run.protocol.figure7_first_pass
+  interactions = sorted((r, c) for r, c, _ in run.learner.networks.interaction.nonzero())
+  assert interactions == [('Carry_Bump_Brown_Holding_Red', 'Colour_Brown'),
+                          ('Carry_Bump_Green_Holding_Brown', 'Colour_Green'),
+                          ('Holding_Green', 'Drop'), ('Touching_Red', 'Pick_Up')]
+  rows = {r for r, _, _ in run.learner.networks.sequence.nonzero()}
+  assert rows == {'Null', 'Holding_Red', 'Holding_Brown', 'Carry_Bump_Green_Holding_Brown'}

@@ -1,0 +1,63 @@
+"""Conjunctive detection (section 6.2): the nodes, the teacher's sequence, and the stray
+green disc of section 6.1 in a real scene."""
+
+import numpy as np
+import pytest
+
+import world_scenes
+from vimaxson_mj import brain
+from vimaxson_mj import layout as layout_lib
+from vimaxson_mj.brain import detection as detection_lib
+from vimaxson_mj.brain import nodes as nodes_lib
+from vimaxson_mj.brain import teacher as teacher_lib
+
+
+def test_a_carry_bump_names_the_held_disc_only_when_conjunctive():
+  scene = world_scenes.Stage(world_scenes.small_layout())
+  v = scene.vocabulary
+  conj, simple = nodes_lib.Nodes(v, conjunctive=True), nodes_lib.Nodes(v)
+  assert simple.detection == conj.detection[:len(simple.detection)]
+  t = np.zeros(len(v.sense_types))
+  held, bump = t.copy(), t.copy()
+  held[v.sense_type_index('red')] = bump[v.sense_type_index('green')] = 1
+  for nodes, name in ((simple, 'Carry_Bump_Green'), (conj, 'Carry_Bump_Green_Holding_Red')):
+    assert nodes.detection[detection_lib.Detection(nodes).detect(t, held, bump)] == name
+  assert conj.detection[detection_lib.Detection(conj).detect(t, held, t)] == 'Holding_Red'
+
+
+def test_conjoin_splits_each_carry_bump_by_what_is_held_when_it_is_approached():
+  v = world_scenes.small_layout().vocabulary
+  nodes = nodes_lib.Nodes(v, conjunctive=True)
+  wall = teacher_lib.conjoin(brain.WALL_SEQUENCE, nodes)
+  assert dict(wall.interactions)['Carry_Bump_Green_Holding_Brown'] == 'colour_green'
+  assert dict(wall.interactions)['Carry_Bump_Brown_Holding_Red'] == 'colour_brown'
+  assert wall.goals == brain.WALL_SEQUENCE.goals
+  lonely = brain.GoalSequence(goals=(('Null', 'red'),),
+                              interactions=(('Carry_Bump_Blue', 'drop'),))
+  with pytest.raises(ValueError, match='Carry_Bump_Blue: no goal approaches blue'):
+    teacher_lib.conjoin(lonely, nodes)
+
+
+@pytest.mark.parametrize('conjunctive, colours', [(False, True), (True, False)])
+def test_holding_red_against_a_stray_green_disc(conjunctive, colours):
+  """Section 6.1's failure: a simple teacher holding red that bumps a green disc colours
+  its disc green (and would drop it there); a conjunctive one does nothing."""
+  stray = layout_lib.DiscGroup('material', colour='green', positions=((0.0, -0.6),))
+  scene = world_scenes.Stage(world_scenes.small_layout(extra=(stray,)))
+  v = scene.vocabulary
+  teacher = brain.make_teacher(brain.WALL_SEQUENCE, v, np.random.default_rng(0),
+                               conjunctive=conjunctive)
+  red, green = scene.disc_of('material', 'red'), scene.disc_of('material', 'green')
+  scene.place_agent(0, 0.0, 0.0, heading=-np.pi / 2)       # facing the stray disc
+  world_scenes.touch(scene, red)
+  scene.step(scene.action(pick_up=1))
+  w, p = scene.world, scene.physics
+  agent_xy, held_xy = w.positions(p)[w.n_discs], w.positions(p)[red]
+  ahead = (held_xy - agent_xy) / np.linalg.norm(held_xy - agent_xy)
+  scene.place_disc(green, *(held_xy + ahead * (w.radius[red] + w.radius[green] + 0.002)))
+  obs = scene.step().observation[0]
+  assert obs['carry_bump'][v.sense_type_index('green')] == 1
+  act = teacher.act(obs)
+  assert teacher.state_summary()['own_detection'] == (
+      'Carry_Bump_Green_Holding_Red' if conjunctive else 'Carry_Bump_Green')
+  assert act[v.action_index('colour_green')] == float(colours)

@@ -61,3 +61,13 @@ def test_holding_red_against_a_stray_green_disc(conjunctive, colours):
   assert teacher.state_summary()['own_detection'] == (
       'Carry_Bump_Green_Holding_Red' if conjunctive else 'Carry_Bump_Green')
   assert act[v.action_index('colour_green')] == float(colours)
+
+
+def test_a_colouring_the_learner_would_value_wrongly_is_refused_with_the_reason():
+  with pytest.raises(ValueError, match=r'Carry_Bump_Brown -> colour_green cannot be learned'
+                                       r'.*approach green instead of brown'):
+    brain.GoalSequence(goals=(('Null', 'red'), ('Holding_Red', 'brown')),
+                       interactions=(('Carry_Bump_Brown', 'colour_green'),))
+  with pytest.raises(ValueError, match='Touching_Red -> colour_blue'):
+    brain.GoalSequence(goals=(), interactions=(('Touching_Red', 'colour_blue'),))
+  brain.GoalSequence(goals=(), interactions=(('Holding_Red', 'colour_blue'),))   # learnable

@@ -63,10 +63,30 @@ class GoalSequence:
     states = [s for s, _ in self.interactions]
     if len(set(states)) != len(states):
       raise ValueError(f'a detection state has two interactions in {self.interactions}')
+    for state, action in self.interactions:
+      check_learnable_colouring(state, action)
 
   def targets(self):
     """Distinct sense types approached, in order of first appearance."""
     return tuple(dict.fromkeys(t for _, t in self.goals))
+
+
+def check_learnable_colouring(state, action):
+  """ValueError if `action` in `state` colours a touched or bumped disc of type X with
+  another colour: the learner's Value weights go to the colour *after* the event (the
+  event carries it), so it would learn to approach the new colour instead of X."""
+  if not action.startswith('colour_'):
+    return
+  colour = action[len('colour_'):]
+  for kind in ('Touching_', 'Carry_Bump_'):
+    if state.startswith(kind) and '_Holding_' not in state:
+      about = state[len(kind):].lower()
+      if about != colour:
+        raise ValueError(
+            f'{state} -> {action} cannot be learned from observation: a learner values '
+            f'the colour a disc has after the event ({colour}), so it would learn to '
+            f'approach {colour} instead of {about}; colour with {about}, or colour the '
+            'held disc in a Holding_ state')
 
 
 #: The wall sequence of section 5 (docs/readings.md).

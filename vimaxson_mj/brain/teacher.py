@@ -23,6 +23,12 @@ Hand-set approach weights (model choice) for goal ``Approach_X``, all others 0:
   repeated since exploration changed) found this teacher 2.6 times faster in case A than
   the default one, and no learner could catch up (case B took as long as case A).
 
+Needs (``make_teacher(..., needs=...)``, model choice): a table drive -> sense type, e.g.
+``SURVIVAL_NEEDS`` = Hunger -> food, Thirst -> water, gives the drive's goal node the same
+hand-set approach weights and Value weight +1 for that type, so a teacher whose need takes
+control (`arbitration`) walks to food or water and its innate reflex eats or drinks. By
+default a teacher has none (the wall teacher of section 5).
+
 The teacher explores as ``agent.Params`` says (default ``'all'``: U(0, 0.05) on each of
 the three motion outputs). A teacher of either design in the kinematic test world
 reaches a disc from any start in view. Value ``Approach_X <-> X sensors`` = +1.
@@ -76,6 +82,10 @@ WALL_SEQUENCE = GoalSequence(
                   ('Carry_Bump_Green', 'colour_green'), ('Holding_Green', 'drop')))
 
 
+#: The needs of a surviving teacher: drive goal -> the sense type that relieves it.
+SURVIVAL_NEEDS = (('Hunger', 'food'), ('Thirst', 'water'))
+
+
 def set_approach_policy(policy, goal, sense_type, forward_drive=False):
   """Writes the hand-set approach weights (plus forward drive) for `sense_type` via `goal`."""
   g = policy.nodes.goal(goal)
@@ -85,10 +95,12 @@ def set_approach_policy(policy, goal, sense_type, forward_drive=False):
     policy.weights[base + offset, g, out] = w
 
 
-def make_teacher(sequence, vocabulary, rng, index=0, params=None, forward_drive=False):
+def make_teacher(sequence, vocabulary, rng, index=0, params=None, forward_drive=False,
+                 needs=()):
   """A teacher agent (mode 'perform') whose networks encode `sequence`.
 
-  `forward_drive` adds the Move_Forward approach weights (module docstring).
+  `forward_drive` adds the Move_Forward approach weights, `needs` (drive, sense type)
+  pairs the hand-set approach of each drive's relief (module docstring).
   """
   if not isinstance(sequence, GoalSequence):
     raise ValueError(f'sequence must be a GoalSequence, got {type(sequence).__name__}')
@@ -102,6 +114,11 @@ def make_teacher(sequence, vocabulary, rng, index=0, params=None, forward_drive=
     goal = nodes_lib.approach_goal(target)
     set_approach_policy(n.policy, goal, target, forward_drive)
     n.value.set_type(goal, target, 1.0)
+  for drive, target in needs:
+    if drive not in nodes_lib.DRIVES:
+      raise ValueError(f'unknown drive {drive!r} in needs: drives are {list(nodes_lib.DRIVES)}')
+    set_approach_policy(n.policy, drive, target, forward_drive)
+    n.value.set_type(drive, target, 1.0)
   for state, target in sequence.goals:
     n.sequence.table.set(state, nodes_lib.approach_goal(target), 1.0)
   for state, action in sequence.interactions:

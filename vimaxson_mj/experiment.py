@@ -39,6 +39,7 @@ import numpy as np
 
 from vimaxson_mj import brain
 from vimaxson_mj import chain
+from vimaxson_mj import drives as drives_lib
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import observers
 from vimaxson_mj import physics_params
@@ -102,6 +103,10 @@ class Settings:
   #: The teacher's hand-set Policy: with Move_Forward approach weights, or turning only.
   teacher_forward: bool = False
   physics_params: PhysicsParams = PhysicsParams()
+  #: None: the wall scene, drives off (section 5). A drives.DriveParams: the survival
+  #: wall (food and water scattered as in `layout.wall_survival_layout`, the drives on
+  #: with these rates) and a teacher with `brain.teacher.SURVIVAL_NEEDS`.
+  drives: Optional[drives_lib.DriveParams] = None
 
   def __post_init__(self):
     if self.wall_length is not None and self.wall_length < 1:
@@ -122,6 +127,9 @@ class Settings:
     if self.arena not in ARENAS:
       raise ValueError(f'unknown arena {self.arena!r}: valid are {list(ARENAS)}')
     brain.agent.explored_outputs(self.exploration)
+    if self.drives is not None and not isinstance(self.drives, drives_lib.DriveParams):
+      raise ValueError(f'drives must be None or a drives.DriveParams, got '
+                       f'{type(self.drives).__name__}')
     if not 0 <= self.learner_noise < float('inf'):
       raise ValueError(f'learner_noise must be >= 0 and finite, got {self.learner_noise}')
     try:
@@ -144,6 +152,10 @@ def scene_layout(settings, n_agents):
     stray = layout_lib.DiscGroup('material', colour='green',
                                  positions=((brown[0], brown[1] - 0.45),))
     lay = dataclasses.replace(lay, groups=lay.groups + (stray,))
+  if settings.drives is not None:
+    survival = layout_lib.survival_groups(layout_lib.SURVIVAL_FOOD,
+                                          layout_lib.SURVIVAL_WATER)
+    lay = dataclasses.replace(lay, groups=lay.groups + survival)
   return lay
 
 
@@ -200,7 +212,9 @@ class Run:
         task_kwargs={'random': int(rngs[0].integers(2 ** 31)),
                      'layout': scene_layout(settings, n_agents),
                      'wall_length': settings.wall_length,
-                     'physics_params': settings.physics_params},
+                     'physics_params': settings.physics_params,
+                     **({} if settings.drives is None
+                        else {'drive_params': settings.drives})},
         environment_kwargs={'time_limit': float('inf')})
     self.task = self.env.task
     self.world = self.task.world
@@ -209,7 +223,8 @@ class Run:
         brain.WALL_SEQUENCE, vocab, rngs[1], index=TEACHER,
         params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
                                   exploration=settings.exploration),
-        forward_drive=settings.teacher_forward)
+        forward_drive=settings.teacher_forward,
+        needs=() if settings.drives is None else brain.teacher.SURVIVAL_NEEDS)
     self.learner = None
     if n_agents == 2:
       self.learner = brain.make_learner(vocab, rngs[2], index=LEARNER, teacher=TEACHER,

@@ -191,6 +191,21 @@ class Run:
     return self.episode.env
 
   @property
+  def world(self):
+    """The world of the episode now."""
+    return self.episode.world
+
+  @property
+  def task(self):
+    """The task of the episode now."""
+    return self.episode.task
+
+  @property
+  def step_count(self):
+    """Control steps of the episode now."""
+    return self.episode.step_count
+
+  @property
   def done(self):
     """Whether the trial is over."""
     return self.episode.phase == 'trial' and self.episode.step_count >= \
@@ -228,6 +243,21 @@ class Run:
       if on_step is not None:
         on_step(self)
     return self.result()
+
+  def overlay_lines(self):
+    """The video's status text: condition, phase, step and the learner's state."""
+    e, s = self.episode, self.learner.state_summary()
+    lines = [f'{self.condition}  seed {self.seed}  {e.phase} step {e.step_count}']
+    if e.phase == 'watch':
+      lines.append(f'seen: {self.seen["grins"]} grins, {self.seen["grimaces"]} grimaces')
+      lines.append(f'Vicarious node {self.learner.vicarious.level:.1f}')
+    else:
+      r = self.record
+      lines.append(f'meals {r.meals}  pain taken {r.pain_taken:.1f}')
+      lines.append(f'learner: {s["own_detection"]} -> {s["goal"] or "wander"}')
+    hunger, _, pain = self.world.drives[LEARNER]
+    lines.append(f'learner hunger {hunger:.2f}  pain {pain:.2f}')
+    return lines
 
   def result(self):
     """The run's measurements as a dict."""

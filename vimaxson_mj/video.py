@@ -13,11 +13,13 @@ STATUS_HEIGHT = 84
 class Recorder:
   """Renders every k-th control step of runs, with an overlay, into one mp4."""
 
-  def __init__(self, path, every):
+  def __init__(self, path, every, lines=None):
+    """`lines(run)`: the status box's text (default: the wall run's `overlay_lines`)."""
     from vimaxson_mj import render
     self._render = render
     self.writer = render.VideoWriter(path, fps=25)
     self.every = every
+    self._lines = lines or overlay_lines
     self._renderer = None
     self._panel_key, self._panel = None, None
 
@@ -56,7 +58,7 @@ class Recorder:
           title='Learner networks' if run.learner else 'Teacher networks')
     panel = self._panel
     status = np.full((STATUS_HEIGHT, PANEL_WIDTH, 3), 255, np.uint8)
-    status = overlay.text_block(status, overlay_lines(run), xy=(4, 4), size=12,
+    status = overlay.text_block(status, self._lines(run), xy=(4, 4), size=12,
                                 colour=(255, 255, 255), background=(40, 40, 60, 255))
     self.writer.add(overlay.hstack_panel(image, np.concatenate([panel, status])))
 

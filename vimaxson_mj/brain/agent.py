@@ -25,7 +25,8 @@ Model choices (see brain/README.md): a goal node is *active* when its activation
 ``IDLE_OUTPUT`` = 0.01 on every movement node, the agent wanders (``wander``) and the step
 is not credited to the Policy. The goal in control is the one credited by Policy
 learning: a drive takes control from a sequence goal once its level reaches
-``arbitration.DRIVE_URGENT`` (0.6) and gives it back after a meal or a drink.
+``arbitration.DRIVE_URGENT`` (0.6) and gives it back after a meal or a drink. A drive in
+control while the agent holds a disc wanders until the drop reflex has put it down.
 
 Exploration noise (model choice; the paper describes none): ``exploration``.
 """
@@ -222,6 +223,11 @@ class Agent:
       self.active_goal = None
       return self._wander(), self._interactions(p, d)
     self.active_goal = best
+    if arbitration.is_drive(best, nd) and p.holding.any():
+      # A need in control puts the held disc down first (`reflexes`), searching until
+      # the drop is allowed: approaching food with a disc in front pushes the food away
+      # and, at the reach walls, where no disc may be dropped, never ends.
+      return self._wander(), self._interactions(p, d)
     valued = n.value.weights[best] != 0
     if valued.any() and not p.vision[valued].any():
       # Nothing this goal cares about is in view: search instead of obeying the random

@@ -1,0 +1,273 @@
+"""Survival experiments: vicarious learning in the forage arena, building while surviving.
+
+    python -m tasks.survival --experiment vicarious --runs 10      # naive vs watched
+    python -m tasks.survival --experiment build --runs 10          # cases A, B, C, drives on
+
+*vicarious* (`vimaxson_mj.vicarious_experiment`): a learner that watched a demonstrator
+eat and be hurt, against a naive one, alone in a fresh forage arena: steps until its
+first meal, pain taken, sharp contacts. *build* (`vimaxson_mj.survival`): cases A, B
+and C of section 5 in the survival wall (food and water in the arena, the drives on):
+time to build, meals, steps with a drive above 0.8, starvations. Runs go to worker
+processes; the rendered run (the first seed of the first condition or case) runs here
+into the video. Ctrl-C stops at once and writes the runs finished so far to --json,
+marked incomplete (exit status 130).
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+
+import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
+
+from vimaxson_mj import drives
+from vimaxson_mj import executor
+from vimaxson_mj import experiment
+from vimaxson_mj import outputs
+from vimaxson_mj import stats
+from vimaxson_mj import survival
+from vimaxson_mj import vicarious_experiment
+from tasks import wall as wall_cli
+
+EXPERIMENTS = ('vicarious', 'build')
+#: The table's rows per experiment: (result key, label, decimals).
+VICARIOUS_ROWS = (('first_meal', 'steps to first meal', 0), ('meals', 'meals', 1),
+                  ('pain_taken', 'pain taken (sum of rises)', 2),
+                  ('sharp_steps', 'steps touching sharp', 0),
+                  ('sharp_pick_ups', 'sharp pick-ups', 1))
+BUILD_ROWS = (('steps', 'time to build (steps)', 0), ('meals', 'meals (all agents)', 1),
+              ('high_drive_steps', 'steps with a drive > 0.8', 0),
+              ('starvations', 'starvations', 2), ('interruptions', 'interruptions', 1))
+
+
+def _rate(name):
+  """An argparse type for a drive rate: a finite number in [0, 1]."""
+  def parse(text):
+    try:
+      value = float(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f'{name} must be a number, got {text!r}') from None
+    if not math.isfinite(value) or not 0 <= value <= 1:
+      raise argparse.ArgumentTypeError(f'{name} must be a finite number in [0, 1], got '
+                                       f'{text}')
+    return value
+  return parse
+
+
+def build_parser():
+  """The command line of the survival experiments."""
+  positive = wall_cli._positive   # pylint: disable=protected-access
+  p = argparse.ArgumentParser(prog='python -m tasks.survival',
+                              description=__doc__.split('\n\n')[0],
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
+  p.add_argument('--experiment', required=True, choices=EXPERIMENTS)
+  p.add_argument('--seed', type=positive('--seed', 0), default=0, help='first seed')
+  p.add_argument('--runs', type=positive('--runs'), default=10,
+                 help='runs per condition or case (default %(default)s)')
+  p.add_argument('--watch-steps', type=positive('--watch-steps'),
+                 default=vicarious_experiment.Settings.watch_steps,
+                 help='vicarious: control steps the learner watches (default %(default)s)')
+  p.add_argument('--trial-steps', type=positive('--trial-steps'),
+                 default=vicarious_experiment.Settings.trial_steps,
+                 help='vicarious: control steps of the trial (default %(default)s)')
+  p.add_argument('--hunger-rate', type=_rate('--hunger-rate'),
+                 default=drives.DriveParams.hunger_rate,
+                 help='hunger rise per control step (default %(default)s)')
+  p.add_argument('--thirst-rate', type=_rate('--thirst-rate'),
+                 default=drives.DriveParams.thirst_rate,
+                 help='thirst rise per control step (default %(default)s)')
+  p.add_argument('--max-steps', type=positive('--max-steps'),
+                 default=experiment.Settings.max_steps,
+                 help='build: control steps before a run is cut short (default %(default)s)')
+  p.add_argument('--arena', default=experiment.Settings.arena,
+                 choices=tuple(experiment.ARENAS), help='build: the arena')
+  p.add_argument('--n-red', type=positive('--n-red', 0), default=None,
+                 help='build: red discs (default: the wall experiment\'s)')
+  p.add_argument('--render', metavar='PATH.mp4',
+                 help='video of the first run (top-down, with overlay)')
+  p.add_argument('--frame-every', type=positive('--frame-every'), default=20,
+                 help='take a video frame every K control steps (default 20)')
+  p.add_argument('--json', metavar='PATH',
+                 help="write the results as JSON ('-': to standard output)")
+  p.add_argument('--workers', type=positive('--workers'), default=os.cpu_count() or 1,
+                 help='worker processes (default: the cores)')
+  p.add_argument('--quiet', action='store_true', help='no progress bar')
+  return p
+
+
+def parse_args(argv=None):
+  """Parses and checks every flag before any simulation starts."""
+  parser = build_parser()
+  args = parser.parse_args(argv)
+  try:
+    if args.render and not args.render.lower().endswith('.mp4'):
+      raise ValueError(f'--render must end in .mp4, got {args.render!r}')
+    if args.render:
+      outputs.check(args.render, '--render')
+    if args.json and args.json != outputs.STDOUT:
+      outputs.check(args.json, '--json')
+    outputs.distinct({'--render': args.render, '--json': args.json})
+    rates = dict(hunger_rate=args.hunger_rate, thirst_rate=args.thirst_rate)
+    if args.experiment == 'vicarious':
+      args.groups = list(vicarious_experiment.CONDITIONS)
+      args.settings = vicarious_experiment.Settings(
+          watch_steps=args.watch_steps, trial_steps=args.trial_steps,
+          watch_drives=drives.DriveParams(
+              initial=vicarious_experiment.WATCH_DRIVES.initial, **rates),
+          trial_drives=drives.DriveParams(**rates))
+    else:
+      args.groups = list(experiment.CASES)
+      args.settings = experiment.Settings(max_steps=args.max_steps, arena=args.arena,
+                                          n_red=args.n_red,
+                                          drives=drives.DriveParams(**rates))
+  except ValueError as e:
+    parser.error(str(e))
+  args.seeds = list(range(args.seed, args.seed + args.runs))
+  return args
+
+
+# ---- running ------------------------------------------------------------------------
+
+def run_job(job, on_step=None):
+  """One (experiment, condition or case, seed, settings) run; its result dict."""
+  name, group, seed, settings = job
+  if name == 'vicarious':
+    return vicarious_experiment.Run(group, seed, settings).run(on_step)
+  result, record = survival.run_build(group, seed, settings, on_step)
+  return dict(result, **record)
+
+
+def _render(args, job):
+  """`job` here, into the video at --render (written only once complete)."""
+  from vimaxson_mj import video
+  lines = None
+  if args.experiment == 'vicarious':
+    lines = vicarious_experiment.Run.overlay_lines
+  recorder = video.Recorder(args.render, args.frame_every, lines)
+  watched = [None]
+
+  def on_step(run):
+    if run.env is not watched[0]:          # the vicarious run changes episode once
+      watched[0] = run.env
+      recorder.watch(run)
+    recorder(run)
+  try:
+    result = run_job(job, on_step)
+  except BaseException:
+    recorder.close(keep=False)
+    raise
+  recorder.close()
+  return result
+
+
+def run_all(args, progress):
+  """Every run: ({group: [result or None per seed]}, interrupted)."""
+  results = {g: [None] * len(args.seeds) for g in args.groups}
+  jobs = [(args.experiment, g, s, args.settings) for g in args.groups for s in args.seeds]
+  rendered = jobs[:1] if args.render else []
+  remote = jobs[len(rendered):]
+
+  def record(job, result):
+    results[job[1]][args.seeds.index(job[2])] = result
+    progress.update()
+  try:
+    with executor.mapped(run_job, remote, min(args.workers, len(remote))) as finished:
+      for job in rendered:
+        record(job, _render(args, job))
+      for job, result in finished:
+        record(job, result)
+  except KeyboardInterrupt:
+    return results, True
+  return results, False
+
+
+# ---- the table ----------------------------------------------------------------------
+
+def _value(result, key):
+  """A result's value for a table row: per-agent lists summed (None stays None)."""
+  v = result.get(key)
+  return sum(v) if isinstance(v, list) else v
+
+
+def summarize(args, results):
+  """The JSON document: settings, per-group summaries (mean, 95% CI, n) and the runs."""
+  rows = VICARIOUS_ROWS if args.experiment == 'vicarious' else BUILD_ROWS
+  doc = {'experiment': args.experiment, 'seeds': args.seeds,
+         'settings': repr(args.settings), 'groups': {}}
+  for group, runs in results.items():
+    runs = [r for r in runs if r is not None]
+    summary = {'runs': len(runs)}
+    for key, _, _ in rows:
+      values = [_value(r, key) for r in runs]
+      m, lo, hi = stats.mean_ci(values)
+      summary[key] = {'mean': stats.finite(m), 'ci95': [stats.finite(lo), stats.finite(hi)],
+                      'n': int(sum(v is not None for v in values))}
+    if args.experiment == 'vicarious':
+      for t in ('food', 'sharp'):
+        values = [r[f'vicarious_{t}'] for r in runs]
+        summary[f'vicarious_{t}'] = {str(k): values.count(k) for k in (-1, 0, 1)}
+    doc['groups'][group] = dict(summary, results=runs)
+  return doc
+
+
+def table(doc):
+  """The text table: one column per condition or case, mean [95% CI] (n) per row."""
+  rows = VICARIOUS_ROWS if doc['experiment'] == 'vicarious' else BUILD_ROWS
+  groups = doc['groups']
+  width = 26
+  lines = [f'{"":30}' + ''.join(f'{g:>{width}}' for g in groups),
+           f'{"runs":30}' + ''.join(f'{s["runs"]:>{width}}' for s in groups.values())]
+  for key, label, digits in rows:
+    cells = []
+    for s in groups.values():
+      c = s[key]
+      lo, hi = c['ci95']
+      cells.append(f'{stats.fmt(c["mean"], digits)} [{stats.fmt(lo, digits)}, '
+                   f'{stats.fmt(hi, digits)}] ({c["n"]})')
+    lines.append(f'{label:30}' + ''.join(f'{c:>{width}}' for c in cells))
+  if doc['experiment'] == 'vicarious':
+    for t in ('food', 'sharp'):
+      cells = ['  '.join(f'{sign}:{s[f"vicarious_{t}"][k]}'
+                         for sign, k in (('+', '1'), ('0', '0'), ('-', '-1')))
+               for s in groups.values()]
+      lines.append(f'{"Vicarious Value, " + t:30}' + ''.join(f'{c:>{width}}' for c in cells))
+  lines.append('mean [95% CI] (n: runs with a value; first meal: runs that ate, time to '
+               'build: runs that finished)')
+  if doc['experiment'] == 'vicarious':
+    lines.append('Vicarious Value: runs whose learner valued the type +, 0 or - after '
+                 'the watch')
+  return '\n'.join(lines)
+
+
+def main(argv=None):
+  """Runs the experiment and writes what the flags ask for."""
+  args = parse_args(argv)
+  say = sys.stderr if args.json == outputs.STDOUT else sys.stdout
+  start = time.time()
+  progress = executor.progress(len(args.groups) * len(args.seeds), args.quiet)
+  results, stopped = run_all(args, progress)
+  progress.close()
+  doc = summarize(args, results)
+  doc['wall_clock_seconds'] = round(time.time() - start, 1)
+  if stopped:
+    done = sum(r is not None for runs in results.values() for r in runs)
+    planned = len(args.groups) * len(args.seeds)
+    doc['incomplete'] = {'runs_finished': done, 'runs_planned': planned}
+    if args.json:
+      wall_cli.write_json(args.json, doc)
+    sys.stderr.write(f'interrupted: {done} of {planned} runs finished'
+                     f'{", kept in " + args.json if args.json else ", nothing written"}\n')
+    sys.exit(130)
+  print(table(doc), file=say)
+  if args.json:
+    wall_cli.write_json(args.json, doc)
+  if args.render:
+    print(f'video written to {args.render}', file=say)
+  print(f'done in {time.time() - start:.1f} s', file=say)
+  return doc
+
+
+if __name__ == '__main__':
+  main()

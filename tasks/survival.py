@@ -8,8 +8,8 @@ eat and be hurt, against a naive one, alone in a fresh forage arena: steps until
 first meal, pain taken, sharp contacts. *build* (`vimaxson_mj.survival`): cases A, B
 and C of section 5 in the survival wall (food and water in the arena, the drives on):
 time to build, meals, steps with a drive above 0.8, starvations. Runs go to worker
-processes; the rendered run (the first seed of the first condition or case) runs here
-into the video. Ctrl-C stops at once and writes the runs finished so far to --json,
+processes; the rendered run (the first seed of condition ``vicarious``, or of case B)
+runs here into the video. Ctrl-C stops at once and writes the runs finished so far to --json,
 marked incomplete (exit status 130).
 """
 
@@ -32,6 +32,8 @@ from vimaxson_mj import vicarious_experiment
 from tasks import wall as wall_cli
 
 EXPERIMENTS = ('vicarious', 'build')
+#: The condition or case whose first seed --render shows.
+RENDERED = {'vicarious': 'vicarious', 'build': 'B'}
 #: The table's rows per experiment: (result key, label, decimals).
 VICARIOUS_ROWS = (('first_meal', 'steps to first meal', 0), ('meals', 'meals', 1),
                   ('pain_taken', 'pain taken (sum of rises)', 2),
@@ -166,8 +168,10 @@ def run_all(args, progress):
   """Every run: ({group: [result or None per seed]}, interrupted)."""
   results = {g: [None] * len(args.seeds) for g in args.groups}
   jobs = [(args.experiment, g, s, args.settings) for g in args.groups for s in args.seeds]
-  rendered = jobs[:1] if args.render else []
-  remote = jobs[len(rendered):]
+  shown = RENDERED[args.experiment]
+  rendered = [j for j in jobs if j[1] == shown and j[2] == args.seeds[0]] if args.render \
+      else []
+  remote = [j for j in jobs if j not in rendered]
 
   def record(job, result):
     results[job[1]][args.seeds.index(job[2])] = result

@@ -1,0 +1,151 @@
+"""Emotes, vicarious learning and survival while building, in real physics (issue 10).
+
+Small forage scenes staged as in test_forage: a real brain eats or picks up a sharp disc
+by its own networks and reflexes, and grins or grimaces on the next step; another real
+brain sees it (or not) and its Vicarious node and Value Network learn (or not).
+"""
+
+import numpy as np
+import pytest
+
+from vimaxson_mj import brain
+from vimaxson_mj import drives
+from vimaxson_mj import experiment
+from vimaxson_mj import forage
+from vimaxson_mj import layout as layout_lib
+from vimaxson_mj import survival
+from vimaxson_mj import vicarious_experiment
+from vimaxson_mj.brain import nodes as nodes_lib
+from vimaxson_mj.brain import value as value_lib
+from vimaxson_mj.brain import vicarious as vicarious_lib
+from world_scenes import touch
+
+NOTHING = brain.GoalSequence(goals=(), interactions=())
+EATER, OBSERVER = 0, 1
+
+
+def _stage(make_scene, observer_heading):
+  """One food and one sharp disc parked; the actor at the centre facing east, the
+  observer 0.6 m west of it facing `observer_heading`."""
+  lay = layout_lib.forage_layout(n_food=1, n_water=1, n_sharp=1, n_agents=2,
+                                 arena_half_size=1.2)
+  s = make_scene(lay, seed=3, task_type=forage.Forage)
+  s.park_all()
+  s.place_agent(EATER, 0.0, 0.0, 0.0)
+  s.place_agent(OBSERVER, -0.6, 0.0, observer_heading)
+  s.step()
+  return s
+
+
+def _brains(stage, sequence, needs=()):
+  """The actor (a teacher of `sequence` with `needs`) and an observing learner."""
+  v = stage.vocabulary
+  actor = brain.make_teacher(sequence, v, np.random.default_rng(0), index=EATER,
+                             needs=needs)
+  observer = brain.make_learner(v, np.random.default_rng(1), index=OBSERVER,
+                                teacher=EATER, mode='observe')
+  return actor, observer
+
+
+def _play(stage, actor, observer, steps, hold_actor=False):
+  """Both brains act for `steps` steps; returns the actor's emotes and the Vic levels."""
+  v = stage.vocabulary
+  grin, grimace = v.action_index('grin'), v.action_index('grimace')
+  emotes, levels = [], []
+  for _ in range(steps):
+    obs = stage.timestep.observation
+    a, b = actor.act(obs[EATER]), observer.act(obs[OBSERVER])
+    if hold_actor:
+      a[:3] = 0.0            # the experimenter holds the actor in place
+    emotes.append((a[grin] > 0.5, a[grimace] > 0.5))
+    levels.append(observer.vicarious.level)
+    stage.step(a, b)
+  return np.array(emotes), np.array(levels)
+
+
+def _vicarious_row(learner):
+  """The learner's Value weights from its Vicarious node, by sense type."""
+  v = learner.networks.value.weights[learner.nodes.goal(nodes_lib.VICARIOUS)]
+  return {t: v[learner.nodes.sensors_of(t)] for t in learner.vocabulary.sense_types}
+
+
+@pytest.fixture(name='food_scene')
+def _food_scene(make_scene):
+  return _stage(make_scene, 0.0)
+
+
+def test_eating_in_view_makes_the_vic_node_fall_and_food_valued(food_scene):
+  s = food_scene
+  actor, observer = _brains(s, NOTHING, needs=brain.teacher.SURVIVAL_NEEDS)
+  touch(s, s.disc_of('food'), agent=EATER)
+  hunger = s.world.drives[EATER, drives.HUNGER]
+  emotes, levels = _play(s, actor, observer, 5)
+  assert s.world.drives[EATER, drives.HUNGER] < hunger - value_lib.LARGE_CHANGE
+  assert emotes[:, 0].any() and not emotes[:, 1].any()      # it grinned, never grimaced
+  assert levels.min() == 0.0 and levels[0] == vicarious_lib.VIC_REST
+  row = _vicarious_row(observer)
+  np.testing.assert_array_equal(row['food'], 1.0)
+  assert not any(w.any() for t, w in row.items() if t != 'food')
+
+
+def test_a_sharp_pick_up_in_view_makes_the_vic_node_rise_and_sharp_negative(food_scene):
+  s = food_scene
+  actor, observer = _brains(s, vicarious_experiment.DEMONSTRATION)
+  touch(s, s.disc_of('sharp'), agent=EATER)
+  emotes, levels = _play(s, actor, observer, 5)
+  assert s.world.drives[EATER, drives.PAIN] >= drives.DriveParams().pick_up_sharp_pain * 0.9
+  assert emotes[:, 1].any() and not emotes[:, 0].any()      # it grimaced
+  assert levels.max() == 1.0
+  row = _vicarious_row(observer)
+  np.testing.assert_array_equal(row['sharp'], -1.0)
+  assert not any(w.any() for t, w in row.items() if t != 'sharp')
+
+
+def test_touching_a_sharp_disc_alone_hurts_too_little_to_grimace(food_scene):
+  # Touch adds touch_sharp_pain (0.05) a step, below LARGE_CHANGE, and is no event of
+  # the actor's: only picking a sharp disc up raises a grimace.
+  s = food_scene
+  actor, observer = _brains(s, NOTHING)
+  touch(s, s.disc_of('sharp'), agent=EATER)
+  pain = []
+  for _ in range(10):
+    pain.append(s.world.drives[EATER, drives.PAIN])
+    emotes, _ = _play(s, actor, observer, 1, hold_actor=True)
+    assert not emotes.any()
+  assert pain[-1] > pain[0] and np.diff(pain).max() < value_lib.LARGE_CHANGE
+  assert not observer.networks.value.weights[observer.nodes.goal('Vicarious')].any()
+
+
+def test_an_observer_facing_away_sees_no_grin_and_learns_nothing(make_scene):
+  s = _stage(make_scene, np.pi)          # the actor is behind the observer
+  actor, observer = _brains(s, NOTHING, needs=brain.teacher.SURVIVAL_NEEDS)
+  touch(s, s.disc_of('food'), agent=EATER)
+  emotes, levels = _play(s, actor, observer, 5)
+  assert emotes[:, 0].any()                                  # the actor did grin
+  np.testing.assert_array_equal(levels, vicarious_lib.VIC_REST)
+  assert not observer.networks.value.weights.any()
+
+
+def test_a_hungry_teacher_carrying_red_drops_it_eats_and_builds_on():
+  # Small arena, a wall of 2 discs; hunger starts just below DRIVE_URGENT and rises
+  # fast, so the need takes control while the teacher carries red (seed 1 does).
+  settings = experiment.Settings(
+      arena='small', n_red=8, wall_length=2, max_steps=4000,
+      drives=drives.DriveParams(initial=(0.58, 0.0, 0.0), hunger_rate=2e-4,
+                                thirst_rate=0.0))
+  run = experiment.Run('A', 1, settings)
+  record = survival.Survival(1)
+  eat = run.world.vocabulary.interactions.index('eat')
+  interrupted_at, ate_after = None, None
+  while not run.done:
+    run.step()
+    record.after_step(run)
+    if interrupted_at is None and 'red' in record.interrupted_holding[0]:
+      interrupted_at = run.step_count
+      assert run.world.held[0] >= 0
+    if interrupted_at and ate_after is None and any(e.interaction == eat
+                                                    for e in run.world.events):
+      ate_after = run.step_count
+  assert interrupted_at is not None and ate_after is not None
+  assert run.finished_at is not None and run.finished_at > ate_after
+  assert record.fields()['starvations'] == [0]

@@ -1,0 +1,72 @@
+"""python -m tasks.survival: bad input refused up front, short runs, JSON, the video."""
+
+import vimaxson_mj  # noqa: F401
+
+import json
+
+import imageio
+import numpy as np
+import pytest
+
+from tasks import survival as survival_cli
+from vimaxson_mj import brain
+from vimaxson_mj import drives
+from vimaxson_mj import layout as layout_lib
+from vimaxson_mj import video as video_lib
+from vimaxson_mj import vocabulary
+from vimaxson_mj import vicarious_experiment
+
+
+@pytest.mark.parametrize('argv,message', [
+    (['--experiment', 'build', '--hunger-rate', '-0.1'], '--hunger-rate must be a finite'),
+    (['--experiment', 'vicarious', '--thirst-rate', 'nan'], '--thirst-rate must be a finite'),
+    (['--experiment', 'forage'], "invalid choice: 'forage'"),
+    (['--experiment', 'vicarious', '--watch-steps', '0'], '--watch-steps must be >= 1'),
+    (['--experiment', 'build', '--render', 'v.avi'], '--render must end in .mp4'),
+])
+def test_bad_flags_fail_before_simulating(capsys, argv, message):
+  with pytest.raises(SystemExit) as e:
+    survival_cli.parse_args(argv)
+  assert e.value.code == 2 and message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize('make,message', [
+    (lambda: drives.DriveParams(hunger_rate=-1e-4), 'hunger_rate'),
+    (lambda: drives.DriveParams(thirst_rate=float('nan')), 'thirst_rate'),
+    (lambda: layout_lib.DiscGroup('poison').check(()), "unknown object kind 'poison'"),
+    (lambda: vicarious_experiment.Settings(n_sharp=-1), 'sharp group: count'),
+    (lambda: vicarious_experiment.Run('hungry', 0), "unknown condition 'hungry'"),
+    (lambda: brain.make_teacher(brain.WALL_SEQUENCE, vocabulary.Vocabulary(),
+                                np.random.default_rng(0),
+                                needs=(('Greed', 'food'),)), "unknown drive 'Greed'"),
+])
+def test_bad_settings_are_refused_naming_them(make, message):
+  with pytest.raises(ValueError, match=message):
+    make()
+
+
+def test_vicarious_short_run_writes_json_and_a_video_of_both_episodes(tmp_path, capsys):
+  video, result = tmp_path / 'v.mp4', tmp_path / 'r.json'
+  survival_cli.main(['--experiment', 'vicarious', '--runs', '1', '--watch-steps', '40',
+                     '--trial-steps', '40', '--frame-every', '20', '--workers', '1',
+                     '--quiet', '--json', str(result), '--render', str(video)])
+  doc = json.loads(result.read_text())
+  assert set(doc['groups']) == set(vicarious_experiment.CONDITIONS)
+  for group in doc['groups'].values():
+    assert group['runs'] == 1 and set(group['first_meal']) == {'mean', 'ci95', 'n'}
+  assert 'steps to first meal' in capsys.readouterr().out
+  frames = list(imageio.v3.imiter(str(video)))
+  assert len(frames) >= 5                   # watch steps 0, 20, 40 and the trial's
+  size = video_lib.VIDEO_SIZE
+  assert frames[0].shape == (size, size + video_lib.PANEL_WIDTH, 3)
+
+
+def test_impossible_rates_run_and_are_reported_as_starvations(tmp_path):
+  result = tmp_path / 'r.json'
+  doc = survival_cli.main(['--experiment', 'build', '--arena', 'small', '--n-red', '8',
+                           '--hunger-rate', '0.05', '--max-steps', '60', '--runs', '1',
+                           '--workers', '1', '--quiet', '--json', str(result)])
+  assert json.loads(result.read_text())['groups'] == doc['groups']
+  starved = {case: g['starvations']['mean'] for case, g in doc['groups'].items()}
+  assert starved == {'A': 1, 'B': 2, 'C': 2}    # every active agent's hunger reached 1
+  assert all(g['steps']['n'] == 0 for g in doc['groups'].values())

@@ -1,7 +1,8 @@
 """The columns of a study's table and their types, read from the dataclasses they hold.
 
 A row is a run's identity (run_id, case, seed), every parameter (the fields of
-`experiment.Settings` but its physics, then those of `physics_params.PhysicsParams`),
+`experiment.Settings` but its physics and its survival drives (studies run the wall with the
+drives off), then those of `physics_params.PhysicsParams`),
 the run's `Metrics`, and its bookkeeping (code_version, wall_clock_s). A column's type is
 a `Kind`: a Python type and whether the column may be empty (None).
 """
@@ -58,7 +59,7 @@ def kinds(cls, skip=()):
   return found
 
 
-SETTINGS_KINDS = kinds(experiment.Settings, skip=('physics_params',))
+SETTINGS_KINDS = kinds(experiment.Settings, skip=('physics_params', 'drives'))
 PHYSICS_KINDS = kinds(physics_params.PhysicsParams)
 PARAMETER_KINDS = dict(SETTINGS_KINDS, **PHYSICS_KINDS)
 SETTINGS_FIELDS, PHYSICS_FIELDS = tuple(SETTINGS_KINDS), tuple(PHYSICS_KINDS)

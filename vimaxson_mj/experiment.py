@@ -39,6 +39,7 @@ import numpy as np
 
 from vimaxson_mj import brain
 from vimaxson_mj import chain
+from vimaxson_mj import drives as drives_lib
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import observers
 from vimaxson_mj import physics_params
@@ -106,6 +107,10 @@ class Settings:
   #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
   conjunctive: str = 'none'
   physics_params: PhysicsParams = PhysicsParams()
+  #: None: the wall scene, drives off (section 5). A drives.DriveParams: the survival
+  #: wall (food and water scattered as in `layout.wall_survival_layout`, the drives on
+  #: with these rates) and a teacher with `brain.teacher.SURVIVAL_NEEDS`.
+  drives: Optional[drives_lib.DriveParams] = None
 
   def __post_init__(self):
     if self.wall_length is not None and self.wall_length < 1:
@@ -129,6 +134,9 @@ class Settings:
     if self.conjunctive not in CONJUNCTIVE:
       raise ValueError(f'unknown conjunctive {self.conjunctive!r}: valid are '
                        f'{list(CONJUNCTIVE)}')
+    if self.drives is not None and not isinstance(self.drives, drives_lib.DriveParams):
+      raise ValueError(f'drives must be None or a drives.DriveParams, got '
+                       f'{type(self.drives).__name__}')
     if not 0 <= self.learner_noise < float('inf'):
       raise ValueError(f'learner_noise must be >= 0 and finite, got {self.learner_noise}')
     try:
@@ -151,6 +159,10 @@ def scene_layout(settings, n_agents):
     stray = layout_lib.DiscGroup('material', colour='green',
                                  positions=((brown[0], brown[1] - 0.45),))
     lay = dataclasses.replace(lay, groups=lay.groups + (stray,))
+  if settings.drives is not None:
+    survival = layout_lib.survival_groups(layout_lib.SURVIVAL_FOOD,
+                                          layout_lib.SURVIVAL_WATER)
+    lay = dataclasses.replace(lay, groups=lay.groups + survival)
   return lay
 
 
@@ -213,7 +225,9 @@ class Run:
         task_kwargs={'random': int(rngs[0].integers(2 ** 31)),
                      'layout': scene_layout(settings, n_agents),
                      'wall_length': settings.wall_length,
-                     'physics_params': settings.physics_params},
+                     'physics_params': settings.physics_params,
+                     **({} if settings.drives is None
+                        else {'drive_params': settings.drives})},
         environment_kwargs={'time_limit': float('inf')})
     self.task = self.env.task
     self.world = self.task.world
@@ -222,7 +236,8 @@ class Run:
         brain.WALL_SEQUENCE, vocab, rngs[1], index=TEACHER,
         params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
                                   exploration=settings.exploration),
-        forward_drive=settings.teacher_forward, conjunctive=settings.conjunctive == 'all')
+        forward_drive=settings.teacher_forward, conjunctive=settings.conjunctive == 'all',
+        needs=() if settings.drives is None else brain.teacher.SURVIVAL_NEEDS)
     self.learner = None
     if n_agents == 2:
       self.learner = brain.make_learner(vocab, rngs[2], index=LEARNER, teacher=TEACHER,

@@ -244,14 +244,22 @@ def test_an_urgent_drive_takes_control_from_a_sequence_goal_and_gives_it_back():
 def test_reflexes_eat_and_drink_what_the_body_touches_and_drop_for_an_urgent_need():
   teacher = brain.make_teacher(brain.WALL_SEQUENCE, V, np.random.default_rng(0))
   ti = V.sense_type_index
-  act = teacher.act(obs_for(touching=[(ti('food'), 1.0)]))
+  act = teacher.act(obs_for(touching=[(ti('food'), 1.0)], body=[(0, 0.3)]))
   assert act[A('eat')] == 1.0 and act[A('drink')] == 0.0
-  act = teacher.act(obs_for(touching=[(ti('water'), 1.0)], holding=[(ti('red'), 1.0)]))
-  assert act[A('drink')] == 1.0 and act[A('drop')] == 0.0   # holding red, not hungry
+  act = teacher.act(obs_for(touching=[(ti('food'), 1.0)], body=[(0, 0.29)]))
+  assert act[A('eat')] == 0.0                                # sated: leaves the food
+  act = teacher.act(obs_for(touching=[(ti('water'), 1.0)], holding=[(ti('red'), 1.0)],
+                            body=[(1, 0.4)]))
+  assert act[A('drink')] == 1.0 and act[A('drop')] == 0.0   # thirsty, not urgent
   act = teacher.act(obs_for(holding=[(ti('red'), 1.0)], body=[(1, 0.7)]))
   assert teacher.state_summary()['goal'] == 'Thirst' and act[A('drop')] == 1.0
   act = teacher.act(obs_for(holding=[(ti('red'), 1.0)], body=[(1, 0.3)]))
   assert teacher.state_summary()['goal'] == 'Approach_Brown' and act[A('drop')] == 0.0
+  # Where the sequence gives no goal a weak need is the most active goal, and steers,
+  # but it has not taken control: the held disc stays held.
+  act = teacher.act(obs_for(carry_bump=[(ti('green'), 1.0)], holding=[(ti('red'), 1.0)],
+                            body=[(0, 0.3)]))
+  assert teacher.state_summary()['goal'] == 'Hunger' and act[A('drop')] == 0.0
   assert not any(c in ('Eat', 'Drink') for _, c, _ in teacher.networks.interaction.nonzero())
 
 

@@ -92,5 +92,10 @@ class DiscoTechTask(composer.Task):
       action = [self._single_action(action)]
     self.world.apply_actions(physics, action, random_state)
 
+  @property
+  def acts_per_substep(self):
+    """Whether a hook acts between physics substeps: 'ideal' mode imposes velocities."""
+    return self.world.actuation.ideal
+
   def before_substep(self, physics, action, random_state):
     self.world.before_substep(physics)

@@ -20,6 +20,7 @@ from vimaxson_mj import building
 from vimaxson_mj import drives
 from vimaxson_mj import forage
 from vimaxson_mj import layout as layout_lib
+from vimaxson_mj import stepping
 
 DEFAULT_TIME_LIMIT = 600.0  # seconds of simulated time = 12000 control steps.
 #: The `composer.Environment` arguments that apply here. Not offered: ``n_sub_steps``
@@ -90,10 +91,15 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
 
 class Environment(composer.Environment):
   """A composer Environment with episodes of exactly ``time_limit / control_timestep``
-  steps, and physics errors that say where the episode diverged and end it until reset."""
+  steps, and physics errors that say where the episode diverged and end it until reset.
+
+  Its control step is composer's, without composer's per-substep costs where nothing
+  acts between substeps (`stepping`).
+  """
 
   def __init__(self, task, time_limit=float('inf'), **kwargs):
     """As `composer.Environment`, observations unbuffered (`contract`'s shapes)."""
+    self._extra_substep_hooks = False
     super().__init__(task, time_limit=time_limit, strip_singleton_obs_buffer_dim=True,
                      **kwargs)
     self._step_limit = step_limit(time_limit, task.control_timestep)
@@ -111,7 +117,7 @@ class Environment(composer.Environment):
     if self._reset_next_step:
       return super().step(action)        # composer's reset on the step after the last
     try:
-      timestep = super().step(action)
+      timestep = self._control_step(action)
     except control.PhysicsError as e:
       self._diverged = (f'physics diverged at control step {self.task.world.step_count} '
                         f'(t={self.physics.data.time:.3f}s)')
@@ -122,6 +128,41 @@ class Environment(composer.Environment):
       self._reset_next_step = True
       timestep = timestep._replace(step_type=dm_env.StepType.LAST)
     return timestep
+
+  def add_extra_hook(self, hook_name, hook_callable):
+    super().add_extra_hook(hook_name, hook_callable)
+    self._extra_substep_hooks |= hook_name in stepping.SUBSTEP_HOOKS
+    self._per_substep = self._per_substep or self._extra_substep_hooks
+
+  def _recompile_physics_and_update_observables(self):
+    super()._recompile_physics_and_update_observables()
+    self._per_substep = self._extra_substep_hooks or stepping.acts_per_substep(self._task)
+
+  def _make_observation_updater(self):
+    return stepping.Updater(self._task.observables, super()._make_observation_updater())
+
+  def _control_step(self, action):
+    """composer's control step, its substeps one `physics.step(n)` when no hook acts
+    between them and its observables read once (`stepping`)."""
+    physics, updater, n = self._physics_proxy, self._observation_updater, self._n_sub_steps
+    self._hooks.before_step(physics, action, self._random_state)
+    updater.prepare_for_next_control_step()
+    if self._per_substep:
+      for i in range(n):
+        self._substep(action)
+        if i < n - 1:
+          updater.substep_update()
+    else:
+      self._physics.step(n)
+    self._hooks.after_step(physics, self._random_state)
+    updater.read()
+    reward = self._task.get_reward(physics)
+    discount = self._task.get_discount(physics)
+    terminating = (self._task.should_terminate_episode(physics)
+                   or self._physics.time() >= self._time_limit)
+    step_type = dm_env.StepType.LAST if terminating else dm_env.StepType.MID
+    self._reset_next_step = terminating
+    return dm_env.TimeStep(step_type, reward, discount, updater.get_observation())
 
 
 def step_limit(time_limit, control_timestep):

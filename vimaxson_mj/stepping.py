@@ -1,0 +1,100 @@
+"""One control step in composer's order, without composer's costs at every substep.
+
+``composer.Environment.step`` calls the substep hooks, ``physics.step()`` (with its
+invalid-state check) and the observation updater once per physics substep. When no
+substep hook does anything and every observable is read once per control step
+(composer's defaults: update interval 1, no delay, a buffer of one, no aggregator), the
+same control step is: the before-step hooks, one ``physics.step(n)`` (bit-identical to n
+single steps: MuJoCo's ``mj_step`` is ``mj_step1`` then ``mj_step2``), the after-step
+hooks, one read of every observable. Otherwise each part runs as composer runs it.
+"""
+
+import numpy as np
+from dm_control import composer
+
+SUBSTEP_HOOKS = ('before_substep', 'after_substep')
+
+
+def _overrides(obj, base, name):
+  """Whether `obj`'s class defines method `name` other than `base`'s."""
+  return getattr(type(obj), name) is not getattr(base, name)
+
+
+def acts_per_substep(task):
+  """Whether `task` or any of its entities does something at each physics substep.
+
+  A task may say so itself with an ``acts_per_substep`` attribute (the DiscoTech tasks
+  do: only 'ideal' mode imposes velocities between substeps); otherwise any override of
+  a substep hook counts.
+  """
+  own = getattr(task, 'acts_per_substep', None)
+  if own is None:
+    own = any(_overrides(task, composer.Task, name) for name in SUBSTEP_HOOKS)
+  return own or any(_overrides(entity, composer.Entity, name)
+                    for entity in task.root_entity.iter_entities()
+                    for name in SUBSTEP_HOOKS)
+
+
+def _is_plain(obs):
+  """Whether observable `obs` is read once, at the end of the control step, unbuffered."""
+  return ((obs.update_interval or 1) == 1 and not obs.delay
+          and (obs.buffer_size or 1) == 1 and obs.aggregator is None)
+
+
+class Updater:
+  """composer's observation Updater, or, when every enabled observable is plain, one read
+  of each at the end of the control step (the same values, without the buffers)."""
+
+  def __init__(self, observables, composer_updater):
+    """`observables`: the task's (a dict, or a list of dicts); `composer_updater` theirs."""
+    self._observables = observables
+    self._composer = composer_updater
+    self._nested = isinstance(observables, (list, tuple))
+    self._callables = None
+    self._observation = None
+
+  @property
+  def plain(self):
+    """Whether the observables are read once per control step, without composer's updater."""
+    return self._callables is not None
+
+  def reset(self, physics, random_state):
+    """Resets composer's updater (it gives the specs) and takes the first observation."""
+    self._composer.reset(physics, random_state)
+    dicts = self._observables if self._nested else [self._observables]
+    enabled = [[(name, obs) for name, obs in d.items() if obs.enabled] for d in dicts]
+    self._callables = None
+    if all(_is_plain(obs) for items in enabled for _, obs in items):
+      self._callables = [(type(d), [(name, obs.observation_callable(physics, random_state))
+                                    for name, obs in items])
+                         for d, items in zip(dicts, enabled)]
+      self.read()
+
+  def observation_spec(self):
+    """composer's observation spec."""
+    return self._composer.observation_spec()
+
+  def prepare_for_next_control_step(self):
+    """Plans composer's updates of the coming control step (nothing to plan when plain)."""
+    if not self.plain:
+      self._composer.prepare_for_next_control_step()
+
+  def substep_update(self):
+    """composer's update after a substep before the last (none when plain)."""
+    if not self.plain:
+      self._composer.update()
+
+  def read(self):
+    """The update at the end of the control step: every plain observable read once."""
+    if not self.plain:
+      self._composer.update()
+      return
+    out = [kind((name, np.array(read())) for name, read in items)
+           for kind, items in self._callables]
+    self._observation = (type(self._observables)(out) if self._nested else out[0])
+
+  def get_observation(self):
+    """The observation of the last update."""
+    if not self.plain:
+      return self._composer.get_observation()
+    return self._observation

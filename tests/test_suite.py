@@ -7,11 +7,13 @@ import numpy as np
 import pytest
 from absl.testing import absltest
 from absl.testing import parameterized
+from dm_control import composer
 from dm_control.rl import control
 from dm_env import specs
 from dm_env import test_utils
 
 from vimaxson_mj import contract
+from vimaxson_mj import physics_params
 from vimaxson_mj import suite
 
 
@@ -261,3 +263,46 @@ def test_a_diverged_episode_refuses_to_step_until_reset():
     env.step(zero)
   assert env.reset().first()
   assert env.step(zero).mid()
+
+
+def _composer_rollout(env, steps, seed):
+  """Observations and final qpos of `steps` random steps by composer's own `step` and
+  observation updater."""
+  ts = env.reset()
+  env._observation_updater = env._observation_updater._composer
+  rng = np.random.default_rng(seed)
+  trace = [_flat(env.task, ts.observation)]
+  for _ in range(steps):
+    ts = composer.Environment.step(env, _random_actions(env, rng))
+    trace.append(_flat(env.task, ts.observation))
+  return np.array(trace), env.physics.data.qpos.copy()
+
+
+@pytest.mark.parametrize('mode', ['dynamic', 'ideal'])
+def test_control_step_is_bit_identical_to_composers(mode):
+  kwargs = {'random': 2, 'physics_params': physics_params.PhysicsParams(
+      mode=mode, sensor_noise=0.1, actuator_noise=0.1)}
+  ours = suite.load('discotech', 'wall', task_kwargs=kwargs)
+  assert ours._per_substep == (mode == 'ideal')
+  ts = ours.reset()
+  rng = np.random.default_rng(9)
+  trace = [_flat(ours.task, ts.observation)]
+  for _ in range(150):
+    ts = ours.step(_random_actions(ours, rng))
+    trace.append(_flat(ours.task, ts.observation))
+  theirs, qpos = _composer_rollout(suite.load('discotech', 'wall', task_kwargs=kwargs),
+                                   150, 9)
+  np.testing.assert_array_equal(np.array(trace), theirs)
+  np.testing.assert_array_equal(ours.physics.data.qpos, qpos)
+
+
+def test_buffered_observables_and_substep_hooks_take_composers_path():
+  env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
+  env.task.agents[0].observables.get_observable('vision').buffer_size = 3
+  calls = []
+  env.add_extra_hook('after_substep', lambda physics, random_state: calls.append(1))
+  env.reset()
+  assert env._per_substep and not env._observation_updater.plain
+  ts = env.step(_random_actions(env, np.random.default_rng(0)))
+  assert len(calls) == env.task.physics_steps_per_control_step
+  assert ts.observation[0]['vision'].shape[0] == 3

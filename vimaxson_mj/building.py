@@ -78,6 +78,7 @@ class WallBuilding(base_task.DiscoTechTask):
     self._origin, self._frame = ends[0].copy(), np.array([[u[0], -u[1]], [u[1], u[0]]])
     self._ever_laid = np.zeros(self.world.n_discs, dtype=bool)
     self._new = 0
+    self._walls = chain_lib.Walls()
     self.wall = np.zeros(0, dtype=int)
     self.complete = False
 
@@ -91,7 +92,7 @@ class WallBuilding(base_task.DiscoTechTask):
   def find_wall(self, physics):
     """The `chain.Wall` of the discs laid now, listed from the green end."""
     xy = self.world.positions(physics)[:self.world.n_discs]
-    return chain_lib.Wall(self._laid(xy), xy, self._radius, self._ends[::-1])
+    return self._walls.find(self._laid(xy), xy, self._radius, self._ends[::-1])
 
   def ends_xy(self, physics):
     """(2, 2) positions of the brown and the green end markers."""

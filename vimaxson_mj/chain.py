@@ -79,9 +79,18 @@ class Wall:
     `xy` (M, 2) and `radius` (M,) cover every disc index used. The wall is listed from
     `ends[0]`, the end it grows from (green in section 5).
     """
-    nodes = np.r_[int(ends[0]), int(ends[1]), np.asarray(candidates, dtype=int)]
-    xy = np.asarray(xy, dtype=float)
-    linked = links(xy[nodes], np.asarray(radius, dtype=float)[nodes], tolerance)
+    nodes = wall_nodes(candidates, ends)
+    self._link(nodes, node_links(nodes, xy, radius, tolerance))
+
+  @classmethod
+  def of_links(cls, nodes, linked):
+    """The wall of `wall_nodes` `nodes` linked as `linked` (`node_links`)."""
+    wall = cls.__new__(cls)
+    wall._link(nodes, linked)
+    return wall
+
+  def _link(self, nodes, linked):
+    """Orders the wall's discs from the `linked` matrix of `nodes`."""
     from_start = hops_from(linked, 0)
     self.complete = bool(from_start[1] >= 0)
     self._nodes, self._linked, self._from_start = nodes, linked, from_start
@@ -101,6 +110,35 @@ class Wall:
     the wall is not complete."""
     route = path(self._linked, 0, 1, self._from_start)
     return [int(self._nodes[k]) for k in route[1:-1]] if route else []
+
+
+def wall_nodes(candidates, ends):
+  """The nodes of a wall's graph: the (start, far) `ends`, then the `candidates`."""
+  return np.r_[int(ends[0]), int(ends[1]), np.asarray(candidates, dtype=int)]
+
+
+def node_links(nodes, xy, radius, tolerance=JOIN_TOLERANCE):
+  """`links` of the discs `nodes`, the discs being at (M, 2) `xy` with (M,) `radius`."""
+  return links(np.asarray(xy, dtype=float)[nodes], np.asarray(radius, dtype=float)[nodes],
+               tolerance)
+
+
+class Walls:
+  """The `Wall` of each state in turn, the last one kept while its links do not change."""
+
+  def __init__(self, tolerance=JOIN_TOLERANCE):
+    self._tolerance = tolerance
+    self._last = None
+
+  def find(self, candidates, xy, radius, ends):
+    """The `Wall` of `candidates` (as `Wall`), the last one if its nodes and links hold."""
+    nodes = wall_nodes(candidates, ends)
+    linked = node_links(nodes, xy, radius, self._tolerance)
+    last = self._last
+    if (last is None or not np.array_equal(last._nodes, nodes)
+        or not np.array_equal(last._linked, linked)):
+      self._last = Wall.of_links(nodes, linked)
+    return self._last
 
 
 def offsets(xy, ends_xy):

@@ -114,7 +114,7 @@ class Wall:
 
 def wall_nodes(candidates, ends):
   """The nodes of a wall's graph: the (start, far) `ends`, then the `candidates`."""
-  return np.r_[int(ends[0]), int(ends[1]), np.asarray(candidates, dtype=int)]
+  return np.concatenate(([int(ends[0]), int(ends[1])], np.asarray(candidates, dtype=int)))
 
 
 def node_links(nodes, xy, radius, tolerance=JOIN_TOLERANCE):

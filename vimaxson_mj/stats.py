@@ -6,16 +6,21 @@ seeded so tables are reproducible.
 """
 
 import numpy as np
-from scipy import stats as scipy_stats
 
 CONFIDENCE = 0.95
+
+
+def _scipy_stats():
+  """scipy.stats, imported when an interval is first needed (it takes a second or two)."""
+  from scipy import stats
+  return stats
 
 
 def t95(dof):
   """The two-sided 95% t critical value for `dof` degrees of freedom."""
   if dof < 1:
     raise ValueError(f'need at least 1 degree of freedom, got {dof}')
-  return float(scipy_stats.t.ppf(0.5 + CONFIDENCE / 2, dof))
+  return float(_scipy_stats().t.ppf(0.5 + CONFIDENCE / 2, dof))
 
 
 def finished(values):
@@ -30,7 +35,7 @@ def mean_ci(values):
     return (float('nan'),) * 3
   if len(x) == 1:
     return float(x[0]), float('nan'), float('nan')
-  half = t95(len(x) - 1) * scipy_stats.sem(x)
+  half = t95(len(x) - 1) * _scipy_stats().sem(x)
   return float(x.mean()), float(x.mean() - half), float(x.mean() + half)
 
 
@@ -54,7 +59,7 @@ def ratio_ci(numerator, denominator, n_boot=4000, seed=0):
     top, bottom = (next(drawn) if len(x) > 1 else x for x in (a, b))
     return np.mean(top, axis=axis) / np.mean(bottom, axis=axis)
 
-  interval = scipy_stats.bootstrap(
+  interval = _scipy_stats().bootstrap(
       resampled, ratio_of_means, n_resamples=n_boot, confidence_level=CONFIDENCE,
       method='percentile', vectorized=True,
       rng=np.random.default_rng(seed)).confidence_interval

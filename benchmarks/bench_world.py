@@ -1,12 +1,24 @@
 """World benchmark: environment control step vs bare physics, renderer vs bare renderer.
 
 Run: python benchmarks/bench_world.py [--reps 5]
+     python benchmarks/bench_world.py --baseline REV [--rounds 3] [--reps 5]
+
+With ``--baseline``, this script runs as a subprocess on this tree and on REV (a
+temporary git worktree, on PYTHONPATH) alternately, ``--rounds`` times, and prints the
+median of each ratio for both.
 The step benchmark drives both agents with random motion and fires each interaction
 trigger with probability 0.05 per step. Both sides of each ratio run on the same compiled model, interleaved in one process,
 so machine noise hits them alike; the figure reported is the median over repetitions.
 """
 
 import argparse
+import copy
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
 import time
 
 import vimaxson_mj  # noqa: F401  (GL backend before dm_control)
@@ -64,6 +76,23 @@ def bench_step(reps, steps, n_discs):
   return env_s, bare_s, substeps, n_obs, env.task.world.n_discs
 
 
+def bench_loop(reps, steps):
+  """Median (experiment step, bare physics) seconds per control step: case B, both brains.
+
+  The bare side steps a copy of the run's data, taken before each repetition.
+  """
+  from vimaxson_mj import experiment
+  run = experiment.Run('B', 0)
+  model = run.env.physics.model.ptr
+  substeps = run.task.physics_steps_per_control_step
+  results = []
+  for _ in range(reps):
+    data = copy.copy(run.env.physics.data.ptr)
+    results.append((_time(run.step, steps),
+                    _time(lambda: mujoco.mj_step(model, data, nstep=substeps), steps)))
+  return tuple(np.median(np.array(results), axis=0))
+
+
 def bench_render(reps, frames, width, height):
   """Median (project renderer, bare mujoco.Renderer) seconds per frame."""
   env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
@@ -86,18 +115,60 @@ def bench_render(reps, frames, width, height):
   return tuple(np.median(np.array(results), axis=0))
 
 
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def _ratios(tree, argv):
+  """The ratios this script prints when run on `tree` (PYTHONPATH) with `argv`."""
+  out = subprocess.run([sys.executable, os.path.abspath(__file__)] + argv,
+                       env=dict(os.environ, PYTHONPATH=tree), cwd=tree, check=True,
+                       capture_output=True, text=True).stdout
+  return [float(x) for x in re.findall(r'ratio\s+([0-9.]+)x', out)]
+
+
+def against_baseline(revision, rounds, argv):
+  """Prints the median ratios of this tree and of `revision`, run alternately."""
+  labels = ('control step / bare', 'full loop / bare', 'bare renderer fps / ours')
+  with tempfile.TemporaryDirectory() as folder:
+    base = os.path.join(folder, 'baseline')
+    subprocess.run(['git', 'worktree', 'add', '--detach', '-q', base, revision], cwd=ROOT,
+                   check=True)
+    try:
+      runs = {'this tree': [], revision: []}
+      for _ in range(rounds):
+        runs['this tree'].append(_ratios(ROOT, argv))
+        runs[revision].append(_ratios(base, argv))
+    finally:
+      subprocess.run(['git', 'worktree', 'remove', '--force', base], cwd=ROOT, check=False)
+  for name, ratios in runs.items():
+    medians = [statistics.median(r[i] for r in ratios) for i in range(len(ratios[0]))]
+    print(f'{name}: ' + ', '.join(f'{label} {m:.2f}x' for label, m in zip(labels, medians)))
+
+
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument('--reps', type=int, default=5)
   parser.add_argument('--steps', type=int, default=400)
   parser.add_argument('--frames', type=int, default=100)
   parser.add_argument('--discs', type=int, default=30, help='discs in the scene (>= 2)')
+  parser.add_argument('--baseline', help='git revision to compare, run alternately')
+  parser.add_argument('--rounds', type=int, default=3, help='alternations with --baseline')
   args = parser.parse_args()
+  if args.baseline:
+    against_baseline(args.baseline, args.rounds,
+                     ['--reps', str(args.reps), '--steps', str(args.steps), '--frames',
+                      str(args.frames), '--discs', str(args.discs)])
+    return
   env_s, bare_s, substeps, n_obs, n_discs = bench_step(args.reps, args.steps, args.discs)
   print(f'control step (2 agents, {n_discs} discs, {n_obs} observables, {substeps} substeps):')
   print(f'  environment step   {env_s * 1e6:8.1f} us')
   print(f'  bare mj_step x{substeps:<3d}  {bare_s * 1e6:8.1f} us')
   print(f'  ratio              {env_s / bare_s:8.2f}x   (goal <= 1.5x)')
+  loop_s, bare_l = bench_loop(args.reps, args.steps)
+  print('full loop, case B (teacher and learner brains, the experiment\'s Run.step):')
+  print(f'  experiment step    {loop_s * 1e6:8.1f} us')
+  print(f'  bare mj_step x{substeps:<3d}  {bare_l * 1e6:8.1f} us')
+  print(f'  ratio              {loop_s / bare_l:8.2f}x   (goal <= 2.0x)')
   ours_s, bare_r = bench_render(args.reps, args.frames, 480, 480)
   print('rendering 480x480, top-down camera, same settings:')
   print(f'  project renderer   {1 / ours_s:8.1f} fps')

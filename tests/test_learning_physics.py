@@ -14,6 +14,8 @@ from vimaxson_mj import experiment
 from vimaxson_mj import protocol
 
 SMALL = experiment.Settings(arena='small', n_red=10, max_steps=8000)
+#: Both tests step the same runs: one worker under pytest-xdist (the runs are built once).
+pytestmark = pytest.mark.xdist_group('learning-physics-observed')
 
 
 @pytest.fixture(scope='module')

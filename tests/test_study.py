@@ -16,6 +16,10 @@ from vimaxson_mj import metrics
 from vimaxson_mj import physics_params
 from vimaxson_mj import study
 
+#: The tests of the loopback Dask cluster and the study's reference run share one worker
+#: under pytest-xdist, so each fixture is built once.
+SHARED_CLUSTER = pytest.mark.xdist_group('dask-cluster-and-study-reference')
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.dirname(sys.executable)
 
@@ -175,6 +179,7 @@ def reference(reference_run):
   return study.comparable(reference_run[1])
 
 
+@SHARED_CLUSTER
 def test_rows_are_identical_with_two_local_workers(tmp_path, reference):
   _, rows = study.run(_tiny(tmp_path, count=2), workers=2)
   assert study.comparable(rows) == reference
@@ -220,6 +225,7 @@ def test_killed_study_resumes_with_one_row_per_run(tmp_path):
 
 # ---- Dask ---------------------------------------------------------------------------
 
+@SHARED_CLUSTER
 def test_dask_cluster_gives_the_same_table(tmp_path, reference, dask_cluster):
   _, rows = study.run(_tiny(tmp_path, count=2), scheduler=dask_cluster)
   assert study.comparable(rows) == reference
@@ -227,6 +233,7 @@ def test_dask_cluster_gives_the_same_table(tmp_path, reference, dask_cluster):
 
 # ---- report -------------------------------------------------------------------------
 
+@SHARED_CLUSTER
 def test_report_plots_and_parquet(reference_run):
   s, rows = reference_run
   text = fidelity.finish(s, rows)

@@ -14,6 +14,10 @@ from vimaxson_mj import experiment
 from vimaxson_mj import video as video_lib
 from vimaxson_mj import wall_report
 
+#: The tests of the loopback Dask cluster and the study's reference run share one worker
+#: under pytest-xdist, so each fixture is built once.
+SHARED_CLUSTER = pytest.mark.xdist_group('dask-cluster-and-study-reference')
+
 
 def _error(capsys, argv):
   with pytest.raises(SystemExit) as e:
@@ -129,6 +133,7 @@ def test_figure8_summary_counts_the_paper_claims():
   assert 'a weight above 0.5 at the end in 1 of 3 seeds' in lines[3]
 
 
+@SHARED_CLUSTER
 def test_a_dask_cluster_gives_the_same_results(tmp_path, dask_cluster):
   argv = ['--case', 'A', '--runs', '2', '--wall-length', '1', '--max-steps', '600',
           '--quiet']

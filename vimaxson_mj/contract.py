@@ -58,6 +58,8 @@ emote (fires when > 0.5). Motion model: net turn = TL - TR (degrees, counter-clo
 positive), forward = MF + 0.1 * (TL + TR) units.
 """
 
+import functools
+
 import numpy as np
 
 from vimaxson_mj import motion
@@ -96,7 +98,13 @@ def agent_order(n_agents, observer):
   """(N,) the agent in each row of `observer`'s per-agent arrays: itself, then the others."""
   if not 0 <= observer < n_agents:
     raise ValueError(f'observer {observer} out of range for {n_agents} agents')
-  return np.r_[observer, np.delete(np.arange(n_agents), observer)]
+  return np.array(_agent_order(n_agents, observer))
+
+
+@functools.lru_cache(maxsize=None)
+def _agent_order(n_agents, observer):
+  """`agent_order` as a tuple, made once per (n_agents, observer)."""
+  return (observer,) + tuple(a for a in range(n_agents) if a != observer)
 
 
 def agent_row(n_agents, observer, agent):

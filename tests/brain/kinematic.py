@@ -32,6 +32,7 @@ class KinematicWorld:
     self.discs = np.zeros((len(self.types), 2))
     self.touches = 0
     self._hidden = np.zeros(len(self.types), dtype=bool)
+    self._empty = adapter_lib.empty_observation(vocabulary, index)   # copied each step
     for k in range(len(self.types)):
       self.respawn(k)
 
@@ -52,7 +53,7 @@ class KinematicWorld:
 
   def observation(self):
     """The agent's observation dict (contract of brain/adapter.py)."""
-    obs = adapter_lib.empty_observation(self.vocabulary, self.index)
+    obs = {k: v.copy() for k, v in self._empty.items()}
     vision = obs['vision']
     gap, bearing = self.geometry()
     best = {}

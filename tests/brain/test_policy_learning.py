@@ -29,6 +29,8 @@ from vimaxson_mj import vocabulary
 from vimaxson_mj import brain
 
 SEEDS = range(20)
+#: The tests of the 20 runs share one worker under pytest-xdist (the runs are built once).
+RUNS = pytest.mark.xdist_group('policy-learning-runs')
 
 
 @pytest.fixture(scope='module')
@@ -43,11 +45,13 @@ def summary(runs):
   return figures89.summarise(runs)
 
 
+@RUNS
 def test_runs_start_from_small_random_weights(runs):
   for start, _, _ in runs:
     assert start.min() >= 0 and start.max() < 0.1
 
 
+@RUNS
 def test_figure_8_an_angle_weight_rises_first(summary):
   """Holds: the largest of the 12 weights at 250 is BAL->TL or BAR->TR in every seed.
 
@@ -60,6 +64,7 @@ def test_figure_8_an_angle_weight_rises_first(summary):
   assert summary['both_angle_above_0.5_250'] <= 12
 
 
+@RUNS
 def test_figure_9_distance_weights_rise_to_1_more_slowly(runs, summary):
   """Holds in most seeds: BDL->TL and BDR->TR near 1 by 1800, below the angle weights at 250.
 
@@ -73,6 +78,7 @@ def test_figure_9_distance_weights_rise_to_1_more_slowly(runs, summary):
   assert late[:, list(ANGLE_TURN)].min() > 0.6               # the angle weights stay high
 
 
+@RUNS
 def test_figure_9_move_forward_weights_rise_under_honest_exploration(runs, summary):
   """Does NOT hold: the paper's "Move_Forward did not rise".
 
@@ -88,6 +94,7 @@ def test_figure_9_move_forward_weights_rise_under_honest_exploration(runs, summa
   assert np.median(rise[:, [1, 3]]) > 0.1 > np.median(rise[:, [0, 2]])
 
 
+@RUNS
 def test_learners_reach_brown_discs(runs):
   assert min(t for _, _, t in runs) >= 5
 

@@ -128,7 +128,7 @@ def _ratios(tree, argv):
 
 def against_baseline(revision, rounds, argv):
   """Prints the median ratios of this tree and of `revision`, run alternately."""
-  labels = ('control step / bare', 'full loop / bare', 'bare renderer fps / ours')
+  labels = ('control step / bare', 'full loop / bare', 'renderer fps / bare')
   with tempfile.TemporaryDirectory() as folder:
     base = os.path.join(folder, 'baseline')
     subprocess.run(['git', 'worktree', 'add', '--detach', '-q', base, revision], cwd=ROOT,

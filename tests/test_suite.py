@@ -12,6 +12,7 @@ from dm_control.rl import control
 from dm_env import specs
 from dm_env import test_utils
 
+from vimaxson_mj import building
 from vimaxson_mj import contract
 from vimaxson_mj import physics_params
 from vimaxson_mj import suite
@@ -306,3 +307,17 @@ def test_buffered_observables_and_substep_hooks_take_composers_path():
   ts = env.step(_random_actions(env, np.random.default_rng(0)))
   assert len(calls) == env.task.physics_steps_per_control_step
   assert ts.observation[0]['vision'].shape[0] == 3
+
+
+def test_a_task_with_its_own_substep_hook_steps_substep_by_substep():
+  calls = []
+
+  class Counting(building.WallBuilding):
+    def after_substep(self, physics, random_state):
+      calls.append(physics.data.time)
+
+  env = suite.Environment(Counting(), time_limit=float('inf'))
+  env.reset()
+  assert env._per_substep
+  env.step([np.zeros(s.shape) for s in env.action_spec()])
+  assert len(calls) == env.task.physics_steps_per_control_step

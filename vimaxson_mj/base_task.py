@@ -94,8 +94,12 @@ class DiscoTechTask(composer.Task):
 
   @property
   def acts_per_substep(self):
-    """Whether a hook acts between physics substeps: 'ideal' mode imposes velocities."""
-    return self.world.actuation.ideal
+    """Whether a hook acts between physics substeps: 'ideal' mode imposes velocities, and
+    a task that overrides a substep hook acts in its own way."""
+    cls = type(self)
+    return (self.world.actuation.ideal
+            or cls.before_substep is not DiscoTechTask.before_substep
+            or cls.after_substep is not composer.Task.after_substep)
 
   def before_substep(self, physics, action, random_state):
     self.world.before_substep(physics)

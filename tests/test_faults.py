@@ -50,11 +50,17 @@ def _study(tmp_path, count=1, long=False, output='out'):
   return str(path)
 
 
+def _default_sigint():
+  """In the child before exec: Ctrl-C's default action, whatever the test runner set (a
+  Python started with SIGINT ignored keeps ignoring it)."""
+  signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(argv, **kwargs):
   """A command line started in its own session, stderr read into `.err` as it comes."""
   proc = subprocess.Popen([sys.executable, '-m'] + argv, cwd=kwargs.pop('cwd', ROOT),
                           start_new_session=True, stdout=subprocess.PIPE,
-                          stderr=subprocess.PIPE, **kwargs)
+                          stderr=subprocess.PIPE, preexec_fn=_default_sigint, **kwargs)
   proc.err = b''
 
   def read():

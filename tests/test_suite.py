@@ -321,3 +321,15 @@ def test_a_task_with_its_own_substep_hook_steps_substep_by_substep():
   assert env._per_substep
   env.step([np.zeros(s.shape) for s in env.action_spec()])
   assert len(calls) == env.task.physics_steps_per_control_step
+
+
+def test_a_jammed_default_wall_still_places_every_disc():
+  """Seed 456 jams random placement at red disc 32 (2000 random tries find no room); the
+  grid fall-back of `layout.Spawner` finds a free place, and no two discs overlap."""
+  env = suite.load('discotech', 'wall', task_kwargs={'random': 456})
+  env.reset()
+  world = env.task.world
+  xy, r = world.positions(env.physics)[:world.n_discs], world.radius[:world.n_discs]
+  gap = np.linalg.norm(xy[:, None] - xy[None], axis=-1) - r[:, None] - r[None]
+  np.fill_diagonal(gap, np.inf)
+  assert gap.min() > 0

@@ -367,8 +367,22 @@ class Spawner:
       xy = self._random.uniform(lo, hi)
       if self.fits(xy, radius, region):
         return xy
-    raise ValueError(f'cannot place {what} without overlap after {self.MAX_TRIES} '
-                     f'tries: the layout is too crowded for its arena')
+    free = self._free_grid(radius, region, lo, hi)
+    if len(free):
+      return free[self._random.randint(len(free))]
+    raise ValueError(f'cannot place {what} without overlap: no free place is left after '
+                     f'{self.MAX_TRIES} random tries and a search on a grid of '
+                     f'{self.GRID_STEP:g} disc radii; the layout is too crowded for its arena')
+
+  #: Spacing of the fall-back search for a free place, in disc radii.
+  GRID_STEP = 0.25
+
+  def _free_grid(self, radius, region, lo, hi):
+    """(K, 2) free centres on a grid over [lo, hi], for when random tries found none."""
+    step = self.GRID_STEP * radius
+    xs, ys = (np.arange(a, b + step / 2, step) for a, b in zip(lo, hi))
+    grid = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+    return np.array([xy for xy in grid if self.fits(xy, radius, region)]).reshape(-1, 2)
 
   def scatter(self, radius, region=None, what='disc'):
     """A random free position for a disc of `radius` in `region` (default: the arena)."""

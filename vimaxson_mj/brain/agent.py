@@ -220,33 +220,34 @@ class Agent:
                                  self.params.policy_rate)
     self._credit = None
     best = arbitration.in_control(g, nd)
+    urgent = arbitration.urgent_need(g, best, nd)
     if g[best] <= self.params.goal_active:
       self.active_goal = None
-      return self._wander(), self._interactions(p, d)
+      return self._wander(), self._interactions(p, d, urgent)
     self.active_goal = best
-    if arbitration.urgent_need(g, best, nd) and p.holding.any():
+    if urgent and p.holding.any():
       # A need in control puts the held disc down first (`reflexes`), searching until
       # the drop is allowed: approaching food with a disc in front pushes the food away
       # and, at the reach walls, where no disc may be dropped, never ends.
-      return self._wander(), self._interactions(p, d)
+      return self._wander(), self._interactions(p, d, urgent)
     valued = n.value.weights[best] != 0
     if valued.any() and not p.vision[valued].any():
       # Nothing this goal cares about is in view: search instead of obeying the random
       # weights of sensors the goal does not value.
-      return self._wander(), self._interactions(p, d)
+      return self._wander(), self._interactions(p, d, urgent)
     out = n.policy.forward(p.vision, g)
     if out.max() < self.params.idle_output:
-      return self._wander(), self._interactions(p, d)
+      return self._wander(), self._interactions(p, d, urgent)
     motion = self._motion
     motion[:] = out
     explore(self.rng, motion, self.params)
     self._credit = (best, int(motion.argmax()))
     self.motion_source = 'policy'
-    return motion, self._interactions(p, d)
+    return motion, self._interactions(p, d, urgent)
 
-  def _interactions(self, p, d):
-    """The Interaction Network's outputs for state `d` plus the innate reflexes."""
-    urgent = arbitration.urgent_need(self.goals, self.active_goal, len(nodes_lib.DRIVES))
+  def _interactions(self, p, d, urgent):
+    """The Interaction Network's outputs for state `d` plus the innate reflexes (`urgent`:
+    an urgent need is in control)."""
     return self.reflexes.apply(self.networks.interaction.forward(d), p.touching,
                                p.holding, p.body, urgent)
 

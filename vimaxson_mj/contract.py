@@ -35,6 +35,10 @@ key                                                 shape         meaning
                                                                   type, 0 when holding nothing
 ``carry_bump``                                      (T,)          1 per type the held disc
                                                                   touches (not its holder)
+``touching_wall``                                   (2,)          1 where the body touches the
+                                                                  arena's (reach) wall in front:
+                                                                  [left, right] quarter,
+                                                                  bearing within 85 degrees
 ``events``                                          (N, I, T)     events seen this step:
                                                                   [actor, interaction, type of
                                                                   the object after it] = 1; own
@@ -64,7 +68,8 @@ import numpy as np
 
 from vimaxson_mj import motion
 
-OBSERVATION_KEYS = ('vision', 'touching', 'holding', 'carry_bump', 'events', 'emotes',
+OBSERVATION_KEYS = ('vision', 'touching', 'holding', 'carry_bump', 'touching_wall',
+                    'events', 'emotes',
                     'others_touching', 'others_holding', 'others_carry_bump',
                     'others_visible', 'body', 'performed')
 #: The keys a brain perceives: all but ``performed`` (the world's record of the last step).
@@ -84,6 +89,7 @@ def observation_shapes(vocabulary):
   t, i, n = len(vocabulary.sense_types), len(vocabulary.interactions), vocabulary.n_agents
   return {
       'vision': (4 * t,), 'touching': (t,), 'holding': (t,), 'carry_bump': (t,),
+      'touching_wall': (2,),
       'events': (n, i, t), 'emotes': (n, 2), 'others_touching': (n, t),
       'others_holding': (n, t), 'others_carry_bump': (n, t), 'others_visible': (n,),
       'body': (3,), 'performed': (i + 2,)}

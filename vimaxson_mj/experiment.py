@@ -104,6 +104,8 @@ class Settings:
   learner_noise: float = brain.agent.LEARNER_NOISE
   #: The teacher's hand-set Policy: with Move_Forward approach weights, or turning only.
   teacher_forward: bool = False
+  #: The innate turn away from a wall felt in front (brain.wall_reflex), both agents.
+  wall_reflex: bool = True
   #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
   conjunctive: str = 'none'
   physics_params: PhysicsParams = PhysicsParams()
@@ -235,7 +237,8 @@ class Run:
     self.teacher = brain.make_teacher(
         brain.WALL_SEQUENCE, vocab, rngs[1], index=TEACHER,
         params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
-                                  exploration=settings.exploration),
+                                  exploration=settings.exploration,
+                                  wall_reflex=settings.wall_reflex),
         forward_drive=settings.teacher_forward, conjunctive=settings.conjunctive == 'all',
         needs=() if settings.drives is None else brain.teacher.SURVIVAL_NEEDS)
     self.learner = None
@@ -243,7 +246,8 @@ class Run:
       self.learner = brain.make_learner(vocab, rngs[2], index=LEARNER, teacher=TEACHER,
                                         params=brain.agent.Params(
                                             noise=settings.learner_noise,
-                                            exploration=settings.exploration),
+                                            exploration=settings.exploration,
+                                            wall_reflex=settings.wall_reflex),
                                         n_unused=settings.n_unused_goals, mode='observe',
                                         conjunctive=settings.conjunctive != 'none')
     self.timestep = self.env.reset()

@@ -13,12 +13,18 @@ whose centre lies at bearing b (radians, counter-clockwise from the heading, wra
   AR`` (``RDL, RAL, RDR, RAR`` for red), as ``Vocabulary.vision_sensors``.
 
 Touch comes from MuJoCo contacts, including those inside the agents' contact gap (a few
-millimetres of "whisker" that report a touch without exerting force).
+millimetres of "whisker" that report a touch without exerting force). The body also feels
+the arena's wall: ``touching_wall`` is [left, right], 1 where a contact of the body with a
+reach wall lies in the front-left or front-right quarter (bearing in (0, FRONT] or
+[-FRONT, 0], FRONT = 85 degrees: an agent sliding along a wall it is parallel to does
+not feel it in front).
 """
 
 import numpy as np
 
 HALF_FIELD = np.pi / 2
+#: A wall contact within this bearing of the heading is felt in front (`touching_wall`).
+WALL_FRONT = np.radians(85.0)
 
 
 def relative_geometry(agent_xy, heading_cos_sin, object_xy):
@@ -81,6 +87,35 @@ def contact_matrix(contact_geoms, geom_object, n_objects):
     touching[a, b] = True
     touching[b, a] = True
   return touching
+
+
+def touching_wall(contact_geoms, contact_xy, geom_object, reach_geom, n_discs, agent_xy,
+                  heading_cos_sin):
+  """(A, 2) float: 1 where an agent's body touches a reach wall in front, [left, right].
+
+  Args:
+    contact_geoms: (ncon, 2) geom ids of the contacts; contact_xy: (ncon, 2) their points.
+    geom_object: (ngeom,) object of each collision geom (-1 for others); objects are the
+      discs, then the agents.
+    reach_geom: (ngeom,) bool, the reach walls.
+    agent_xy, heading_cos_sin: (A, 2) each agent's position and heading cos, sin.
+  """
+  out = np.zeros((len(agent_xy), 2))
+  if not len(contact_geoms):
+    return out
+  wall = reach_geom[contact_geoms]
+  obj = geom_object[contact_geoms]
+  # A contact of an agent's body (in either slot) with a reach wall (in the other).
+  agent = np.where(wall[:, 1], obj[:, 0], np.where(wall[:, 0], obj[:, 1], -1)) - n_discs
+  keep = np.flatnonzero(agent >= 0)
+  if not keep.size:
+    return out
+  a = agent[keep]
+  _, bearing = relative_geometry(agent_xy[a], heading_cos_sin[a], contact_xy[keep])
+  b = bearing[np.arange(a.size), np.arange(a.size)]
+  front = np.abs(b) <= WALL_FRONT
+  out[a[front], (b[front] <= 0).astype(int)] = 1.0
+  return out
 
 
 def tactile(touch, n_discs, held, types, onehot):

@@ -18,7 +18,8 @@ One step (``act``): detect own state -> drive/vicarious Value learning and emote
 (observe) teacher state and Algorithm 1 | (imitate/perform) goals G = S[d] + drive goals (+
 Vicarious), Policy learning on the last step's reinforcement, the goal in control
 (``arbitration``), Policy forward pass, wander when idle, interactions plus the innate
-``reflexes`` -> action vector.
+``reflexes`` -> the innate turn from a wall felt in front (``wall_reflex``, every mode)
+-> action vector.
 
 Model choices (see brain/README.md): a goal node is *active* when its activation exceeds
 ``GOAL_ACTIVE`` = 0.05; with no active goal, or when the Policy output is below
@@ -47,6 +48,7 @@ from vimaxson_mj.brain import reflexes as reflexes_lib
 from vimaxson_mj.brain import sequence as sequence_lib
 from vimaxson_mj.brain import value as value_lib
 from vimaxson_mj.brain import vicarious as vicarious_lib
+from vimaxson_mj.brain import wall_reflex as wall_reflex_lib
 from vimaxson_mj.brain import wander as wander_lib
 
 MODES = ('observe', 'imitate', 'perform')
@@ -73,6 +75,7 @@ class Params:
   idle_output: float = IDLE_OUTPUT
   follow_distance: float = follow_lib.FOLLOW_DISTANCE
   drive_urgent: float = arbitration.DRIVE_URGENT
+  wall_reflex: bool = True
 
   def __post_init__(self):
     explored_outputs(self.exploration)
@@ -156,6 +159,8 @@ class Agent:
       motion, inter = self._observe(p), self._no_interaction
     else:
       motion, inter = self._pursue(p)
+    if self.params.wall_reflex:
+      motion = self._turn_from_wall(p, motion)
     self._prev_sensors[:] = p.vision
     return self.adapter.action(motion, inter, grin, grimace)
 
@@ -250,6 +255,15 @@ class Agent:
     an urgent need is in control)."""
     return self.reflexes.apply(self.networks.interaction.forward(d), p.touching,
                                p.holding, p.body, urgent)
+
+  def _turn_from_wall(self, p, motion):
+    """The innate turn away from a wall felt in front (`wall_reflex`), uncredited."""
+    turn = wall_reflex_lib.turn_away(p.touching_wall, self._motion, self._scan)
+    if turn is None:
+      return motion
+    self._credit = None
+    self.motion_source = 'wall'
+    return turn
 
   def _wander(self):
     """Innate wander movement (no credit to the Policy); bouts alternate their direction."""

@@ -6,6 +6,8 @@ its rows of `disc_qpos` and `disc_dof` are -1.
 
 import numpy as np
 
+from vimaxson_mj import names
+
 
 class Binding:
   """The MuJoCo ids and addresses of every disc and agent, cached after compilation.
@@ -18,6 +20,7 @@ class Binding:
     agent_qpos, agent_dof: (A, 3) x, y, yaw addresses of each agent.
     thrust, grip, yaw: (A,) actuators of each agent.
     weld_ids: (A, N) weld of each agent-disc pair, -1 where none (fixed discs).
+    reach_geom: (ngeom,) bool, the arena's reach walls (`names.REACH_WALLS`).
     floor_damping, floor_friction: (N, 3) each movable disc's compiled floor drag
       (viscous and dry) on its joints; zeros for fixed discs.
   """
@@ -49,6 +52,9 @@ class Binding:
       for d, weld in enumerate(row):
         if weld is not None:
           self.weld_ids[a, d] = bind(weld).element_id
+    model = physics.model
+    self.reach_geom = np.zeros(model.ngeom, dtype=bool)
+    self.reach_geom[[model.name2id(n, 'geom') for n in names.REACH_WALLS]] = True
     self.floor_damping = np.zeros((n_discs, 3))
     self.floor_friction = np.zeros((n_discs, 3))
     movable = np.flatnonzero([not d.fixed for d in discs])

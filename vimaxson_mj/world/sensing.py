@@ -21,6 +21,7 @@ class Senses:
   touching: np.ndarray          # (A, T)
   holding: np.ndarray           # (A, T)
   carry_bump: np.ndarray        # (A, T)
+  touching_wall: np.ndarray     # (A, 2) the body touches a reach wall in front: left, right
   events: np.ndarray            # (A, A, I, T): observer, actor, interaction, type after
   emotes: np.ndarray            # (A, A, 2): observer, actor, grin/grimace
   others_visible: np.ndarray    # (A, A)
@@ -83,10 +84,15 @@ class Sensing:
                                       self._binding.geom_object, self._objects.n_objects)
     touching, holding, carry_bump = senses_lib.tactile(
         touch, nd, s.held, s.types, self._eye[s.types])
+    contact = physics.data.contact
+    wall = senses_lib.touching_wall(contact.geom, contact.pos[:, :2],
+                                    self._binding.geom_object, self._binding.reach_geom,
+                                    nd, xy[nd:], xmat[:, [0, 3]])
     agents_in_view = in_view[:, nd:].astype(float)                   # (A, A)
     seen_agents = agents_in_view[:, :, None]
     return Senses(
         vision=vision, touching=touching, holding=holding, carry_bump=carry_bump,
+        touching_wall=wall,
         events=self._events(in_view), emotes=self._emotes(in_view),
         others_visible=agents_in_view, others_touching=seen_agents * touching[None],
         others_holding=seen_agents * holding[None],

@@ -60,6 +60,8 @@ def build_parser():
                  choices=('turns', 'all', 'none'),
                  help="exploration noise on the turns only, on all three motion outputs, "
                       "or none (default %(default)s)")
+  p.add_argument('--no-wall-reflex', dest='wall_reflex', action='store_false',
+                 help="switch off the agents' innate turn away from a wall felt in front")
   p.add_argument('--teacher-forward', action='store_true',
                  help='give the teacher Move_Forward approach weights')
   p.add_argument('--repeat-demonstration', action='store_true',
@@ -127,6 +129,7 @@ def parse_args(argv=None):
     args.settings = experiment.Settings(
         wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
         exploration=args.exploration, teacher_forward=args.teacher_forward,
+        wall_reflex=args.wall_reflex,
         arena=args.arena, repeat_demonstration=args.repeat_demonstration,
         conjunctive=args.conjunctive)
   except ValueError as e:

@@ -1,0 +1,73 @@
+"""The wall sense and the innate turn away from a wall (brain/wall_reflex.py), in physics."""
+
+import numpy as np
+import pytest
+
+from vimaxson_mj import brain
+from world_scenes import small_layout
+
+
+def _against_east_wall(scene, heading_deg):
+  """Puts agent 0 against the east reach wall at `heading_deg` and steps once."""
+  lay = scene.task.layout
+  x = lay.arena_half_size - lay.reach_inset - lay.agent_radius - 0.002
+  scene.place_agent(0, x, 0.0, np.radians(heading_deg))
+  return scene.step().observation[0]['touching_wall']
+
+
+@pytest.fixture
+def scene(make_scene):
+  s = make_scene(small_layout(n_red=2))
+  s.park_all()
+  return s
+
+
+@pytest.mark.parametrize('heading,felt', [(0, [1, 1]), (30, [0, 1]), (-30, [1, 0]),
+                                          (80, [0, 1]), (90, [0, 0]), (180, [0, 0]),
+                                          (-120, [0, 0])])
+def test_a_wall_is_felt_in_the_front_quarter_it_lies_in(scene, heading, felt):
+  # Heading 30 degrees (north of east): the east wall lies 30 degrees to the right.
+  got = _against_east_wall(scene, heading)
+  if heading == 0:       # dead ahead: the contact's bearing decides the side, one is felt
+    assert got.sum() == 1
+  else:
+    np.testing.assert_array_equal(got, felt)
+
+
+def test_nothing_is_felt_in_the_open(scene):
+  scene.place_agent(0, 0.0, 0.0, 0.0)
+  np.testing.assert_array_equal(scene.step().observation[0]['touching_wall'], [0, 0])
+
+
+def _walk(scene, reflex, steps=40):
+  """A wandering agent (no goal) placed facing into the east wall, `steps` steps."""
+  agent = brain.make_learner(scene.vocabulary, np.random.default_rng(3), index=0,
+                             teacher=None, params=brain.agent.Params(wall_reflex=reflex),
+                             mode='imitate')
+  _against_east_wall(scene, 10)
+  felt, sources = 0, []
+  for _ in range(steps):
+    obs = scene.obs()
+    felt += obs['touching_wall'].any()
+    scene.step(agent.act(obs))
+    sources.append(agent.motion_source)
+  heading = np.degrees(scene.world.headings(scene.physics)[0])
+  return felt, sources, heading
+
+
+def test_the_reflex_turns_an_agent_away_from_the_wall_it_faces(scene):
+  felt, sources, heading = _walk(scene, reflex=True)
+  assert sources[0] == 'wall'
+  assert abs(heading) > 85          # it has turned until the wall is beside or behind it
+  assert felt < 30                  # and it is not pressed against it any more
+
+
+def test_without_the_reflex_the_wanderer_stays_at_the_wall_longer(make_scene):
+  with_reflex = make_scene(small_layout(n_red=2))
+  with_reflex.park_all()
+  without = make_scene(small_layout(n_red=2))
+  without.park_all()
+  felt_on, _, _ = _walk(with_reflex, reflex=True)
+  felt_off, sources, _ = _walk(without, reflex=False)
+  assert 'wall' not in sources
+  assert felt_off > felt_on

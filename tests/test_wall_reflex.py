@@ -71,3 +71,23 @@ def test_without_the_reflex_the_wanderer_stays_at_the_wall_longer(make_scene):
   felt_off, sources, _ = _walk(without, reflex=False)
   assert 'wall' not in sources
   assert felt_off > felt_on
+
+
+def test_a_corner_does_not_trap_the_reflex(scene):
+  # Facing into the south-east corner both walls are felt; one bout turns one way out.
+  agent = brain.make_learner(scene.vocabulary, np.random.default_rng(3), index=0,
+                             teacher=None, mode='imitate')
+  lay = scene.task.layout
+  edge = lay.arena_half_size - lay.reach_inset - lay.agent_radius - 0.002
+  scene.place_agent(0, edge, -edge, np.radians(-45))
+  scene.step()
+  assert scene.obs()['touching_wall'].tolist() == [1, 1]
+  turns = []
+  for _ in range(80):
+    action = agent.act(scene.obs())
+    if agent.motion_source == 'wall':
+      turns.append(np.sign(action[0] - action[1]))
+    scene.step(action)
+  assert len(set(turns)) == 1                      # one way, never back and forth
+  assert not scene.obs()['touching_wall'].any()
+  assert np.linalg.norm(scene.world.positions(scene.physics)[-1]) < np.sqrt(2) * edge - 0.05

@@ -119,6 +119,7 @@ class Agent:
     self.active_goal = None
     self.motion_source = 'none'
     self._scan = 0
+    self._wall_way = None        # the way of the current bout of turning from a wall
     self._mode = None
     self.mode = mode
 
@@ -258,12 +259,14 @@ class Agent:
 
   def _turn_from_wall(self, p, motion):
     """The innate turn away from a wall felt in front (`wall_reflex`), uncredited."""
-    turn = wall_reflex_lib.turn_away(p.touching_wall, self._motion, self._scan)
-    if turn is None:
+    if not wall_reflex_lib.felt(p.touching_wall):
+      self._wall_way = None
       return motion
+    if self._wall_way is None:                    # a bout of turning away begins
+      self._wall_way = wall_reflex_lib.direction(p.touching_wall, self._scan)
     self._credit = None
     self.motion_source = 'wall'
-    return turn
+    return wall_reflex_lib.turn_away(self._motion, self._wall_way)
 
   def _wander(self):
     """Innate wander movement (no credit to the Policy); bouts alternate their direction."""

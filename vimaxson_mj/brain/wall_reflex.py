@@ -6,23 +6,30 @@ of its field gives its angle sensors nothing to steer by, and the wander that fo
 brings the disc back to the same edge). So, like the wander, a reflex no network learns:
 while the body feels a wall in front (`touching_wall`, the front-left or front-right
 quarter), the agent turns away from it at the full rate without moving forward, and the
-step is not credited to the Policy. A wall felt on both sides (a corner) turns it the
-way of its current scan. ``Params.wall_reflex`` switches it off (measured both ways in
+step is not credited to the Policy. The way it turns is chosen when a bout of turning
+begins (away from the side felt; in a corner, where both are felt, the way of its
+current scan) and kept until no wall is felt in front, so a corner cannot make it
+turn back and forth. ``Params.wall_reflex`` switches it off (measured both ways in
 README "Walls and the reflex").
 """
 
 WALL_TURN = 1.0
 
 
-def turn_away(touching_wall, out, scan, turn=WALL_TURN):
-  """Writes [Turn_Left, Turn_Right, Move_Forward] turning away from a felt wall into `out`.
+def felt(touching_wall):
+  """Whether a wall is felt in front."""
+  return touching_wall[0] > 0.5 or touching_wall[1] > 0.5
 
-  `touching_wall`: [left, right] from the observation; `scan`: 0 (left) or 1 (right),
-  the way to turn when both are felt. Returns `out`, or None when no wall is felt.
-  """
+
+def direction(touching_wall, scan):
+  """The way a bout of turning away begins: 0 left, 1 right (`scan` when both are felt)."""
   left, right = touching_wall[0] > 0.5, touching_wall[1] > 0.5
-  if not (left or right):
-    return None
+  return scan if left and right else int(left)
+
+
+def turn_away(out, way, turn=WALL_TURN):
+  """Writes [Turn_Left, Turn_Right, Move_Forward] turning `way` (0 left, 1 right) into
+  `out` and returns it."""
   out[:] = 0.0
-  out[scan if left and right else (1 if left else 0)] = turn
+  out[way] = turn
   return out

@@ -41,7 +41,7 @@ def test_one_observed_pass_gives_figure7(observed):
 
 
 def test_the_learner_alone_lays_discs_into_the_wall(observed):
-  run = observed[0]     # seed 0; by step 8000 the learners of seeds 0-3 lay 3, 0, 4, 4 discs
+  run = observed[0]     # seed 0; by step 8000 the learners of seeds 0-3 lay 2, 5, 2, 4 discs
   assert not run.world.active[experiment.TEACHER]
   laid_by_teacher = run.drop_log.laid_by[experiment.TEACHER]
   run.run()

@@ -120,6 +120,7 @@ class Agent:
     self.motion_source = 'none'
     self._scan = 0
     self._wall_way = None        # the way of the current bout of turning from a wall
+    self._wall_steps = 0         # and how many steps it has lasted
     self._mode = None
     self.mode = mode
 
@@ -264,9 +265,14 @@ class Agent:
       return motion
     if self._wall_way is None:                    # a bout of turning away begins
       self._wall_way = wall_reflex_lib.direction(p.touching_wall, self._scan)
+      self._wall_steps = 0
+    way = wall_reflex_lib.way_now(self._wall_way, self._wall_steps)
+    self._wall_steps += 1
+    if way is None:
+      return motion
     self._credit = None
     self.motion_source = 'wall'
-    return wall_reflex_lib.turn_away(self._motion, self._wall_way)
+    return wall_reflex_lib.turn_away(self._motion, way)
 
   def _wander(self):
     """Innate wander movement (no credit to the Policy); bouts alternate their direction."""

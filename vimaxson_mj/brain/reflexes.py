@@ -8,7 +8,9 @@
 * When an urgent need has taken control (`arbitration.urgent_need`) and the agent holds
   a disc, it puts the disc down, so that its body can reach the food or water;
   construction resumes from whatever state its Detection Network then reports (``Null``
-  after the drop).
+  after the drop). While the need is in control it picks nothing up (the Interaction
+  Network's Pick_Up is held back), or the disc it just put down, still touched, would be
+  picked up again at the next step.
 
 The reflexes act on the interaction outputs after the Interaction Network, so the learned
 networks (Figure 7) hold nothing innate.
@@ -31,6 +33,7 @@ class Reflexes:
                      for t, act, drive in needs
                      if t in vocabulary.sense_types and act in interaction_nodes]
     self._drop = interaction_nodes.index('Drop')
+    self._pick_up = interaction_nodes.index('Pick_Up')
     self._out = np.zeros(len(interaction_nodes))
 
   def apply(self, interactions, touching, holding, body, urgent):
@@ -41,6 +44,8 @@ class Reflexes:
     for sense_type, act, drive in self._consume:
       if touching[sense_type] > 0.5 and body[drive] >= arbitration.DRIVE_FELT:
         out[act] = 1.0
-    if urgent and holding.any():
-      out[self._drop] = 1.0
+    if urgent:
+      out[self._pick_up] = 0.0
+      if holding.any():
+        out[self._drop] = 1.0
     return out

@@ -171,9 +171,16 @@ RunResult = records.RunResult
 
 
 def canonical_networks(learner):
-  """The learner's Sequence, Interaction and Value networks up to goal names."""
+  """The learner's Sequence, Interaction and Value networks up to goal names.
+
+  Of the Value Network only the un-used goals' rows count (what sequence learning sets):
+  a learner with its drives on also values food for Hunger after a meal and whatever it
+  saw another agent grin or grimace at for its Vicarious node, which Figure 7 does not show.
+  """
   n = learner.networks
-  seq, inter, val = n.sequence.nonzero(), n.interaction.nonzero(), n.value.nonzero()
+  unused = set(learner.nodes.unused)
+  seq, inter = n.sequence.nonzero(), n.interaction.nonzero()
+  val = [row for row in n.value.nonzero() if row[0] in unused]
   goals = sorted({g for _, g, _ in seq} | {g for g, _, _ in val})
   per_goal = sorted((tuple(sorted(r for r, gg, _ in seq if gg == g)),
                      tuple(n.value.valued_types(g))) for g in goals)

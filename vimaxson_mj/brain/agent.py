@@ -6,7 +6,11 @@ Modes (paper section 5):
   the teacher's detection state the agent's D; every seen event of the teacher runs
   Algorithm 1 (through the Interaction-Model) on the selected un-used goal; no own
   interactions are emitted (the Interaction-Model's activation of the interaction output
-  nodes serves learning only); Policy off.
+  nodes serves learning only); Policy off. An urgent need interrupts observation
+  (``_leave_for_need``, issue 10): the agent stops following and goes for food or water
+  as in building, then follows again. ``seen_enough`` tracks, from what the agent saw,
+  whether the teacher's whole pass has been seen (in any order); with
+  ``Params.ends_observation`` the agent then switches itself to ``imitate``.
 * ``imitate``: own detection state; goals from the Sequence Network; movement from the
   Policy Network, which learns (section 3); interactions from the Interaction Network;
   sequence learning off.
@@ -44,6 +48,7 @@ from vimaxson_mj.brain import networks as networks_lib
 from vimaxson_mj.brain import nodes as nodes_lib
 from vimaxson_mj.brain import policy as policy_lib
 from vimaxson_mj.brain import reflexes as reflexes_lib
+from vimaxson_mj.brain import seen_enough as seen_enough_lib
 from vimaxson_mj.brain import sequence as sequence_lib
 from vimaxson_mj.brain import value as value_lib
 from vimaxson_mj.brain import vicarious as vicarious_lib
@@ -73,6 +78,9 @@ class Params:
   idle_output: float = IDLE_OUTPUT
   follow_distance: float = follow_lib.FOLLOW_DISTANCE
   drive_urgent: float = arbitration.DRIVE_URGENT
+  #: Observe mode: switch to imitate once `seen_enough` says the pass has been seen
+  #: (False: the experimenter ends observation, `protocol`).
+  ends_observation: bool = False
 
   def __post_init__(self):
     explored_outputs(self.exploration)
@@ -96,6 +104,7 @@ class Agent:
                        f'{self.vocabulary.n_agents} agents (this agent is {index})')
     self.teacher = teacher
     self.learner = sequence_lib.SequenceLearner(nodes)
+    self.seen_enough = seen_enough_lib.SeenEnough(nodes.detection_index(nodes_lib.NULL))
     n_types = len(self.vocabulary.sense_types)
     self.vicarious = vicarious_lib.VicariousNode(self.vocabulary.n_agents, n_types)
     n_sensors, n_goals = len(nodes.sensors), len(nodes.goals)
@@ -153,7 +162,7 @@ class Agent:
     self.own_detection = n.detection.detect(p.touching, p.holding, p.carry_bump)
     grin, grimace = self._drives_and_vicarious(p, learning)
     if self._mode == 'observe':
-      motion, inter = self._observe(p), self._no_interaction
+      motion, inter = self._observe(p)
     else:
       motion, inter = self._pursue(p)
     self._prev_sensors[:] = p.vision
@@ -181,7 +190,8 @@ class Agent:
     return grin, grimace
 
   def _observe(self, p):
-    """Observe mode: Detection-Model, Algorithm 1 on the teacher's events, follow."""
+    """Observe mode: Detection-Model, Algorithm 1 on the teacher's events, follow; an
+    urgent need leaves to be relieved (`_leave_for_need`). Returns (motion, interactions)."""
     n, t = self.networks, self.teacher
     state = n.detection_model.forward(p.others_touching[t], p.others_holding[t],
                                       p.others_carry_bump[t], p.others_visible[t] > 0.5)
@@ -190,17 +200,54 @@ class Agent:
       a = n.interaction_model.forward(events)
       mask = value_lib.sensor_mask((events > 0.5).any(axis=0))
       self.learner.on_event(self.rng, n.sequence, n.interaction, n.value, a, mask)
+      self.seen_enough.on_event(self.learner.last_step)
     self.learner.history.update(state)
+    self.seen_enough.on_state(state)
     self.detection = state
-    g = self.goals
+    g, nd = self.goals, len(nodes_lib.DRIVES)
     g[:] = 0.0
-    g[:len(nodes_lib.DRIVES)] = p.body
+    g[:nd] = arbitration.drive_goals(p.body, self.params.drive_urgent, self._drive_goals)
     if self.learner.goal is not None:
       g[self.learner.goal] = 1.0
+    need = arbitration.in_control(g, nd)
+    if arbitration.urgent_need(g, need, nd):
+      return self._leave_for_need(p, need)
     self.active_goal = self.learner.goal
     self.motion_source = 'follow'
-    return follow_lib.follow(p.vision[self._agent_sensors], self._motion,
-                             self.params.follow_distance)
+    if self.params.ends_observation and self.seen_enough.enough(self.learner.steps):
+      self.mode = 'imitate'
+    return (follow_lib.follow(p.vision[self._agent_sensors], self._motion,
+                              self.params.follow_distance), self._no_interaction)
+
+  def _leave_for_need(self, p, need):
+    """Observe mode with urgent need `need` in control: (motion, interactions).
+
+    Model choice (issue 10, section 6's interrupted learner): the agent stops following.
+    Where the need values something in view (its Value row, from its own meals or
+    innate), the Policy Network steers to it (no Policy learning: Policy learning is off
+    while observing); otherwise it searches with the innate wander. Its only
+    interactions are the innate reflexes (eat, drink); the Interaction Network does not
+    act while observing. The un-used goal selected when it left stays selected: it loses
+    control to the need (`arbitration`: ties go to a drive) and learned nothing, and it
+    falls at the next event the agent can learn from, after it is back or while it eats
+    with the teacher in view. Events it does see while away are learned as always (an
+    event is learned only when the teacher's last change of state was seen too).
+    """
+    self.active_goal = need
+    nothing = self._no_interaction
+    inter = self.reflexes.apply(nothing, p.touching, p.holding, p.body, True)
+    n = self.networks
+    valued = n.value.weights[need] != 0
+    if not p.vision[valued].any():
+      return self._wander(), inter
+    out = n.policy.forward(p.vision, self.goals)
+    if out.max() < self.params.idle_output:
+      return self._wander(), inter
+    motion = self._motion
+    motion[:] = out
+    explore(self.rng, motion, self.params)
+    self.motion_source = 'policy'
+    return motion, inter
 
   def _pursue(self, p):
     """Imitate/perform: goals from the Sequence Network, Policy (learning), interactions."""
@@ -268,6 +315,7 @@ class Agent:
     for net in (n.sequence, n.interaction, n.value):
       net.weights[:] = 0.0
     self.learner = sequence_lib.SequenceLearner(self.nodes)
+    self.seen_enough = seen_enough_lib.SeenEnough(self.nodes.detection_index(nodes_lib.NULL))
     if self._mode == 'observe':
       self.learner.select(self.rng, n.sequence.weights, n.value.weights)
 

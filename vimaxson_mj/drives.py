@@ -16,7 +16,11 @@ NAMES = ('hunger', 'thirst', 'pain')
 
 @dataclasses.dataclass(frozen=True)
 class DriveParams:
-  """Rates and amounts per control step; all in [0, 1] units of the drive."""
+  """Rates and amounts per control step; all in [0, 1] units of the drive.
+
+  `initial` is one (hunger, thirst, pain) for every agent, or one such triple per agent
+  (e.g. a learner that arrives hungry).
+  """
 
   initial: tuple = (0.2, 0.2, 0.0)
   hunger_rate: float = 1e-4
@@ -37,8 +41,20 @@ class DriveParams:
       if not np.all(np.isfinite(value)) or np.any(value < 0) or np.any(value > 1):
         raise ValueError(f'drive parameter {field.name} must lie in [0, 1], '
                          f'got {getattr(self, field.name)}')
-    if len(self.initial) != 3:
-      raise ValueError(f'initial drives need (hunger, thirst, pain), got {self.initial}')
+    shape = np.shape(self.initial)
+    if shape != (3,) and not (len(shape) == 2 and shape[1] == 3):
+      raise ValueError(f'initial drives need (hunger, thirst, pain), or one such triple '
+                       f'per agent, got {self.initial}')
+
+  def initial_levels(self, n_agents):
+    """The (n_agents, 3) drive levels at the start of an episode."""
+    levels = np.asarray(self.initial, dtype=float)
+    if levels.ndim == 1:
+      return np.tile(levels, (n_agents, 1))
+    if len(levels) != n_agents:
+      raise ValueError(f'initial drives give {len(levels)} agents, the scene has '
+                       f'{n_agents}: {self.initial}')
+    return levels.copy()
 
 
 def drift(state, params, touching_sharp):

@@ -13,7 +13,9 @@ Protocol (model choices, README "Survival"):
   (`teacher.SURVIVAL_NEEDS`) and its goal sequence (``DEMONSTRATION``) approaches a sharp
   disc and picks it up, then drops it. It starts hungry (``watch_drives``: hunger 0.65,
   above `arbitration.DRIVE_URGENT`), so it eats first (hunger falls by 0.5: it grins),
-  then picks up sharp discs (pain rises by 0.5: it grimaces). The watch lasts
+  then picks up sharp discs (pain rises by 0.5: it grimaces). The learner starts fed
+  (hunger 0.2): an urgent need would make it leave the demonstrator (`brain.agent`),
+  which a 1500-step watch does not reach. The watch lasts
   ``watch_steps`` control steps. The learner eats nothing and picks up nothing while
   watching (observe mode emits no interactions), so its drives' own Value rows stay 0.
 * After the watch, ``vicarious`` keeps only what vicarious learning set (the Vicarious
@@ -46,8 +48,9 @@ TEACHER, LEARNER = experiment.TEACHER, experiment.LEARNER
 DEMONSTRATION = brain.GoalSequence(goals=(('Null', 'sharp'),),
                                    interactions=(('Touching_Sharp', 'pick_up'),
                                                  ('Holding_Sharp', 'drop')))
-#: The teacher starts above the urgency threshold so that it eats before the sequence.
-WATCH_DRIVES = drives_lib.DriveParams(initial=(0.65, 0.2, 0.0))
+#: The teacher starts above the urgency threshold so that it eats before the sequence;
+#: the learner (second row) starts fed.
+WATCH_DRIVES = drives_lib.DriveParams(initial=((0.65, 0.2, 0.0), (0.2, 0.2, 0.0)))
 
 
 @dataclasses.dataclass(frozen=True)

@@ -10,7 +10,7 @@ Modes (paper section 5):
   (``_leave_for_need``, issue 10): the agent stops following and goes for food or water
   as in building, then follows again. ``seen_enough`` tracks, from what the agent saw,
   whether the teacher's whole pass has been seen (in any order); with
-  ``Params.ends_observation`` the agent then switches itself to ``imitate``.
+  ``Params.judges_observation`` the agent then switches itself to ``imitate``.
 * ``imitate``: own detection state; goals from the Sequence Network; movement from the
   Policy Network, which learns (section 3); interactions from the Interaction Network;
   sequence learning off.
@@ -60,6 +60,9 @@ IDLE_OUTPUT = 0.01
 LEARNER_NOISE = exploration_lib.LEARNER_NOISE
 TEACHER_NOISE = exploration_lib.TEACHER_NOISE
 INITIAL_POLICY_MAX = 0.1
+#: The needs for which an observing agent leaves the teacher: those a consummatory reflex
+#: relieves (eating, drinking). Pain fades by itself; a hurt observer keeps following.
+LEAVES_FOR = ('Hunger', 'Thirst')
 EXPLORATION = exploration_lib.EXPLORATION
 explored_outputs = exploration_lib.explored_outputs
 explore = exploration_lib.explore
@@ -78,9 +81,11 @@ class Params:
   idle_output: float = IDLE_OUTPUT
   follow_distance: float = follow_lib.FOLLOW_DISTANCE
   drive_urgent: float = arbitration.DRIVE_URGENT
-  #: Observe mode: switch to imitate once `seen_enough` says the pass has been seen
-  #: (False: the experimenter ends observation, `protocol`).
-  ends_observation: bool = False
+  #: Observe mode, the learner judges its own observation: a step it knows already
+  #: teaches nothing again (`sequence`), so that passes seen in parts add up, and it
+  #: switches to imitate once `seen_enough` says the whole pass has been seen. False
+  #: (default): Algorithm 1 learns every event, the experimenter ends observation.
+  judges_observation: bool = False
 
   def __post_init__(self):
     explored_outputs(self.exploration)
@@ -119,6 +124,7 @@ class Agent:
     self._no_interaction = np.zeros(len(nodes.interactions))
     self.reflexes = reflexes_lib.Reflexes(self.vocabulary, nodes.interactions)
     self._drive_goals = np.zeros(len(nodes_lib.DRIVES))
+    self._leaves_for = [nodes_lib.DRIVES.index(d) for d in LEAVES_FOR]
     self._credit = None          # (goal, output) of the last policy-driven movement
     self.detection = 0           # the agent's D (teacher's state while observing)
     self.own_detection = 0
@@ -199,7 +205,8 @@ class Agent:
     if events.any():
       a = n.interaction_model.forward(events)
       mask = value_lib.sensor_mask((events > 0.5).any(axis=0))
-      self.learner.on_event(self.rng, n.sequence, n.interaction, n.value, a, mask)
+      self.learner.on_event(self.rng, n.sequence, n.interaction, n.value, a, mask,
+                            skip_known=self.params.judges_observation)
       self.seen_enough.on_event(self.learner.last_step)
     self.learner.history.update(state)
     self.seen_enough.on_state(state)
@@ -210,11 +217,11 @@ class Agent:
     if self.learner.goal is not None:
       g[self.learner.goal] = 1.0
     need = arbitration.in_control(g, nd)
-    if arbitration.urgent_need(g, need, nd):
+    if need in self._leaves_for and arbitration.urgent_need(g, need, nd):
       return self._leave_for_need(p, need)
     self.active_goal = self.learner.goal
     self.motion_source = 'follow'
-    if self.params.ends_observation and self.seen_enough.enough(self.learner.steps):
+    if self.params.judges_observation and self.seen_enough.enough(self.learner.steps):
       self.mode = 'imitate'
     return (follow_lib.follow(p.vision[self._agent_sensors], self._motion,
                               self.params.follow_distance), self._no_interaction)

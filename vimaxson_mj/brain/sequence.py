@@ -28,13 +28,14 @@ Model choices:
   sequence learning has already consumed or that has any non-zero Sequence or Value weight;
   when it is empty, sequence learning stops (events are ignored) and ``exhausted`` is set.
 * step 4 assigns the whole row ``WA[d, :] <- A`` literally as Algorithm 1 writes it.
-* a *step* is what one learned event taught: (D^{t-1}, D^t, the interactions of the event). A
-  step seen again (a later pass, or a part watched twice) is *known*: it teaches nothing,
-  and the selected goal stays selected (``steps`` lists the learned ones, in the order
-  learned). Without this, Algorithm 1 would give a second goal node to a state it
-  already has one for each time the learner watched that part again, and a learner that
+* a *step* is what one learned event taught: (D^{t-1}, D^t, the event's interactions);
+  ``steps`` lists the learned ones in the order learned. With ``skip_known`` (a learner
+  that judges its own observation, `agent.Params.judges_observation`) a step seen again
+  (a later pass, or a part watched twice) is *known*: it teaches nothing and the selected
+  goal stays selected. Without it, Algorithm 1 as written gives a second goal node to a
+  state that has one each time the learner watches that part again, and a learner that
   pieces a sequence together from several passes (any-order learning, section 6) could
-  never end with Figure 7's networks.
+  never end with Figure 7's networks. Off by default: the paper's learner sees one pass.
 """
 
 import numpy as np
@@ -128,12 +129,13 @@ class SequenceLearner:
     self.goal = None
     self.history = DetectionHistory()
 
-  def on_event(self, rng, sequence, interaction, value, a, mask):
+  def on_event(self, rng, sequence, interaction, value, a, mask, skip_known=False):
     """Runs Algorithm 1 steps 2-5 for one seen event; returns the goal that fell or None.
 
-    `a` is the interaction output vector of the event, `mask` the sensors of its objects.
-    ``last_step`` becomes the event's step (learned now or known) or None (not learned:
-    the teacher's last change of state was not seen, or no un-used goal is left).
+    `a` is the interaction output vector of the event, `mask` the sensors of its objects;
+    `skip_known`: a step already learned teaches nothing again. ``last_step`` becomes
+    the event's step (learned now or known) or None (not learned: the teacher's last
+    change of state was not seen, or no un-used goal is left).
     """
     g, h = self.goal, self.history
     self.last_step = None
@@ -141,9 +143,9 @@ class SequenceLearner:
       return None
     step = (h.previous, h.current, tuple(int(i) for i in np.flatnonzero(a)))
     self.last_step = step
-    if step in self.steps:
+    if skip_known and step in self.steps:
       return None                                                   # a known step
-    self.steps[step] = g
+    self.steps.setdefault(step, g)
     n_goals, n_det = len(self.nodes.goals), len(self.nodes.detection)
     g_prev = one_hot(g, n_goals)
     g_now = np.zeros(n_goals)                                        # step 2

@@ -72,8 +72,7 @@ class State:
     n_agents = self._objects.n_agents
     self.types = self._objects.initial_types.copy()
     self.held = np.full(n_agents, -1)
-    self.drives = np.tile(np.asarray(self._drive_params.initial, dtype=float),
-                          (n_agents, 1))
+    self.drives = self._drive_params.initial_levels(n_agents)
     self.events = []
     self.emote_events = []
     self.performed = np.zeros((n_agents, self._n_interactions + 2))

@@ -230,7 +230,7 @@ class Run:
     self.env = suite.load(
         'discotech', 'wall' if n_agents == 2 else 'wall_solo',
         task_kwargs={'random': int(rngs[0].integers(2 ** 31)),
-                     'layout': scene_layout(settings, n_agents),
+                     'layout': self.scene_layout(n_agents),
                      'wall_length': settings.wall_length,
                      'physics_params': settings.physics_params,
                      **({} if settings.drives is None
@@ -268,6 +268,11 @@ class Run:
     self.figure7_networks = observers.Figure7Networks()
     self.observers = [self.drop_log, self.brown_learning, self.figure7_networks,
                       observers.FinalFrame()]
+
+  def scene_layout(self, n_agents):
+    """The layout of this run's scene: `scene_layout` of its settings (a variant of the
+    experiment may place things otherwise)."""
+    return scene_layout(self.settings, n_agents)
 
   @property
   def agents(self):

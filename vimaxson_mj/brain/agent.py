@@ -109,7 +109,7 @@ class Agent:
                        f'{self.vocabulary.n_agents} agents (this agent is {index})')
     self.teacher = teacher
     self.learner = sequence_lib.SequenceLearner(nodes)
-    self.seen_enough = seen_enough_lib.SeenEnough(nodes.detection_index(nodes_lib.NULL))
+    self.seen_enough = seen_enough_lib.SeenEnough(nodes)
     n_types = len(self.vocabulary.sense_types)
     self.vicarious = vicarious_lib.VicariousNode(self.vocabulary.n_agents, n_types)
     n_sensors, n_goals = len(nodes.sensors), len(nodes.goals)
@@ -125,6 +125,7 @@ class Agent:
     self.reflexes = reflexes_lib.Reflexes(self.vocabulary, nodes.interactions)
     self._drive_goals = np.zeros(len(nodes_lib.DRIVES))
     self._leaves_for = [nodes_lib.DRIVES.index(d) for d in LEAVES_FOR]
+    self._need_alone = np.zeros(n_goals)
     self._credit = None          # (goal, output) of the last policy-driven movement
     self.detection = 0           # the agent's D (teacher's state while observing)
     self.own_detection = 0
@@ -231,8 +232,9 @@ class Agent:
 
     Model choice (issue 10, section 6's interrupted learner): the agent stops following.
     Where the need values something in view (its Value row, from its own meals or
-    innate), the Policy Network steers to it (no Policy learning: Policy learning is off
-    while observing); otherwise it searches with the innate wander. Its only
+    innate), the Policy Network steers to it with the need as its only active goal (the
+    un-used goal being learned has no place in the Policy yet; no Policy learning: it is
+    off while observing); otherwise it searches with the innate wander. Its only
     interactions are the innate reflexes (eat, drink); the Interaction Network does not
     act while observing. The un-used goal selected when it left stays selected: it loses
     control to the need (`arbitration`: ties go to a drive) and learned nothing, and it
@@ -247,7 +249,10 @@ class Agent:
     valued = n.value.weights[need] != 0
     if not p.vision[valued].any():
       return self._wander(), inter
-    out = n.policy.forward(p.vision, self.goals)
+    alone = self._need_alone
+    alone[:] = 0.0
+    alone[need] = self.goals[need]
+    out = n.policy.forward(p.vision, alone)
     if out.max() < self.params.idle_output:
       return self._wander(), inter
     motion = self._motion
@@ -322,7 +327,7 @@ class Agent:
     for net in (n.sequence, n.interaction, n.value):
       net.weights[:] = 0.0
     self.learner = sequence_lib.SequenceLearner(self.nodes)
-    self.seen_enough = seen_enough_lib.SeenEnough(self.nodes.detection_index(nodes_lib.NULL))
+    self.seen_enough = seen_enough_lib.SeenEnough(self.nodes)
     if self._mode == 'observe':
       self.learner.select(self.rng, n.sequence.weights, n.value.weights)
 

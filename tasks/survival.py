@@ -2,14 +2,19 @@
 
     python -m tasks.survival --experiment vicarious --runs 10      # naive vs watched
     python -m tasks.survival --experiment build --runs 10          # cases A, B, C, drives on
+    python -m tasks.survival --experiment interrupted --runs 20    # a hungry learner
 
 *vicarious* (`vimaxson_mj.vicarious_experiment`): a learner that watched a demonstrator
 eat and be hurt, against a naive one, alone in a fresh forage arena: steps until its
 first meal, pain taken, sharp contacts. *build* (`vimaxson_mj.survival`): cases A, B
 and C of section 5 in the survival wall (food and water in the arena, the drives on):
-time to build, meals, steps with a drive above 0.8, starvations. Runs go to worker
-processes; the rendered run (the first seed of condition ``vicarious``, or of case B)
-runs here into the video. Ctrl-C stops at once and writes the runs finished so far to --json,
+time to build, meals, steps with a drive above 0.8, starvations. *interrupted*
+(`vimaxson_mj.interrupted_experiment`): a learner that gets hungry while it watches the
+teacher's pass, leaves to eat and decides by itself when it has seen enough: Figure 7
+networks, passes watched, out-of-order observation (a learner that knows where food is,
+``forager``, and one with only the innate search, ``searcher``). Runs go to worker
+processes; the rendered run (the first seed of condition ``vicarious`` or ``forager``,
+or of case B) runs here into the video. Ctrl-C stops at once and writes the runs finished so far to --json,
 marked incomplete (exit status 130).
 """
 
@@ -25,15 +30,16 @@ import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control load
 from vimaxson_mj import drives
 from vimaxson_mj import executor
 from vimaxson_mj import experiment
+from vimaxson_mj import interrupted_experiment
 from vimaxson_mj import outputs
 from vimaxson_mj import stats
 from vimaxson_mj import survival
 from vimaxson_mj import vicarious_experiment
 from tasks import wall as wall_cli
 
-EXPERIMENTS = ('vicarious', 'build')
+EXPERIMENTS = ('vicarious', 'build', 'interrupted')
 #: The condition or case whose first seed --render shows.
-RENDERED = {'vicarious': 'vicarious', 'build': 'B'}
+RENDERED = {'vicarious': 'vicarious', 'build': 'B', 'interrupted': 'forager'}
 #: The table's rows per experiment: (result key, label, decimals).
 VICARIOUS_ROWS = (('first_meal', 'steps to first meal', 0), ('meals', 'meals', 1),
                   ('pain_taken', 'pain taken (sum of rises)', 2),
@@ -42,6 +48,25 @@ VICARIOUS_ROWS = (('first_meal', 'steps to first meal', 0), ('meals', 'meals', 1
 BUILD_ROWS = (('steps', 'time to build (steps)', 0), ('meals', 'meals (all agents)', 1),
               ('high_drive_steps', 'steps with a drive > 0.8', 0),
               ('starvations', 'starvations', 2), ('interruptions', 'interruptions', 1))
+INTERRUPTED_ROWS = (('observe_steps', 'steps to end observation', 0),
+                    ('passes', 'passes watched', 1),
+                    ('departures', 'times it left the teacher', 1),
+                    ('away_steps', 'steps away from the teacher', 0),
+                    ('meals', 'learner meals', 1), ('starvations', 'learner starvations', 2),
+                    ('steps', 'time to build (steps)', 0))
+ROWS = {'vicarious': VICARIOUS_ROWS, 'build': BUILD_ROWS, 'interrupted': INTERRUPTED_ROWS}
+#: Counted rows per experiment: (result key, label), runs whose value is true.
+COUNTS = {'interrupted': (('figure7', 'networks equal Figure 7'),
+                          ('figure7_first_pass', 'first pass alone: Figure 7'),
+                          ('out_of_order', 'saw the sequence out of order'),
+                          ('observe_steps', 'ended observation itself'))}
+#: Per experiment, the defaults of the flags the experiments share (None: argparse's).
+DEFAULTS = {
+    'build': dict(arena=experiment.Settings.arena, max_steps=experiment.Settings.max_steps),
+    'interrupted': dict(arena=interrupted_experiment.Settings.arena,
+                        max_steps=interrupted_experiment.Settings.max_steps,
+                        n_red=interrupted_experiment.Settings.n_red),
+}
 
 
 def _rate(name):
@@ -80,13 +105,19 @@ def build_parser():
   p.add_argument('--thirst-rate', type=_rate('--thirst-rate'),
                  default=drives.DriveParams.thirst_rate,
                  help='thirst rise per control step (default %(default)s)')
-  p.add_argument('--max-steps', type=positive('--max-steps'),
-                 default=experiment.Settings.max_steps,
-                 help='build: control steps before a run is cut short (default %(default)s)')
-  p.add_argument('--arena', default=experiment.Settings.arena,
-                 choices=tuple(experiment.ARENAS), help='build: the arena')
+  p.add_argument('--max-steps', type=positive('--max-steps'), default=None,
+                 help='build, interrupted: control steps before a run is cut short '
+                      f'(default {DEFAULTS["build"]["max_steps"]}, interrupted '
+                      f'{DEFAULTS["interrupted"]["max_steps"]})')
+  p.add_argument('--arena', default=None, choices=tuple(experiment.ARENAS),
+                 help=f'build, interrupted: the arena (default {DEFAULTS["build"]["arena"]}, '
+                      f'interrupted {DEFAULTS["interrupted"]["arena"]})')
   p.add_argument('--n-red', type=positive('--n-red', 0), default=None,
-                 help='build: red discs (default: the wall experiment\'s)')
+                 help='build, interrupted: red discs (default: the wall experiment\'s, '
+                      f'interrupted {DEFAULTS["interrupted"]["n_red"]})')
+  p.add_argument('--learner-hunger', type=_rate('--learner-hunger'),
+                 default=interrupted_experiment.Settings.learner_hunger,
+                 help='interrupted: the learner\'s hunger at the start (default %(default)s)')
   p.add_argument('--render', metavar='PATH.mp4',
                  help='video of the first run (top-down, with overlay)')
   p.add_argument('--frame-every', type=positive('--frame-every'), default=20,
@@ -112,6 +143,9 @@ def parse_args(argv=None):
       outputs.check(args.json, '--json')
     outputs.distinct({'--render': args.render, '--json': args.json})
     rates = dict(hunger_rate=args.hunger_rate, thirst_rate=args.thirst_rate)
+    for name, value in DEFAULTS.get(args.experiment, {}).items():
+      if getattr(args, name) is None:
+        setattr(args, name, value)
     if args.experiment == 'vicarious':
       args.groups = list(vicarious_experiment.CONDITIONS)
       args.settings = vicarious_experiment.Settings(
@@ -119,6 +153,11 @@ def parse_args(argv=None):
           watch_drives=drives.DriveParams(
               initial=vicarious_experiment.WATCH_DRIVES.initial, **rates),
           trial_drives=drives.DriveParams(**rates))
+    elif args.experiment == 'interrupted':
+      args.groups = list(interrupted_experiment.CONDITIONS)
+      args.settings = interrupted_experiment.Settings(
+          arena=args.arena, n_red=args.n_red, max_steps=args.max_steps,
+          learner_hunger=args.learner_hunger, **rates)
     else:
       args.groups = list(experiment.CASES)
       args.settings = experiment.Settings(max_steps=args.max_steps, arena=args.arena,
@@ -137,6 +176,8 @@ def run_job(job, on_step=None):
   name, group, seed, settings = job
   if name == 'vicarious':
     return vicarious_experiment.Run(group, seed, settings).run(on_step)
+  if name == 'interrupted':
+    return interrupted_experiment.Run(group, seed, settings).run(on_step)
   result, record = survival.run_build(group, seed, settings, on_step)
   return dict(result, **record)
 
@@ -144,9 +185,8 @@ def run_job(job, on_step=None):
 def _render(args, job):
   """`job` here, into the video at --render (written only once complete)."""
   from vimaxson_mj import video
-  lines = None
-  if args.experiment == 'vicarious':
-    lines = vicarious_experiment.Run.overlay_lines
+  lines = {'vicarious': vicarious_experiment.Run.overlay_lines,
+           'interrupted': interrupted_experiment.Run.overlay_lines}.get(args.experiment)
   recorder = video.Recorder(args.render, args.frame_every, lines)
   watched = [None]
 
@@ -197,7 +237,7 @@ def _value(result, key):
 
 def summarize(args, results):
   """The JSON document: settings, per-group summaries (mean, 95% CI, n) and the runs."""
-  rows = VICARIOUS_ROWS if args.experiment == 'vicarious' else BUILD_ROWS
+  rows = ROWS[args.experiment]
   doc = {'experiment': args.experiment, 'seeds': args.seeds,
          'settings': repr(args.settings), 'groups': {}}
   for group, runs in results.items():
@@ -208,6 +248,8 @@ def summarize(args, results):
       m, lo, hi = stats.mean_ci(values)
       summary[key] = {'mean': stats.finite(m), 'ci95': [stats.finite(lo), stats.finite(hi)],
                       'n': int(sum(v is not None for v in values))}
+    for key, _ in COUNTS.get(args.experiment, ()):
+      summary[f'{key}_count'] = sum(bool(r[key]) for r in runs)
     if args.experiment == 'vicarious':
       for t in ('food', 'sharp'):
         values = [r[f'vicarious_{t}'] for r in runs]
@@ -218,7 +260,7 @@ def summarize(args, results):
 
 def table(doc):
   """The text table: one column per condition or case, mean [95% CI] (n) per row."""
-  rows = VICARIOUS_ROWS if doc['experiment'] == 'vicarious' else BUILD_ROWS
+  rows = ROWS[doc['experiment']]
   groups = doc['groups']
   width = 26
   lines = [f'{"":30}' + ''.join(f'{g:>{width}}' for g in groups),
@@ -231,6 +273,9 @@ def table(doc):
       cells.append(f'{stats.fmt(c["mean"], digits)} [{stats.fmt(lo, digits)}, '
                    f'{stats.fmt(hi, digits)}] ({c["n"]})')
     lines.append(f'{label:30}' + ''.join(f'{c:>{width}}' for c in cells))
+  for key, label in COUNTS.get(doc['experiment'], ()):
+    cells = [f'{s[key + "_count"]} of {s["runs"]}' for s in groups.values()]
+    lines.append(f'{label:30}' + ''.join(f'{c:>{width}}' for c in cells))
   if doc['experiment'] == 'vicarious':
     for t in ('food', 'sharp'):
       cells = ['  '.join(f'{sign}:{s[f"vicarious_{t}"][k]}'
@@ -242,6 +287,9 @@ def table(doc):
   if doc['experiment'] == 'vicarious':
     lines.append('Vicarious Value: runs whose learner valued the type +, 0 or - after '
                  'the watch')
+  if doc['experiment'] == 'interrupted':
+    lines.append('steps to end observation, passes: runs whose learner ended it; '
+                 'networks: when it did')
   return '\n'.join(lines)
 
 

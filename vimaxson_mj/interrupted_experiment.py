@@ -129,13 +129,11 @@ class Watch:
   def after_step(self, run):
     """Records the last step's departure and newly learned steps."""
     learner = run.learner
-    if learner.mode != 'observe':
-      return
-    away = learner.motion_source != 'follow'
+    away = learner.mode == 'observe' and learner.motion_source != 'follow'
     self.departures += away and not self._away
     self.away_steps += away
     self._away = away
-    steps = list(learner.learner.steps)
+    steps = list(learner.learner.steps)      # grows only while it observes
     for step in steps[self._n_steps:]:
       k = sequence_position(learner.nodes, step)
       self.out_of_order |= k is not None and any(j > k for j in self.learned if j is not None)
@@ -178,15 +176,15 @@ class Run(experiment.Run):
     self.survival.after_step(self)
 
   def overlay_lines(self):
-    """The video's status text: the wall run's, the learner's departures and hunger."""
+    """The video's status text: the wall run's, plus the learner's departures and needs."""
     lines = video.overlay_lines(self)
-    w, s = self.watch, self.learner.state_summary()
-    if s['mode'] == 'observe':
-      doing = 'away: ' + s['motion'] if self.learner.motion_source != 'follow' else 'following'
-      lines.append(f'learner {doing}; left {w.departures}x; '
-                   f'steps learned {len(self.learner.learner.steps)}')
     hunger, thirst, _ = self.world.drives[LEARNER]
-    lines.append(f'learner hunger {hunger:.2f}  thirst {thirst:.2f}')
+    needs = f'hunger {hunger:.2f}, thirst {thirst:.2f}'
+    if self.learner.mode == 'observe':
+      doing = ('following' if self.learner.motion_source == 'follow'
+               else f'away ({self.learner.motion_source})')
+      needs = f'{doing}, left {self.watch.departures}x, {needs}'
+    lines.append(f'learner {needs}')
     return lines
 
   def result(self):

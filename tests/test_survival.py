@@ -12,6 +12,7 @@ from vimaxson_mj import brain
 from vimaxson_mj import drives
 from vimaxson_mj import experiment
 from vimaxson_mj import forage
+from vimaxson_mj import interrupted_experiment
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import survival
 from vimaxson_mj import vicarious_experiment
@@ -152,3 +153,64 @@ def test_a_hungry_teacher_carrying_red_drops_it_eats_and_builds_on():
   assert interrupted_at is not None and ate_after is not None
   assert run.finished_at is not None and run.finished_at > ate_after
   assert record.fields()['starvations'] == [0]
+
+
+# ---- interrupted demonstrations (any-order learning, section 6) ----------------------
+
+FED = interrupted_experiment.Settings(learner_hunger=0.2)   # never urgent on its own
+
+
+def _observe_until_enough(run, on_step=None, limit=3000):
+  """Steps `run` until its learner ends observation; returns enough() before each step."""
+  learner, said = run.learner, []
+  while learner.mode == 'observe':
+    assert run.step_count < limit
+    said.append(learner.seen_enough.enough(learner.learner.steps))
+    run.step()
+    if on_step is not None:
+      on_step(run)
+  return said
+
+
+def test_an_interrupted_learner_completes_its_networks_from_the_missed_part_out_of_order():
+  # Constructed: the experimenter makes the learner hungry as soon as it has learned the
+  # pick-up; it leaves for the food along the north wall, misses colour brown, comes
+  # back for colour green and the drop, and sees colour brown in the next pass.
+  run = interrupted_experiment.Run('forager', 0, FED)
+  learner = run.learner
+  marks = {}
+
+  def on_step(r):
+    if 'hungry' not in marks and learner.learner.steps:
+      r.world.drives[interrupted_experiment.LEARNER, drives.HUNGER] = 0.65
+      marks['hungry'] = r.step_count
+    if 'first pass' not in marks and r.protocol.demonstrations == 1:
+      marks['first pass'] = r.step_count
+    if 'first pass' in marks and 'after' not in marks and \
+        learner.detection == learner.nodes.detection_index('Null'):
+      marks['after'] = (experiment.matches_figure7(learner), len(learner.learner.steps))
+  said = _observe_until_enough(run, on_step)
+  record = run.watch.fields()
+  assert record['departures'] == 1 and record['away_steps'] > 50
+  assert marks['after'] == (False, 3)          # the first pass left a part missing
+  assert record['learned_order'] == ['pick_up', 'colour_green', 'drop', 'colour_brown']
+  assert record['out_of_order'] and run.protocol.demonstrations == 2
+  assert experiment.matches_figure7(learner)
+  assert not any(said) and learner.seen_enough.enough(learner.learner.steps)
+  assert run.world.drives[interrupted_experiment.LEARNER, drives.HUNGER] < 0.6   # it ate
+
+
+def test_the_seen_enough_rule_says_no_before_the_pass_is_whole_and_yes_after():
+  run = interrupted_experiment.Run('forager', 4, FED)
+  learner, null = run.learner, run.learner.nodes.detection_index('Null')
+  seen = []                       # (step, teacher's state, steps learned) after each step
+  said = _observe_until_enough(
+      run, lambda r: seen.append((r.step_count, learner.detection,
+                                  len(learner.learner.steps))))
+  drop = next(k for k, (_, _, n) in enumerate(seen) if n == 4)
+  assert run.watch.fields()['departures'] == 0
+  assert not any(said[:drop + 1])              # no, until the pass's last event ...
+  back = next(k for k in range(drop, len(seen)) if seen[k][1] == null)
+  assert back == len(seen) - 1                 # ... and yes once the teacher is in Null
+  assert run.protocol.demonstrations == 1 and experiment.matches_figure7(learner)
+  assert learner.mode == 'imitate'

@@ -11,6 +11,7 @@ import pytest
 from tasks import survival as survival_cli
 from vimaxson_mj import brain
 from vimaxson_mj import drives
+from vimaxson_mj import interrupted_experiment
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import video as video_lib
 from vimaxson_mj import vocabulary
@@ -23,6 +24,12 @@ from vimaxson_mj import vicarious_experiment
     (['--experiment', 'forage'], "invalid choice: 'forage'"),
     (['--experiment', 'vicarious', '--watch-steps', '0'], '--watch-steps must be >= 1'),
     (['--experiment', 'build', '--render', 'v.avi'], '--render must end in .mp4'),
+    (['--experiment', 'interrupted', '--learner-hunger', '1.5'],
+     '--learner-hunger must be a finite'),
+    (['--experiment', 'interrupted', '--learner-hunger', 'nan'],
+     '--learner-hunger must be a finite'),
+    (['--experiment', 'interrupted', '--n-red', '400'], 'too many discs to scatter'),
+    (['--experiment', 'interrupted', '--arena', 'moon'], "invalid choice: 'moon'"),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
   with pytest.raises(SystemExit) as e:
@@ -36,6 +43,11 @@ def test_bad_flags_fail_before_simulating(capsys, argv, message):
     (lambda: layout_lib.DiscGroup('poison').check(()), "unknown object kind 'poison'"),
     (lambda: vicarious_experiment.Settings(n_sharp=-1), 'sharp group: count'),
     (lambda: vicarious_experiment.Run('hungry', 0), "unknown condition 'hungry'"),
+    (lambda: interrupted_experiment.Run('hungry', 0), "unknown condition 'hungry'"),
+    (lambda: interrupted_experiment.Settings(supply_region=(0.5, 0.5, 0.4, 0.6)),
+     'region'),
+    (lambda: interrupted_experiment.Settings(forager='yes'), 'forager must be True'),
+    (lambda: drives.DriveParams(initial=((0.2, 0.2), (0.6, 0.2))), 'one such triple'),
     (lambda: brain.make_teacher(brain.WALL_SEQUENCE, vocabulary.Vocabulary(),
                                 np.random.default_rng(0),
                                 needs=(('Greed', 'food'),)), "unknown drive 'Greed'"),
@@ -70,3 +82,18 @@ def test_impossible_rates_run_and_are_reported_as_starvations(tmp_path):
   starved = {case: g['starvations']['mean'] for case, g in doc['groups'].items()}
   assert starved == {'A': 1, 'B': 2, 'C': 2}    # every active agent's hunger reached 1
   assert all(g['steps']['n'] == 0 for g in doc['groups'].values())
+
+
+def test_interrupted_short_run_writes_the_table_json_and_a_video(tmp_path, capsys):
+  video, result = tmp_path / 'v.mp4', tmp_path / 'r.json'
+  survival_cli.main(['--experiment', 'interrupted', '--runs', '1', '--max-steps', '300',
+                     '--frame-every', '50', '--workers', '1', '--quiet',
+                     '--json', str(result), '--render', str(video)])
+  doc = json.loads(result.read_text())
+  assert set(doc['groups']) == set(interrupted_experiment.CONDITIONS)
+  for group in doc['groups'].values():
+    assert group['runs'] == 1 and 0 <= group['figure7_count'] <= 1
+    assert group['results'][0]['steps_run'] == 300
+  out = capsys.readouterr().out
+  assert 'saw the sequence out of order' in out and 'passes watched' in out
+  assert len(list(imageio.v3.imiter(str(video)))) == 7      # steps 0, 50, ..., 300

@@ -195,3 +195,42 @@ def test_bad_sequences_are_rejected_with_the_name():
     brain.make_teacher(bad, V, np.random.default_rng(0))
   with pytest.raises(ValueError, match='two goals'):
     brain.GoalSequence(goals=(('Null', 'red'), ('Null', 'green')), interactions=())
+
+
+def judging_learner(seed):
+  """A learner that judges its own observation (known steps, `seen_enough`)."""
+  return brain.make_learner(V, np.random.default_rng(seed),
+                            params=brain.agent.Params(judges_observation=True))
+
+
+def test_a_judging_learner_pieces_the_pass_together_and_ends_observation_itself():
+  parts = streams.wall_pass(V)
+  null = [streams.frame(V, 1, 0) for _ in range(3)]
+  gap = [streams.frame(V, 1, 0, visible=False)]
+  in_order = brain.make_learner(V, np.random.default_rng(5))
+  feed(in_order, streams.wall_stream(V))
+  learner = judging_learner(7)
+  feed(learner, null + parts[0] + gap + parts[3] + null)      # colour brown, green missed
+  assert learner.mode == 'observe' and len(learner.learner.steps) == 2
+  second = parts[0] + parts[1] + parts[2] + parts[3][2:] + null
+  modes = []
+  for obs in second:
+    feed(learner, [obs])
+    modes.append(learner.mode)
+  # Yes at the drop: the brown and green steps now link the pass, and the first pass
+  # showed Null after the drop.
+  assert modes.index('imitate') == len(second) - len(null) - 1
+  assert canonical(learner) == canonical(in_order)           # known steps not learned twice
+
+
+def test_a_change_only_an_unseen_event_explains_breaks_the_chain():
+  # The teacher stays in view but its drop is not seen: Holding_Green -> Touching_Green
+  # with no event. The learner must not conclude that the pass has ended.
+  parts = streams.wall_pass(V)
+  null = [streams.frame(V, 1, 0) for _ in range(3)]
+  unseen_drop = [streams.frame(V, 1, 0, touching=('green',))]
+  learner = judging_learner(7)
+  feed(learner, null + parts[0] + parts[1] + parts[2] + unseen_drop + null)
+  assert learner.mode == 'observe' and len(learner.learner.steps) == 3
+  assert not brain.seen_enough.takes_an_interaction(('not', 'green'), ('is', 'red'))
+  assert brain.seen_enough.takes_an_interaction(('is', 'red'), ('is', 'brown'))

@@ -9,7 +9,9 @@ Public API (everything a world or experiment needs)::
     teacher = brain.make_teacher(brain.WALL_SEQUENCE, V, np.random.default_rng(0), index=0)
     learner = brain.make_learner(V, np.random.default_rng(1), index=1, teacher=0)
     # options: make_teacher(..., forward_drive=True) adds Move_Forward approach weights;
-    # params=brain.Params(exploration='all' | 'turns' | 'none') sets exploration noise
+    # params=brain.Params(exploration='all' | 'turns' | 'none') sets exploration noise;
+    # params=brain.Params(judges_observation=True): the learner ends observation itself
+    # when `seen_enough` says it has seen the whole pass (in any order)
 
     action = agent.act(observation_dict)   # np.ndarray, len(V.actions) (adapter.py contract)
     agent.mode = 'observe' | 'imitate' | 'perform'

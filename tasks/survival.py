@@ -288,8 +288,8 @@ def table(doc):
     lines.append('Vicarious Value: runs whose learner valued the type +, 0 or - after '
                  'the watch')
   if doc['experiment'] == 'interrupted':
-    lines.append('steps to end observation, passes: runs whose learner ended it; '
-                 'networks: when it did')
+    lines.append('steps to end observation: runs whose learner ended it; passes: until '
+                 'it did (or the run ended); networks: when it did')
   return '\n'.join(lines)
 
 

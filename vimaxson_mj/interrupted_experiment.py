@@ -109,7 +109,7 @@ def give_foraging(learner):
 
 def sequence_position(nodes, step):
   """The place in Figure 7's order of a learned `step` (None: not a Figure 7 event)."""
-  _, state, acts = step
+  state, acts = step
   if len(acts) != 1:
     return None
   key = (nodes.detection[state], nodes.interactions[acts[0]])

@@ -5,7 +5,7 @@ The paper's experimenter ends observation after one pass; a learner that was int
 senses and state, without knowing the sequence. The rule here:
 
 * the learner remembers, for every step it has seen (`sequence.SequenceLearner.steps`:
-  an event with its D^{t-1} and D^t), the step it saw *next*, when it kept the teacher in
+  an event with the state it happened in), the step it saw *next*, when it kept the teacher in
   view from the one to the other; seeing the teacher in ``Null`` after a step records
   that the pass ended there, and seeing it in ``Null`` before one, that the pass begins
   with it. Losing the teacher from view, or seeing an event it cannot place (its last

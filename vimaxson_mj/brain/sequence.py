@@ -28,14 +28,18 @@ Model choices:
   sequence learning has already consumed or that has any non-zero Sequence or Value weight;
   when it is empty, sequence learning stops (events are ignored) and ``exhausted`` is set.
 * step 4 assigns the whole row ``WA[d, :] <- A`` literally as Algorithm 1 writes it.
-* a *step* is what one learned event taught: (D^{t-1}, D^t, the event's interactions);
-  ``steps`` lists the learned ones in the order learned. With ``skip_known`` (a learner
-  that judges its own observation, `agent.Params.judges_observation`) a step seen again
-  (a later pass, or a part watched twice) is *known*: it teaches nothing and the selected
-  goal stays selected. Without it, Algorithm 1 as written gives a second goal node to a
-  state that has one each time the learner watches that part again, and a learner that
-  pieces a sequence together from several passes (any-order learning, section 6) could
-  never end with Figure 7's networks. Off by default: the paper's learner sees one pass.
+* a *step* is an event as the learner places it: the state it happened in (D^t) and its
+  interactions; ``steps`` maps the learned ones, in the order learned, to (D^{t-1}, the
+  goal that fell). With ``skip_known`` (a learner that judges its own observation,
+  `agent.Params.judges_observation`) a step seen again (a later pass, or a part watched
+  twice) is *known*, whatever state preceded it this time: it teaches nothing and the
+  selected goal stays selected. Without it, Algorithm 1 as written gives a second goal
+  node to a state that has one each time the learner watches that part again, and a
+  learner that pieces a sequence together from several passes (any-order learning,
+  section 6) could never end with Figure 7's networks; a teacher that touched another
+  disc on its way would also add a second goal for the same event. What the first
+  sighting paired stays (a wrong pairing is not corrected). Off by default: the paper's
+  learner sees one pass.
 """
 
 import numpy as np
@@ -109,7 +113,7 @@ class SequenceLearner:
     self.goal = None
     self.exhausted = False
     self.history = DetectionHistory()
-    self.steps = {}          # (D^{t-1}, D^t, interaction) -> the goal that learned it
+    self.steps = {}          # (D^t, interactions) -> (D^{t-1}, the goal that learned it)
     self.last_step = None    # the step of the last event seen (None: not placeable)
 
   def pool(self, seq_weights, value_weights):
@@ -141,11 +145,11 @@ class SequenceLearner:
     self.last_step = None
     if g is None or not h.complete():
       return None
-    step = (h.previous, h.current, tuple(int(i) for i in np.flatnonzero(a)))
+    step = (h.current, tuple(int(i) for i in np.flatnonzero(a)))
     self.last_step = step
     if skip_known and step in self.steps:
       return None                                                   # a known step
-    self.steps.setdefault(step, g)
+    self.steps.setdefault(step, (h.previous, g))
     n_goals, n_det = len(self.nodes.goals), len(self.nodes.detection)
     g_prev = one_hot(g, n_goals)
     g_now = np.zeros(n_goals)                                        # step 2

@@ -14,8 +14,8 @@ teacher's pass, leaves to eat and decides by itself when it has seen enough: Fig
 networks, passes watched, out-of-order observation (a learner that knows where food is,
 ``forager``, and one with only the innate search, ``searcher``). Runs go to worker
 processes; the rendered run (the first seed of condition ``vicarious`` or ``forager``,
-or of case B) runs here into the video. Ctrl-C stops at once and writes the runs finished so far to --json,
-marked incomplete (exit status 130).
+or of case B) runs here into the video. Ctrl-C stops at once and writes the runs
+finished so far to --json, marked incomplete (exit status 130).
 """
 
 import argparse

@@ -13,6 +13,7 @@ from vimaxson_mj import brain
 from vimaxson_mj import drives
 from vimaxson_mj import interrupted_experiment
 from vimaxson_mj import layout as layout_lib
+from vimaxson_mj import protocol
 from vimaxson_mj import video as video_lib
 from vimaxson_mj import vocabulary
 from vimaxson_mj import vicarious_experiment
@@ -48,6 +49,8 @@ def test_bad_flags_fail_before_simulating(capsys, argv, message):
      'region'),
     (lambda: interrupted_experiment.Settings(forager='yes'), 'forager must be True'),
     (lambda: drives.DriveParams(initial=((0.2, 0.2), (0.6, 0.2))), 'one such triple'),
+    (lambda: protocol.Demonstration(None, True, None, learner_decides=True),
+     'exclude each other'),
     (lambda: brain.make_teacher(brain.WALL_SEQUENCE, vocabulary.Vocabulary(),
                                 np.random.default_rng(0),
                                 needs=(('Greed', 'food'),)), "unknown drive 'Greed'"),

@@ -6,12 +6,15 @@ stops for food or drink".
 
 Protocol (model choices, README "Survival"):
 
-* **Scene**: case B of the survival wall (`experiment.Settings(drives=...)`: food and
-  water scattered, the drives on, a teacher with `teacher.SURVIVAL_NEEDS`), by default on
-  the small arena with 10 red discs. The teacher starts at the task's drives (0.2, 0.2,
-  0); the learner arrives hungry (``learner_hunger``, default 0.58, just below
-  `arbitration.DRIVE_URGENT`), so its hunger becomes urgent about 200 steps into the
-  first pass, which takes 300-600 steps.
+* **Scene**: case B of the survival wall (`experiment.Settings(drives=...)`: the drives
+  on, a teacher with `teacher.SURVIVAL_NEEDS`), by default on the small arena with 10 red
+  discs and its 3 food and 3 water discs in ``supply_region``, a band along the north
+  wall beyond the green end (the survival wall scatters them over the arena), so that a
+  hungry learner has to leave the teacher, who works between the red discs in the south
+  and the brown end. The teacher starts at the task's drives (0.2, 0.2, 0); the learner
+  arrives hungry (``learner_hunger``, default 0.58, just below
+  `arbitration.DRIVE_URGENT`; a per-agent `DriveParams.initial`), so its hunger becomes
+  urgent about 200 steps into the first pass, which takes about 200-900 steps.
 * **The learner** follows the teacher in ``observe`` mode. When its hunger (or thirst)
   becomes urgent it leaves (`brain.agent`), eats by its reflex and follows again; the
   teacher's events it does not see are missed. It judges its own observation
@@ -30,7 +33,8 @@ Measured per run: whether its networks end equal to the Figure 7 table
 gave them; the passes it watched (the teacher's drops while it observed); whether it saw
 the sequence out of order (it learned an event that comes before, in Figure 7's order,
 an event it had learned already); how often it left the teacher; the steps until it
-ended observation; time to build the wall; its meals and starvations.
+ended observation; time to build the wall (``max_steps`` 12000 at most); its meals and
+starvations. `experiment.Run` does the rest (the `protocol` with ``learner_decides``).
 """
 
 import dataclasses

@@ -49,6 +49,7 @@ from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import protocol as protocol_lib
 from vimaxson_mj import survival
 from vimaxson_mj import video
+from vimaxson_mj.brain import arbitration
 
 TEACHER, LEARNER = experiment.TEACHER, experiment.LEARNER
 CONDITIONS = ('forager', 'searcher')
@@ -120,6 +121,11 @@ def sequence_position(nodes, step):
   return SEQUENCE_ORDER.index(key) if key in SEQUENCE_ORDER else None
 
 
+def is_away(learner):
+  """Whether an observing learner has left the teacher: a need is in control."""
+  return arbitration.is_drive(learner.active_goal, len(brain.nodes.DRIVES))
+
+
 class Watch:
   """What the learner did while observing: departures, what it learned and in what order."""
 
@@ -133,7 +139,7 @@ class Watch:
   def after_step(self, run):
     """Records the last step's departure and newly learned steps."""
     learner = run.learner
-    away = learner.mode == 'observe' and learner.motion_source != 'follow'
+    away = learner.mode == 'observe' and is_away(learner)
     self.departures += away and not self._away
     self.away_steps += away
     self._away = away
@@ -185,8 +191,8 @@ class Run(experiment.Run):
     hunger, thirst, _ = self.world.drives[LEARNER]
     needs = f'hunger {hunger:.2f}, thirst {thirst:.2f}'
     if self.learner.mode == 'observe':
-      doing = ('following' if self.learner.motion_source == 'follow'
-               else f'away ({self.learner.motion_source})')
+      doing = (f'away ({self.learner.motion_source})' if is_away(self.learner)
+               else 'following')
       needs = f'{doing}, left {self.watch.departures}x, {needs}'
     lines.append(f'learner {needs}')
     return lines

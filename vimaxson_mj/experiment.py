@@ -173,9 +173,16 @@ RunResult = records.RunResult
 
 
 def canonical_networks(learner):
-  """The learner's Sequence, Interaction and Value networks up to goal names."""
+  """The learner's Sequence, Interaction and Value networks up to goal names.
+
+  Of the Value Network only the un-used goals' rows count (what sequence learning sets):
+  a learner with its drives on also values food for Hunger after a meal and whatever it
+  saw another agent grin or grimace at for its Vicarious node, which Figure 7 does not show.
+  """
   n = learner.networks
-  seq, inter, val = n.sequence.nonzero(), n.interaction.nonzero(), n.value.nonzero()
+  unused = set(learner.nodes.unused)
+  seq, inter = n.sequence.nonzero(), n.interaction.nonzero()
+  val = [row for row in n.value.nonzero() if row[0] in unused]
   goals = sorted({g for _, g, _ in seq} | {g for g, _, _ in val})
   per_goal = sorted((tuple(sorted(r for r, gg, _ in seq if gg == g)),
                      tuple(n.value.valued_types(g))) for g in goals)
@@ -225,7 +232,7 @@ class Run:
     self.env = suite.load(
         'discotech', 'wall' if n_agents == 2 else 'wall_solo',
         task_kwargs={'random': int(rngs[0].integers(2 ** 31)),
-                     'layout': scene_layout(settings, n_agents),
+                     'layout': self.scene_layout(n_agents),
                      'wall_length': settings.wall_length,
                      'physics_params': settings.physics_params,
                      **({} if settings.drives is None
@@ -265,6 +272,11 @@ class Run:
     self.figure7_networks = observers.Figure7Networks()
     self.observers = [self.drop_log, self.brown_learning, self.figure7_networks,
                       observers.FinalFrame()]
+
+  def scene_layout(self, n_agents):
+    """The layout of this run's scene: `scene_layout` of its settings (a variant of the
+    experiment may place things otherwise)."""
+    return scene_layout(self.settings, n_agents)
 
   @property
   def agents(self):

@@ -6,7 +6,11 @@ Modes (paper section 5):
   the teacher's detection state the agent's D; every seen event of the teacher runs
   Algorithm 1 (through the Interaction-Model) on the selected un-used goal; no own
   interactions are emitted (the Interaction-Model's activation of the interaction output
-  nodes serves learning only); Policy off.
+  nodes serves learning only); Policy off. An urgent need interrupts observation
+  (``_leave_for_need``, issue 10): the agent stops following and goes for food or water
+  as in building, then follows again. ``seen_enough`` tracks, from what the agent saw,
+  whether the teacher's whole pass has been seen (in any order); with
+  ``Params.judges_observation`` the agent then switches itself to ``imitate``.
 * ``imitate``: own detection state; goals from the Sequence Network; movement from the
   Policy Network, which learns (section 3); interactions from the Interaction Network;
   sequence learning off.
@@ -45,6 +49,7 @@ from vimaxson_mj.brain import networks as networks_lib
 from vimaxson_mj.brain import nodes as nodes_lib
 from vimaxson_mj.brain import policy as policy_lib
 from vimaxson_mj.brain import reflexes as reflexes_lib
+from vimaxson_mj.brain import seen_enough as seen_enough_lib
 from vimaxson_mj.brain import sequence as sequence_lib
 from vimaxson_mj.brain import value as value_lib
 from vimaxson_mj.brain import vicarious as vicarious_lib
@@ -57,6 +62,9 @@ IDLE_OUTPUT = 0.01
 LEARNER_NOISE = exploration_lib.LEARNER_NOISE
 TEACHER_NOISE = exploration_lib.TEACHER_NOISE
 INITIAL_POLICY_MAX = 0.1
+#: The needs for which an observing agent leaves the teacher: those a consummatory reflex
+#: relieves (eating, drinking). Pain fades by itself; a hurt observer keeps following.
+LEAVES_FOR = ('Hunger', 'Thirst')
 EXPLORATION = exploration_lib.EXPLORATION
 explored_outputs = exploration_lib.explored_outputs
 explore = exploration_lib.explore
@@ -76,6 +84,11 @@ class Params:
   follow_distance: float = follow_lib.FOLLOW_DISTANCE
   drive_urgent: float = arbitration.DRIVE_URGENT
   wall_reflex: bool = True
+  #: Observe mode, the learner judges its own observation: a step it knows already
+  #: teaches nothing again (`sequence`), so that passes seen in parts add up, and it
+  #: switches to imitate once `seen_enough` says the whole pass has been seen. False
+  #: (default): Algorithm 1 learns every event, the experimenter ends observation.
+  judges_observation: bool = False
 
   def __post_init__(self):
     explored_outputs(self.exploration)
@@ -99,6 +112,7 @@ class Agent:
                        f'{self.vocabulary.n_agents} agents (this agent is {index})')
     self.teacher = teacher
     self.learner = sequence_lib.SequenceLearner(nodes)
+    self.seen_enough = seen_enough_lib.SeenEnough(nodes)
     n_types = len(self.vocabulary.sense_types)
     self.vicarious = vicarious_lib.VicariousNode(self.vocabulary.n_agents, n_types)
     n_sensors, n_goals = len(nodes.sensors), len(nodes.goals)
@@ -113,6 +127,8 @@ class Agent:
     self._no_interaction = np.zeros(len(nodes.interactions))
     self.reflexes = reflexes_lib.Reflexes(self.vocabulary, nodes.interactions)
     self._drive_goals = np.zeros(len(nodes_lib.DRIVES))
+    self._leaves_for = [nodes_lib.DRIVES.index(d) for d in LEAVES_FOR]
+    self._need_alone = np.zeros(n_goals)
     self._credit = None          # (goal, output) of the last policy-driven movement
     self.detection = 0           # the agent's D (teacher's state while observing)
     self.own_detection = 0
@@ -158,7 +174,7 @@ class Agent:
     self.own_detection = n.detection.detect(p.touching, p.holding, p.carry_bump)
     grin, grimace = self._drives_and_vicarious(p, learning)
     if self._mode == 'observe':
-      motion, inter = self._observe(p), self._no_interaction
+      motion, inter = self._observe(p)
     else:
       motion, inter = self._pursue(p)
     if self.params.wall_reflex:
@@ -188,7 +204,8 @@ class Agent:
     return grin, grimace
 
   def _observe(self, p):
-    """Observe mode: Detection-Model, Algorithm 1 on the teacher's events, follow."""
+    """Observe mode: Detection-Model, Algorithm 1 on the teacher's events, follow; an
+    urgent need leaves to be relieved (`_leave_for_need`). Returns (motion, interactions)."""
     n, t = self.networks, self.teacher
     state = n.detection_model.forward(p.others_touching[t], p.others_holding[t],
                                       p.others_carry_bump[t], p.others_visible[t] > 0.5)
@@ -196,18 +213,60 @@ class Agent:
     if events.any():
       a = n.interaction_model.forward(events)
       mask = value_lib.sensor_mask((events > 0.5).any(axis=0))
-      self.learner.on_event(self.rng, n.sequence, n.interaction, n.value, a, mask)
+      self.learner.on_event(self.rng, n.sequence, n.interaction, n.value, a, mask,
+                            skip_known=self.params.judges_observation)
+      self.seen_enough.on_event(self.learner.last_step)
     self.learner.history.update(state)
+    self.seen_enough.on_state(state)
     self.detection = state
-    g = self.goals
+    g, nd = self.goals, len(nodes_lib.DRIVES)
     g[:] = 0.0
-    g[:len(nodes_lib.DRIVES)] = p.body
+    g[:nd] = arbitration.drive_goals(p.body, self.params.drive_urgent, self._drive_goals)
     if self.learner.goal is not None:
       g[self.learner.goal] = 1.0
+    need = arbitration.in_control(g, nd)
+    if need in self._leaves_for and arbitration.urgent_need(g, need, nd):
+      return self._leave_for_need(p, need)
     self.active_goal = self.learner.goal
     self.motion_source = 'follow'
-    return follow_lib.follow(p.vision[self._agent_sensors], self._motion,
-                             self.params.follow_distance)
+    if self.params.judges_observation and self.seen_enough.enough(self.learner.steps):
+      self.mode = 'imitate'
+    return (follow_lib.follow(p.vision[self._agent_sensors], self._motion,
+                              self.params.follow_distance), self._no_interaction)
+
+  def _leave_for_need(self, p, need):
+    """Observe mode with urgent need `need` in control: (motion, interactions).
+
+    Model choice (issue 10, section 6's interrupted learner): the agent stops following.
+    Where the need values something in view (its Value row, from its own meals or
+    innate), the Policy Network steers to it with the need as its only active goal (the
+    un-used goal being learned has no place in the Policy yet; no Policy learning: it is
+    off while observing); otherwise it searches with the innate wander. Its only
+    interactions are the innate reflexes (eat, drink); the Interaction Network does not
+    act while observing. The un-used goal selected when it left stays selected: it loses
+    control to the need (`arbitration`: ties go to a drive) and learned nothing, and it
+    falls at the next event the agent can learn from, after it is back or while it eats
+    with the teacher in view. Events it does see while away are learned as always (an
+    event is learned only when the teacher's last change of state was seen too).
+    """
+    self.active_goal = need
+    nothing = self._no_interaction
+    inter = self.reflexes.apply(nothing, p.touching, p.holding, p.body, True)
+    n = self.networks
+    valued = n.value.weights[need] != 0
+    if not p.vision[valued].any():
+      return self._wander(), inter
+    alone = self._need_alone
+    alone[:] = 0.0
+    alone[need] = self.goals[need]
+    out = n.policy.forward(p.vision, alone)
+    if out.max() < self.params.idle_output:
+      return self._wander(), inter
+    motion = self._motion
+    motion[:] = out
+    explore(self.rng, motion, self.params)
+    self.motion_source = 'policy'
+    return motion, inter
 
   def _pursue(self, p):
     """Imitate/perform: goals from the Sequence Network, Policy (learning), interactions."""
@@ -291,6 +350,7 @@ class Agent:
     for net in (n.sequence, n.interaction, n.value):
       net.weights[:] = 0.0
     self.learner = sequence_lib.SequenceLearner(self.nodes)
+    self.seen_enough = seen_enough_lib.SeenEnough(self.nodes)
     if self._mode == 'observe':
       self.learner.select(self.rng, n.sequence.weights, n.value.weights)
 

@@ -206,6 +206,45 @@ def goal_valuing(learner, sense_type):
   return None
 
 
+class WallConstruction:
+  """Section 5's wall as a `Run` builds it: the scene of `Settings`, the wall sequence,
+  the Figure 7 table and the wall's records (`observers`)."""
+
+  sequence = brain.WALL_SEQUENCE
+
+  def __init__(self, settings):
+    """The wall of `settings` (its arena, scenario, length and drives)."""
+    self.settings = settings
+
+  def environment(self, n_agents, random):
+    """The wall environment for `n_agents` agents, seeded with the int `random`."""
+    settings = self.settings
+    return suite.load(
+        'discotech', 'wall' if n_agents == 2 else 'wall_solo',
+        task_kwargs={'random': random,
+                     'layout': scene_layout(settings, n_agents),
+                     'wall_length': settings.wall_length,
+                     'physics_params': settings.physics_params,
+                     **({} if settings.drives is None
+                        else {'drive_params': settings.drives})},
+        environment_kwargs={'time_limit': float('inf')})
+
+  def matches(self, learner):
+    """Whether the learner's networks are the Figure 7 table."""
+    return matches_figure7(learner)
+
+  def observers(self, run):
+    """The wall's observers of `run` (also its ``drop_log`` and ``brown_learning``)."""
+    run.drop_log = observers.DropLog(len(run.commands))
+    run.brown_learning = observers.BrownLearning(
+        LEARNER, FIGURE8_STEPS, lambda learner: goal_valuing(learner, 'brown'))
+    return [run.drop_log, run.brown_learning, run.figure7_networks, observers.FinalFrame()]
+
+  def result(self, fields):
+    """The RunResult of a run's `fields`."""
+    return RunResult(**fields)
+
+
 class Run:
   """One episode of one case: the environment, the teacher and (B, C) the learner.
 
@@ -213,27 +252,24 @@ class Run:
   run measures is recorded by `observers` watching it (``run.observers``).
   """
 
-  def __init__(self, case, seed, settings=Settings()):
-    """Builds the scene and brains for `case` ('A', 'B' or 'C') from `seed`."""
+  def __init__(self, case, seed, settings=Settings(), construction=None):
+    """Builds the scene and brains for `case` ('A', 'B' or 'C') from `seed`.
+
+    `construction` is what is built and by which sequence (default: the wall of
+    `settings`, `WallConstruction`; `imitation.Construction` for a sequence file).
+    """
     if case not in CASES:
       raise ValueError(f'unknown case {case!r}: valid cases are {list(CASES)}')
     self.case, self.seed, self.settings = case, seed, settings
+    self.construction = construction or WallConstruction(settings)
     n_agents = 1 if case == 'A' else 2
     rngs = np.random.default_rng(seed).spawn(3)
-    self.env = suite.load(
-        'discotech', 'wall' if n_agents == 2 else 'wall_solo',
-        task_kwargs={'random': int(rngs[0].integers(2 ** 31)),
-                     'layout': scene_layout(settings, n_agents),
-                     'wall_length': settings.wall_length,
-                     'physics_params': settings.physics_params,
-                     **({} if settings.drives is None
-                        else {'drive_params': settings.drives})},
-        environment_kwargs={'time_limit': float('inf')})
+    self.env = self.construction.environment(n_agents, int(rngs[0].integers(2 ** 31)))
     self.task = self.env.task
     self.world = self.task.world
     vocab = self.task.layout.vocabulary
     self.teacher = brain.make_teacher(
-        brain.WALL_SEQUENCE, vocab, rngs[1], index=TEACHER,
+        self.construction.sequence, vocab, rngs[1], index=TEACHER,
         params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
                                   exploration=settings.exploration),
         forward_drive=settings.teacher_forward, conjunctive=settings.conjunctive == 'all',
@@ -251,16 +287,12 @@ class Run:
     self.finished_at = None
     self.commands = [None] * n_agents   # what each brain commanded at the last step
     self.protocol = protocol_lib.Demonstration(
-        self.learner, settings.repeat_demonstration, matches_figure7)
+        self.learner, settings.repeat_demonstration, self.construction.matches)
     self.observe_steps = None
     self.figure7 = None
     self.networks_text = None
-    self.drop_log = observers.DropLog(n_agents)
-    self.brown_learning = observers.BrownLearning(
-        LEARNER, FIGURE8_STEPS, lambda learner: goal_valuing(learner, 'brown'))
     self.figure7_networks = observers.Figure7Networks()
-    self.observers = [self.drop_log, self.brown_learning, self.figure7_networks,
-                      observers.FinalFrame()]
+    self.observers = self.construction.observers(self)
 
   @property
   def agents(self):
@@ -310,7 +342,7 @@ class Run:
   def _end_observation(self):
     """The learner stops following and starts imitating; in case C the teacher leaves."""
     self.observe_steps = self.step_count
-    self.figure7 = matches_figure7(self.learner)
+    self.figure7 = self.construction.matches(self.learner)
     self.networks_text = self.learner.networks.describe()
     self.learner.mode = 'imitate'
     if self.case == 'C':
@@ -338,4 +370,4 @@ class Run:
                   figure7_first_pass=self.protocol.figure7_first_pass)
     for observer in self.observers:
       fields.update(observer.fields(self))
-    return RunResult(**fields)
+    return self.construction.result(fields)

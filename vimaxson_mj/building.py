@@ -32,8 +32,11 @@ class WallBuilding(base_task.DiscoTechTask):
   def __init__(self, layout=None, wall_length=None, wall_colour='green',
                corridor_half_width=None,
                physics_params=physics_params_lib.PhysicsParams(),
-               drive_params=WALL_DRIVES, xml_dir=None):
+               drive_params=WALL_DRIVES, xml_dir=None, ends=layout_lib.WALL_ENDS):
     """Builds the scene; `layout` defaults to `layout.wall_layout()`.
+
+    `ends`: the colours of the (far, start) end markers; the wall grows from the second
+    (section 5: from green toward brown).
 
     `physics_params`: a `PhysicsParams` (every ``physics`` in a task is a dm_control
     Physics).
@@ -42,13 +45,13 @@ class WallBuilding(base_task.DiscoTechTask):
     if wall_length is not None and wall_length < 1:
       raise ValueError(f'wall_length must be >= 1 (or None: a complete wall), got '
                        f'{wall_length}')
-    ends = [d for d in layout.groups if d.kind == 'marker']
-    colours = [g.colour for g in ends]
-    if 'brown' not in colours or 'green' not in colours:
-      raise ValueError(f'the wall layout needs a brown and a green marker, has {colours}')
+    colours = [g.colour for g in layout.groups if g.kind == 'marker']
+    if any(c not in colours for c in ends) or ends[0] == ends[1]:
+      raise ValueError(f'the wall layout needs a {ends[0]} and a {ends[1]} marker, has '
+                       f'{colours}')
     if wall_colour is not None:
       vocabulary.check_colour(wall_colour, layout.palette)
-    layout_lib.check_wall(layout, wall_length)
+    layout_lib.check_wall(layout, wall_length, ends)
     self.wall_length = wall_length
     self.wall_colour = wall_colour
     self._half_width = corridor_half_width or layout_lib.LAID_HALF_WIDTH * layout.agent_radius
@@ -56,7 +59,7 @@ class WallBuilding(base_task.DiscoTechTask):
     v = layout.vocabulary
     self._wall_type = None if wall_colour is None else v.sense_type_index(wall_colour)
     self._material = self.world.objects.of_kind('material')
-    self._ends = [self._marker_index(c) for c in ('brown', 'green')]
+    self._ends = [self._marker_index(c) for c in ends]
     self._radius = self.world.radius[:self.world.n_discs]
 
   def _marker_index(self, colour):
@@ -66,7 +69,7 @@ class WallBuilding(base_task.DiscoTechTask):
 
   @property
   def ends(self):
-    """Disc indices of the brown and the green end markers."""
+    """Disc indices of the (far, start) end markers: brown and green in section 5."""
     return list(self._ends)
 
   def initialize_episode(self, physics, random_state):
@@ -95,7 +98,7 @@ class WallBuilding(base_task.DiscoTechTask):
     return self._walls.find(self._laid(xy), xy, self._radius, self._ends[::-1])
 
   def ends_xy(self, physics):
-    """(2, 2) positions of the brown and the green end markers."""
+    """(2, 2) positions of the (far, start) end markers."""
     return self.world.positions(physics)[self._ends].copy()
 
   def laid_discs(self, physics):

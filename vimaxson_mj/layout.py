@@ -207,6 +207,8 @@ class Layout:
 #: north-south line, the brown end towards the south where the red material lies, so an
 #: agent carrying red meets the brown end from beyond it and then heads along the line.
 WALL_BROWN, WALL_GREEN = (0.0, -0.2), (0.0, 1.6)
+#: The colours of the wall's (far, start) end markers: it grows from green toward brown.
+WALL_ENDS = ('brown', 'green')
 #: Where the red discs lie: a band 1.6 m wide behind the brown end (model choice,
 #: measured both ways in tasks/studies/arena.toml: with red across the whole south a
 #: learner beside the teacher slows it down, B/A 1.25 against 0.79; README "The arena").
@@ -274,32 +276,33 @@ def wall_room(layout, distance):
   return int(area * HEX_DENSITY / layout.disc_radius ** 2)
 
 
-def check_wall(layout, wall_length=None):
+def check_wall(layout, wall_length=None, ends=WALL_ENDS):
   """Raises ValueError unless a complete wall (or one of `wall_length` discs) can be
-  built in `layout`: both end markers inside the arena, apart, and enough material."""
+  built in `layout`: both end markers (of the colours `ends`) inside the arena, apart,
+  and enough material."""
   markers = {g.colour: g for g in layout.groups if g.kind == 'marker'}
   material = sum(g.count for g in layout.groups if g.kind == 'material')
   if wall_length is not None and material < wall_length:
     raise ValueError(f'a wall of {wall_length} discs needs as many material discs; the '
                      f'layout has {material}')
-  ends = [_fixed_xy(markers[c]) for c in ('brown', 'green')]
-  if any(e is None for e in ends):
+  xys = [_fixed_xy(markers[c]) for c in ends]
+  if any(e is None for e in xys):
     return                      # drawn per episode: checked when placed
   if wall_length is not None:
-    most = wall_room(layout, float(np.linalg.norm(ends[1] - ends[0])))
+    most = wall_room(layout, float(np.linalg.norm(xys[1] - xys[0])))
     if wall_length > most:
       raise ValueError(f'a wall of {wall_length} discs does not fit between the ends: the '
                        f'corridor where discs count as laid holds at most {most}')
     return
-  radii = [layout.disc_radius_of(markers[c]) for c in ('brown', 'green')]
-  for colour, xy, r in zip(('brown', 'green'), ends, radii):
+  radii = [layout.disc_radius_of(markers[c]) for c in ends]
+  for colour, xy, r in zip(ends, xys, radii):
     if not np.all(np.isfinite(xy)) or np.any(np.abs(xy) > layout.arena_half_size - r):
       raise ValueError(f'the {colour} end at {tuple(xy)} is not inside the arena '
                        f'(half size {layout.arena_half_size} m): the ends cannot be joined '
                        f'within it')
-  distance = float(np.linalg.norm(ends[1] - ends[0]))
+  distance = float(np.linalg.norm(xys[1] - xys[0]))
   if distance < sum(radii):
-    raise ValueError(f'the brown and green ends overlap ({distance:.3f} m apart)')
+    raise ValueError(f'the {ends[0]} and {ends[1]} ends overlap ({distance:.3f} m apart)')
   need = chain.min_discs(distance, sum(radii) / 2, layout.disc_radius)
   if material < need:
     raise ValueError(f'a complete wall between ends {distance:.2f} m apart needs at least '

@@ -27,6 +27,10 @@ from vimaxson_mj import wall_report
 
 # ---- command line -------------------------------------------------------------------
 
+JSON_HELP = ("write the results as JSON ('-': to standard output, the table and messages "
+             'then to standard error)')
+
+
 def _positive(name, minimum=1):
   """An argparse type for integers >= `minimum`."""
   def parse(text):
@@ -72,40 +76,39 @@ def build_parser():
   p.add_argument('--conjunctive', default='none', choices=experiment.CONJUNCTIVE,
                  help='conjunctive detection (section 6.2): for no agent, the learner '
                       'only, or all agents (default %(default)s)')
-  p.add_argument('--render', metavar='PATH.mp4',
-                 help='video of the first seed of each case (top-down, with overlay)')
-  p.add_argument('--frame-every', type=_positive('--frame-every'), default=20,
-                 help='take a video frame every K control steps (default 20)')
-  p.add_argument('--json', metavar='PATH',
-                 help="write the results as JSON ('-': to standard output, the table "
-                      'and messages then to standard error)')
+  add_run_flags(p, JSON_HELP)
   p.add_argument('--out', metavar='DIR',
                  help="write the table, Figure 7, 8, 9 and 10 images and CSV into DIR")
-  p.add_argument('--workers', type=_positive('--workers'), default=os.cpu_count() or 1,
-                 help='worker processes for independent runs (default: the cores)')
   p.add_argument('--scheduler', metavar='tcp://HOST:PORT',
                  help='run on this Dask distributed scheduler instead of local processes '
                       '(a rendered run stays here)')
   executor.add_timeout_flag(p)
-  p.add_argument('--quiet', action='store_true', help='no progress bar')
   return p
 
 
 def _check_outputs(args):
   """ValueError unless every output can be written now, each to its own file."""
-  if args.render and not args.render.lower().endswith('.mp4'):
-    raise ValueError(f'--render must end in .mp4, got {args.render!r}')
-  if args.render:
-    outputs.check(args.render, '--render')
+  named = {}
   if args.out:
     outputs.check_folder(args.out, '--out')
-  if args.json and args.json != outputs.STDOUT:
-    outputs.check(args.json, '--json')
-  named = {'--render': args.render, '--json': args.json}
-  if args.out:
     named.update({f'--out {name}': os.path.join(args.out, name)
                   for name in wall_report.FIGURE_FILES})
-  outputs.distinct(named)
+  outputs.check_video_and_json(args.render, args.json, named)
+
+
+def add_run_flags(parser, json_help):
+  """The flags a run command shares: --render, --frame-every, --json (`json_help`),
+  --workers, --quiet."""
+  positive = _positive
+  parser.add_argument('--render', metavar='PATH.mp4',
+                      help='video of the first seed of each case (top-down, with overlay)')
+  parser.add_argument('--frame-every', type=positive('--frame-every'), default=20,
+                      help='take a video frame every K control steps (default 20)')
+  parser.add_argument('--json', metavar='PATH', help=json_help)
+  parser.add_argument('--workers', type=positive('--workers'),
+                      default=os.cpu_count() or 1,
+                      help='worker processes for independent runs (default: the cores)')
+  parser.add_argument('--quiet', action='store_true', help='no progress bar')
 
 
 def parse_args(argv=None):

@@ -69,6 +69,18 @@ def distinct(named):
     seen[real] = flag
 
 
+def check_video_and_json(render, json_path, more=None):
+  """ValueError unless the video `render` (an .mp4) and `json_path` (or `STDOUT`) can be
+  written now, and they and `more` ({flag: path}) are distinct files; None skips one."""
+  if render and not render.lower().endswith('.mp4'):
+    raise ValueError(f'--render must end in .mp4, got {render!r}')
+  if render:
+    check(render, '--render')
+  if json_path and json_path != STDOUT:
+    check(json_path, '--json')
+  distinct({'--render': render, '--json': json_path, **(more or {})})
+
+
 class Partial:
   """A temporary file beside `path` (same suffix) that becomes `path` on `commit`."""
 

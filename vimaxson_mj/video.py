@@ -73,8 +73,13 @@ def overlay_lines(run):
   """The overlay text: case, step, wall, and each agent's state and goal."""
   goal = ('complete' if run.task.complete else 'open') if run.settings.wall_length is None \
       else f'of {run.settings.wall_length}'
-  lines = [f'case {run.case}  seed {run.seed}  step {run.step_count}',
-           f'wall {len(run.task.wall)} discs ({goal})']
+  return [f'case {run.case}  seed {run.seed}  step {run.step_count}',
+          f'wall {len(run.task.wall)} discs ({goal})'] + agent_lines(run)
+
+
+def agent_lines(run):
+  """The overlay lines of the teacher's and the learner's state and goal."""
+  lines = []
   t = run.teacher.state_summary()
   if run.world.active[experiment.TEACHER]:
     lines.append(f'teacher: {t["own_detection"]} -> {t["goal"] or "wander"}')

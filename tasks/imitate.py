@@ -1,0 +1,230 @@
+"""Sequence imitation: a teacher demonstrates a goal sequence file, a learner learns it
+from one pass, cases A, B and C of section 5.
+
+    python -m tasks.imitate tasks/sequences/fetch.toml --case all --runs 10
+    python -m tasks.imitate tasks/sequences/wall.toml --case B --render out.mp4
+
+The file gives the layout, the teacher's goal sequence and the completion rule
+(`vimaxson_mj.sequence_spec`). Before any simulation the command checks it whole and
+prints the teacher's pass and the networks Algorithm 1 should give the learner from one
+pass of it; after each pass it checks the learner's networks against them. Time to
+complete counts control steps from the episode's start until the rule holds. Runs go to
+worker processes, the rendered ones (the first seed of each case) run here. Ctrl-C stops
+at once and writes the runs finished so far to --json, marked incomplete (exit 130).
+"""
+
+import argparse
+import dataclasses
+import os
+import sys
+import time
+
+import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
+
+from tasks import wall as wall_cli
+from vimaxson_mj import executor
+from vimaxson_mj import experiment
+from vimaxson_mj import imitation
+from vimaxson_mj import outputs
+from vimaxson_mj import sequence_spec
+from vimaxson_mj import stats
+
+
+def build_parser():
+  """The command line of sequence imitation."""
+  positive = wall_cli._positive
+  p = argparse.ArgumentParser(prog='python -m tasks.imitate',
+                              description=__doc__.split('\n\n')[0],
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
+  p.add_argument('spec', metavar='SPEC.toml', help='the sequence file')
+  p.add_argument('--case', default='B', type=str.upper, choices=('A', 'B', 'C', 'ALL'),
+                 help='A: teacher alone; B: teacher and learner; C: learner alone after '
+                      'observing; all: A, B and C (default: B)')
+  p.add_argument('--seed', type=positive('--seed', 0), default=0, help='first seed')
+  p.add_argument('--runs', type=positive('--runs'), default=1,
+                 help='runs per case, seeds seed..seed+runs-1 (default 1)')
+  p.add_argument('--max-steps', type=positive('--max-steps'), default=None,
+                 help="control steps before a run is cut short (default: the file's "
+                      'settings, else %d)' % experiment.Settings.max_steps)
+  p.add_argument('--check', action='store_true',
+                 help='check the file and print the predicted networks; run nothing')
+  wall_cli.add_run_flags(p, wall_cli.JSON_HELP)
+  return p
+
+
+def parse_args(argv=None):
+  """Parses the flags and loads the sequence file (checked whole) before any simulation."""
+  parser = build_parser()
+  args = parser.parse_args(argv)
+  try:
+    outputs.check_video_and_json(args.render, args.json)
+    args.loaded = sequence_spec.load(args.spec)
+  except ValueError as e:
+    parser.error(str(e))
+  args.settings = args.loaded.settings
+  if args.max_steps is not None:
+    args.settings = dataclasses.replace(args.settings, max_steps=args.max_steps)
+  args.cases = list(experiment.CASES) if args.case == 'ALL' else [args.case]
+  args.seeds = list(range(args.seed, args.seed + args.runs))
+  return args
+
+
+# ---- running ------------------------------------------------------------------------
+
+def run_job(job):
+  """Worker: one (spec, case, seed, settings) run; its ImitationResult as a dict."""
+  spec, case, seed, settings = job
+  return imitation.run(spec, case, seed, settings).as_dict()
+
+
+def run_all(args, progress):
+  """Every (case, seed) run; rendered ones here, the rest in workers.
+
+  Returns ({case: [result dict per seed]}, interrupted): after Ctrl-C the runs not
+  finished are None and `interrupted` is true.
+  """
+  results = {c: [None] * len(args.seeds) for c in args.cases}
+  rendered = [(c, args.seeds[0]) for c in args.cases] if args.render else []
+  remote = [(args.loaded, c, s, args.settings) for c in args.cases for s in args.seeds
+            if (c, s) not in rendered]
+
+  def record(case, seed, result):
+    results[case][args.seeds.index(seed)] = result
+    progress.update()
+
+  try:
+    with executor.mapped(run_job, remote, min(args.workers, len(remote)),
+                         key=lambda job: f'imitate-{job[1]}-{job[2]}') as finished:
+      if rendered:
+        render_runs(args, rendered, record)
+      for (_, case, seed, _), result in finished:
+        record(case, seed, result)
+  except KeyboardInterrupt:
+    return results, True
+  return results, False
+
+
+def render_runs(args, rendered, record):
+  """The `rendered` (case, seed) runs, here, into the video at --render."""
+  from vimaxson_mj import video
+  recorder = video.Recorder(args.render, args.frame_every, lines=overlay_lines(args.loaded))
+  try:
+    for case, seed in rendered:
+      run = experiment.Run(case, seed, args.settings, imitation.Construction(args.loaded))
+      recorder.watch(run)
+      record(case, seed, run.run(on_step=recorder).as_dict())
+  except BaseException:
+    recorder.close(keep=False)
+    raise
+  recorder.close()
+
+
+def overlay_lines(spec):
+  """The video's status lines for runs of `spec`: case, step, the rule, the agents."""
+  from vimaxson_mj import video
+
+  def lines(run):
+    counted = len(imitation.counted_discs(run.task))
+    state = 'complete' if run.task.done() else f'{counted} counted'
+    return ([f'{spec.name}: case {run.case}  seed {run.seed}  step {run.step_count}',
+             f'{spec.rule.describe()}: {state}'] + video.agent_lines(run))
+  return lines
+
+
+# ---- reporting ----------------------------------------------------------------------
+
+def summarize(args, results):
+  """The JSON document: the file, the predicted networks, per-case runs and statistics."""
+  spec = args.loaded
+  cases = {}
+  for case, runs in results.items():
+    runs = [r for r in runs if r is not None]
+    steps = [r['steps'] for r in runs]
+    mean, lo, hi = stats.mean_ci(steps)
+    entry = {'steps': steps, 'runs': len(runs),
+             'finished': sum(s is not None for s in steps),
+             'mean_steps': stats.finite(mean), 'ci95': [stats.finite(lo), stats.finite(hi)],
+             'runs_detail': runs}
+    if case != 'A':
+      entry['as_predicted'] = sum(bool(r['as_predicted_first_pass']) for r in runs)
+    cases[case] = entry
+  return {'spec': os.path.abspath(args.spec), 'name': spec.name,
+          'description': spec.description, 'rule': spec.rule.describe(),
+          'pass': [[e.state.name, e.interaction] for e in spec.events],
+          'predicted': imitation.describe_predicted(spec)[2:], 'seeds': args.seeds,
+          'settings': dataclasses.asdict(args.settings), 'cases': cases}
+
+
+def table(doc):
+  """The per-case table as markdown."""
+  lines = [f'| case | mean time to complete (steps) | 95% CI | completed | networks as '
+           'predicted after one pass |', '|---|---|---|---|---|']
+  for case, e in doc['cases'].items():
+    low, high = e['ci95']
+    ci = '-' if low is None else f'{stats.fmt(low, 0)}-{stats.fmt(high, 0)}'
+    predicted = f'{e["as_predicted"]}/{e["runs"]}' if 'as_predicted' in e else '-'
+    lines.append(f'| {case} | {stats.fmt(e["mean_steps"], 1)} | {ci} | '
+                 f'{e["finished"]}/{e["runs"]} | {predicted} |')
+  return '\n'.join(lines)
+
+
+def unfinished_lines(doc, max_steps):
+  """One line per run that did not complete within `max_steps`."""
+  return [f'case {case} seed {r["seed"]}: not complete in {max_steps} steps '
+          f'({r["counted"]} discs counted, laid by agent {r["laid_by"]})'
+          for case, e in doc['cases'].items() for r in e['runs_detail'] if r['steps'] is None]
+
+
+def interrupted(args, results, start):
+  """After Ctrl-C: the finished runs to --json, marked incomplete; one line on stderr."""
+  planned = len(args.cases) * len(args.seeds)
+  done = sum(r is not None for runs in results.values() for r in runs)
+  where = 'nothing written (no --json)'
+  if args.json:
+    doc = summarize(args, results)
+    doc['incomplete'] = {'runs_finished': done, 'runs_planned': planned,
+                         'missing': [[c, s] for c, runs in results.items()
+                                     for s, r in zip(args.seeds, runs) if r is None]}
+    doc['wall_clock_seconds'] = round(time.time() - start, 1)
+    wall_cli.write_json(args.json, doc)
+    where = f'kept in {args.json} (marked incomplete)'
+  sys.stderr.write(f'interrupted: {done} of {planned} runs finished, {where}\n')
+  return 130
+
+
+def main(argv=None):
+  """Checks the file, prints the predicted networks, runs the cases, reports."""
+  args = parse_args(argv)
+  say = sys.stderr if args.json == outputs.STDOUT else sys.stdout
+  spec = args.loaded
+  print(f'{args.spec}: {spec.description or spec.name}', file=say)
+  print(f'completion: {spec.rule.describe()}', file=say)
+  for line in imitation.describe_predicted(spec, args.settings.conjunctive != 'none'):
+    print(line, file=say)
+  if args.check:
+    return None
+  start = time.time()
+  progress = executor.progress(len(args.cases) * len(args.seeds), args.quiet)
+  results, stopped = run_all(args, progress)
+  progress.close()
+  if stopped:
+    sys.exit(interrupted(args, results, start))
+  doc = summarize(args, results)
+  doc['wall_clock_seconds'] = round(time.time() - start, 1)
+  print(table(doc), file=say)
+  for case, e in doc['cases'].items():
+    if 'as_predicted' in e:
+      print(f"case {case}: the learner's networks equal the predicted ones after the "
+            f'first pass in {e["as_predicted"]} of {e["runs"]} runs', file=say)
+  for line in unfinished_lines(doc, args.settings.max_steps):
+    print(line, file=say)
+  if args.json:
+    wall_cli.write_json(args.json, doc)
+  if args.render:
+    print(f'video written to {args.render}', file=say)
+  print(f'done in {time.time() - start:.1f} s', file=say)
+  return doc
+
+
+if __name__ == '__main__':
+  main()

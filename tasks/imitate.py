@@ -3,6 +3,7 @@ from one pass, cases A, B and C of section 5.
 
     python -m tasks.imitate tasks/sequences/fetch.toml --case all --runs 10
     python -m tasks.imitate tasks/sequences/wall.toml --case B --render out.mp4
+    python -m tasks.imitate tasks/sequences/fetch.toml --generations 5 --runs 10
 
 The file gives the layout, the teacher's goal sequence and the completion rule
 (`vimaxson_mj.sequence_spec`). Before any simulation the command checks it whole and
@@ -11,6 +12,12 @@ pass of it; after each pass it checks the learner's networks against them. Time 
 complete counts control steps from the episode's start until the rule holds. Runs go to
 worker processes, the rendered ones (the first seed of each case) run here. Ctrl-C stops
 at once and writes the runs finished so far to --json, marked incomplete (exit 130).
+
+With --generations N each seed runs a chain of learners (`vimaxson_mj.generations`):
+generation 1 is case C, and each generation's learner then teaches the next, in case C
+again; the table says per generation how often the sequence survived intact (the
+learner's networks equal the predicted ones) and the time to complete. --render shows
+the first seed's chain, the generation in the overlay.
 """
 
 import argparse
@@ -24,6 +31,7 @@ import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control load
 from tasks import wall as wall_cli
 from vimaxson_mj import executor
 from vimaxson_mj import experiment
+from vimaxson_mj import generations
 from vimaxson_mj import imitation
 from vimaxson_mj import outputs
 from vimaxson_mj import sequence_spec
@@ -37,9 +45,11 @@ def build_parser():
                               description=__doc__.split('\n\n')[0],
                               formatter_class=argparse.RawDescriptionHelpFormatter)
   p.add_argument('spec', metavar='SPEC.toml', help='the sequence file')
-  p.add_argument('--case', default='B', type=str.upper, choices=('A', 'B', 'C', 'ALL'),
+  p.add_argument('--case', default=None, type=str.upper, choices=('A', 'B', 'C', 'ALL'),
                  help='A: teacher alone; B: teacher and learner; C: learner alone after '
-                      'observing; all: A, B and C (default: B)')
+                      'observing; all: A, B and C (default: B; C with --generations)')
+  p.add_argument('--generations', type=positive('--generations'), default=None,
+                 help='run chains of learners of this many generations (case C each)')
   p.add_argument('--seed', type=positive('--seed', 0), default=0, help='first seed')
   p.add_argument('--runs', type=positive('--runs'), default=1,
                  help='runs per case, seeds seed..seed+runs-1 (default 1)')
@@ -64,6 +74,9 @@ def parse_args(argv=None):
   args.settings = args.loaded.settings
   if args.max_steps is not None:
     args.settings = dataclasses.replace(args.settings, max_steps=args.max_steps)
+  if args.generations and args.case not in (None, 'C'):
+    parser.error(f'--generations runs case C in every generation, not {args.case}')
+  args.case = args.case or ('C' if args.generations else 'B')
   args.cases = list(experiment.CASES) if args.case == 'ALL' else [args.case]
   args.seeds = list(range(args.seed, args.seed + args.runs))
   return args
@@ -75,6 +88,61 @@ def run_job(job):
   """Worker: one (spec, case, seed, settings) run; its ImitationResult as a dict."""
   spec, case, seed, settings = job
   return imitation.run(spec, case, seed, settings).as_dict()
+
+
+def chain_job(job):
+  """Worker: one (spec, seed, generations, settings) chain; its results as dicts."""
+  spec, seed, n, settings = job
+  return [r.as_dict() for r in
+          generations.chain(imitation.Construction(spec), seed, n, settings)]
+
+
+def run_chains(args, progress):
+  """Every seed's chain of learners; the first one here when rendered, the rest in workers.
+
+  Returns ([results per generation, per seed], interrupted), as `run_all`.
+  """
+  chains = [None] * len(args.seeds)
+  rendered = args.seeds[:1] if args.render else []
+  remote = [(args.loaded, s, args.generations, args.settings) for s in args.seeds
+            if s not in rendered]
+
+  def record(seed, results):
+    chains[args.seeds.index(seed)] = results
+    progress.update()
+
+  try:
+    with executor.mapped(chain_job, remote, min(args.workers, len(remote)),
+                         key=lambda job: f'chain-{job[1]}') as finished:
+      for seed in rendered:
+        record(seed, render_chain(args, seed))
+      for (_, seed, _, _), results in finished:
+        record(seed, results)
+  except KeyboardInterrupt:
+    return chains, True
+  return chains, False
+
+
+def render_chain(args, seed):
+  """The chain of `seed`, here, into the video at --render (the generation overlaid)."""
+  from vimaxson_mj import video
+  generation = [0]
+  lines = overlay_lines(args.loaded)
+  recorder = video.Recorder(args.render, args.frame_every,
+                            lines=lambda run: [f'generation {generation[0]}'] + lines(run))
+
+  def watch(k, run):
+    generation[0] = k
+    recorder.watch(run)
+    return recorder
+  try:
+    results = generations.chain(imitation.Construction(args.loaded), seed,
+                                args.generations, args.settings, watch)
+  except BaseException:
+    recorder.close(keep=False)
+    raise
+  recorder.close()
+  return [r.as_dict() for r in results]
 
 
 def run_all(args, progress):
@@ -155,6 +223,41 @@ def summarize(args, results):
           'settings': dataclasses.asdict(args.settings), 'cases': cases}
 
 
+def summarize_chains(args, chains):
+  """The JSON document of chains: per generation, intact sequences and times."""
+  doc = summarize(args, {})
+  done = [c for c in chains if c is not None]
+  per = {}
+  for k in range(args.generations):
+    runs = [c[k] for c in done]
+    steps = [r['steps'] for r in runs]
+    mean, lo, hi = stats.mean_ci(steps)
+    per[k + 1] = {'runs': len(runs), 'intact': sum(bool(r['as_predicted_first_pass'])
+                                                   for r in runs),
+                  'steps': steps, 'finished': sum(s is not None for s in steps),
+                  'mean_steps': stats.finite(mean),
+                  'ci95': [stats.finite(lo), stats.finite(hi)]}
+  # A chain is intact up to generation k when every generation to k was.
+  for k in range(args.generations):
+    per[k + 1]['intact_so_far'] = sum(all(r['as_predicted_first_pass'] for r in c[:k + 1])
+                                      for c in done)
+  doc.update(generations=per, chains=done)
+  return doc
+
+
+def chain_table(doc):
+  """The per-generation table as markdown."""
+  lines = ['| generation | sequence intact | intact in every generation so far | '
+           'completed (case C) | mean time to complete (steps) | 95% CI |',
+           '|---|---|---|---|---|---|']
+  for k, e in doc['generations'].items():
+    low, high = e['ci95']
+    ci = '-' if low is None else f'{stats.fmt(low, 0)}-{stats.fmt(high, 0)}'
+    lines.append(f'| {k} | {e["intact"]}/{e["runs"]} | {e["intact_so_far"]}/{e["runs"]} | '
+                 f'{e["finished"]}/{e["runs"]} | {stats.fmt(e["mean_steps"], 1)} | {ci} |')
+  return '\n'.join(lines)
+
+
 def table(doc):
   """The per-case table as markdown."""
   lines = [f'| case | mean time to complete (steps) | 95% CI | completed | networks as '
@@ -204,6 +307,8 @@ def main(argv=None):
   if args.check:
     return None
   start = time.time()
+  if args.generations:
+    return chains_main(args, say, start)
   progress = executor.progress(len(args.cases) * len(args.seeds), args.quiet)
   results, stopped = run_all(args, progress)
   progress.close()
@@ -220,6 +325,29 @@ def main(argv=None):
     print(line, file=say)
   if args.json:
     wall_cli.write_json(args.json, doc)
+  if args.render:
+    print(f'video written to {args.render}', file=say)
+  print(f'done in {time.time() - start:.1f} s', file=say)
+  return doc
+
+
+def chains_main(args, say, start):
+  """Runs and reports the chains of learners (--generations)."""
+  progress = executor.progress(len(args.seeds), args.quiet)
+  chains, stopped = run_chains(args, progress)
+  progress.close()
+  doc = summarize_chains(args, chains)
+  doc['wall_clock_seconds'] = round(time.time() - start, 1)
+  if stopped:
+    doc['incomplete'] = {'chains_finished': len(doc['chains']),
+                         'chains_planned': len(args.seeds)}
+  print(chain_table(doc), file=say)
+  if args.json:
+    wall_cli.write_json(args.json, doc)
+  if stopped:
+    sys.stderr.write(f'interrupted: {len(doc["chains"])} of {len(args.seeds)} chains '
+                     'finished' + (f', kept in {args.json}\n' if args.json else '\n'))
+    sys.exit(130)
   if args.render:
     print(f'video written to {args.render}', file=say)
   print(f'done in {time.time() - start:.1f} s', file=say)

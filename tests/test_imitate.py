@@ -15,6 +15,7 @@ import pytest
 from tasks import imitate
 from vimaxson_mj import brain
 from vimaxson_mj import experiment
+from vimaxson_mj import generations
 from vimaxson_mj import imitation
 from vimaxson_mj import protocol
 from vimaxson_mj import sequence_spec
@@ -176,3 +177,20 @@ def test_the_command_runs_and_writes_json(tmp_path, capsys):
 def test_check_runs_nothing(capsys):
   assert imitate.main([FETCH, '--check']) is None
   assert 'g2: Sequence Holding_Red -> g2; Value g2 <-> blue sensors' in capsys.readouterr().out
+
+
+def test_one_generation_of_the_chain_teaches_the_next():
+  spec = sequence_spec.load(FETCH)
+  settings = dataclasses.replace(spec.settings, max_steps=4000)
+  runs = []
+  watch = lambda k, run: runs.append(run)
+  first, second = generations.chain(imitation.Construction(spec), 4, 2, settings, watch)
+  assert first.complete and first.as_predicted_first_pass
+  teacher = runs[1].teacher
+  # No hand-set networks: the teacher is generation 1's learner, its weights as learned.
+  assert not any(g.startswith('Approach_') for g in teacher.nodes.goals)
+  for name in generations.NETWORKS:
+    assert np.array_equal(getattr(teacher.networks, name).weights,
+                          getattr(runs[0].learner.networks, name).weights)
+  assert teacher.mode == 'perform' and teacher.index == experiment.TEACHER
+  assert second.as_predicted_first_pass, 'generation 2 did not learn the sequence intact'

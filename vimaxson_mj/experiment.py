@@ -252,11 +252,13 @@ class Run:
   run measures is recorded by `observers` watching it (``run.observers``).
   """
 
-  def __init__(self, case, seed, settings=Settings(), construction=None):
+  def __init__(self, case, seed, settings=Settings(), construction=None, teacher=None):
     """Builds the scene and brains for `case` ('A', 'B' or 'C') from `seed`.
 
     `construction` is what is built and by which sequence (default: the wall of
     `settings`, `WallConstruction`; `imitation.Construction` for a sequence file).
+    `teacher(rng)`, if given, makes the teacher's brain instead of the hand-set one of
+    the construction's sequence (`generations`: a learner of an earlier generation).
     """
     if case not in CASES:
       raise ValueError(f'unknown case {case!r}: valid cases are {list(CASES)}')
@@ -268,7 +270,7 @@ class Run:
     self.task = self.env.task
     self.world = self.task.world
     vocab = self.task.layout.vocabulary
-    self.teacher = brain.make_teacher(
+    self.teacher = teacher(rngs[1]) if teacher is not None else brain.make_teacher(
         self.construction.sequence, vocab, rngs[1], index=TEACHER,
         params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
                                   exploration=settings.exploration),

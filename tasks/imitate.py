@@ -219,7 +219,7 @@ def summarize(args, results):
   return {'spec': os.path.abspath(args.spec), 'name': spec.name,
           'description': spec.description, 'rule': spec.rule.describe(),
           'pass': [[e.state.name, e.interaction] for e in spec.events],
-          'predicted': imitation.describe_predicted(spec)[2:], 'seeds': args.seeds,
+          'predicted': imitation.network_lines(spec), 'seeds': args.seeds,
           'settings': dataclasses.asdict(args.settings), 'cases': cases}
 
 

@@ -89,6 +89,8 @@ def _load(tmp_path, text):
     ('  ["Holding_Blue", "drop"],\n', '', 'sequence: the pass stops at Holding_Blue'),
     ('["Carry_Bump_Blue", "colour_blue"],\n  ["Holding_Blue", "drop"]', '["Carry_Bump_Blue", "drop"]',
      'sequence: Holding_Red approaches blue, but a learner cannot learn that'),
+    ('["Holding_Red", "blue"]', '["Holding_Red", "blue"], ["Touching_Blue", "red"]',
+     'sequence.goals[2]: Touching_Blue -> red is never used in one pass (the pass never enters'),
     ('marker = "blue"', 'marker = "red"', 'completion: no red marker in the layout'),
     ('colour = "blue"\nmarker', 'colour = "red"\nmarker', 'completion: the pass drops a blue disc, '
                                                        'but the rule counts red discs'),

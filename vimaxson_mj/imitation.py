@@ -105,13 +105,16 @@ def run(spec, case, seed, settings=None, on_step=None):
 
 
 def describe_predicted(spec, conjunctive=False):
-  """The networks one pass should give the learner, as text lines (goals g1, g2, ...)."""
-  lines = [f'one pass of {spec.name}: '
-           + ' -> '.join(f'{e.state.name} [{e.interaction}]' for e in spec.events)]
-  lines.append('predicted networks (Algorithm 1, one pass; goal names up to renaming):')
-  for k, e in enumerate(spec.events, 1):
-    lines.append(f'  g{k}: Sequence {e.previous.node(conjunctive)} -> g{k}; '
-                 f'Value g{k} <-> {e.disc_type} sensors')
+  """The teacher's pass and the networks it should give the learner, as text lines."""
+  return ([f'one pass of {spec.name}: '
+           + ' -> '.join(f'{e.state.name} [{e.interaction}]' for e in spec.events),
+           'predicted networks (Algorithm 1, one pass; goal names up to renaming):']
+          + [f'  {line}' for line in network_lines(spec, conjunctive)])
+
+
+def network_lines(spec, conjunctive=False):
+  """The networks one pass of `spec` should give the learner, one weight a line."""
+  lines = [f'g{k}: Sequence {e.previous.node(conjunctive)} -> g{k}; '
+           f'Value g{k} <-> {e.disc_type} sensors' for k, e in enumerate(spec.events, 1)]
   _, interactions = spec.predicted(conjunctive)
-  lines += [f'  Interaction {row} -> {col}' for row, col in interactions]
-  return lines
+  return lines + [f'Interaction {row} -> {col}' for row, col in interactions]

@@ -29,7 +29,8 @@ and the completion rule of one imitation task, checked whole before any simulati
 `load` returns a `Spec`; every problem is a ValueError that names the file, the key and
 what is wrong: malformed TOML, unknown keys, colours outside the palette, unknown
 detection states or interactions, a state with two goals, a pass that cannot be followed
-to its drop in the layout (`brain.observed_pass.trace`), a pass a learner cannot learn
+to its drop in the layout (`brain.observed_pass.trace`), an entry the pass never uses
+(`observed_pass.untaught`), a pass a learner cannot learn
 (`observed_pass.check_learnable`), a rule the layout or the pass cannot complete.
 """
 
@@ -304,11 +305,19 @@ def parse(doc, default_name='sequence'):
   except ValueError as e:
     raise SpecError('completion', e) from None
   present, movable = _present(groups)
+  seen = []
   try:
-    events = observed_pass.trace(sequence, present, movable)
+    events = observed_pass.trace(sequence, present, movable, seen)
     observed_pass.check_learnable(events, present, movable)
   except observed_pass.PassError as e:
     raise SpecError('sequence', e) from None
+  for table, k in observed_pass.untaught(sequence, seen):
+    state, value = getattr(sequence, table)[k]
+    why = ('its state has an interaction, which happens at once'
+           if state in dict(sequence.interactions) else 'the pass never enters that state')
+    raise SpecError(f'sequence.{table}[{k}]', f'{state} -> {value} is never used in one '
+                    f'pass ({why}: {" -> ".join(s.name for s in seen)}), so one observed '
+                    'pass cannot teach it')
   try:
     completion.check_pass(rule, events)
   except ValueError as e:

@@ -69,10 +69,12 @@ class PassError(ValueError):
   """A sequence whose pass cannot be followed to a drop (the message says where)."""
 
 
-def trace(sequence, present, movable):
-  """The events of one pass of the GoalSequence `sequence` from Null to its first drop."""
+def trace(sequence, present, movable, seen=None):
+  """The events of one pass of the GoalSequence `sequence` from Null to its first drop;
+  the states it passes through are appended to the list `seen` if given."""
   goals, actions = dict(sequence.goals), dict(sequence.interactions)
-  state, seen, events = State(), [], []
+  state, events = State(), []
+  seen = [] if seen is None else seen
   previous = None
   for _ in range(MAX_CHANGES):
     if state.name in [s.name for s in seen]:
@@ -136,6 +138,17 @@ def _interact(state, action, movable):
     return State(), 'food'          # the food is eaten and reappears elsewhere
   raise PassError(f'{where}: the pass cannot follow this interaction here (drinking leaves '
                   'the water touched; eating needs Touching_Food)')
+
+
+def untaught(sequence, seen):
+  """The (table, index) of each entry of `sequence` that one pass through the states
+  `seen` never uses: its state is not passed, or (a goal) its state interacts at once."""
+  names = [s.name for s in seen]
+  acting = dict(sequence.interactions)
+  found = [('goals', k) for k, (state, _) in enumerate(sequence.goals)
+           if state not in names or state in acting]
+  return found + [('interactions', k) for k, (state, _) in enumerate(sequence.interactions)
+                  if state not in names]
 
 
 def learned(events):

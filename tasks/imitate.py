@@ -325,9 +325,7 @@ def main(argv=None):
     print(line, file=say)
   if args.json:
     wall_cli.write_json(args.json, doc)
-  if args.render:
-    print(f'video written to {args.render}', file=say)
-  print(f'done in {time.time() - start:.1f} s', file=say)
+  wall_cli.say_done(args, start, say)
   return doc
 
 
@@ -348,9 +346,7 @@ def chains_main(args, say, start):
     sys.stderr.write(f'interrupted: {len(doc["chains"])} of {len(args.seeds)} chains '
                      'finished' + (f', kept in {args.json}\n' if args.json else '\n'))
     sys.exit(130)
-  if args.render:
-    print(f'video written to {args.render}', file=say)
-  print(f'done in {time.time() - start:.1f} s', file=say)
+  wall_cli.say_done(args, start, say)
   return doc
 
 

@@ -315,9 +315,7 @@ def main(argv=None):
   print(table(doc), file=say)
   if args.json:
     wall_cli.write_json(args.json, doc)
-  if args.render:
-    print(f'video written to {args.render}', file=say)
-  print(f'done in {time.time() - start:.1f} s', file=say)
+  wall_cli.say_done(args, start, say)
   return doc
 
 

@@ -238,6 +238,13 @@ def interrupted(args, results, start):
   return 130
 
 
+def say_done(args, start, say):
+  """The last lines of a command: where the video went, and how long it all took."""
+  if args.render:
+    print(f'video written to {args.render}', file=say)
+  print(f'done in {time.time() - start:.1f} s', file=say)
+
+
 def main(argv=None):
   """Runs the experiment and writes what the flags ask for."""
   args = parse_args(argv)
@@ -264,9 +271,7 @@ def main(argv=None):
     if summary:
       print(summary, file=say)
     print(f'figures and table written to {args.out}/', file=say)
-  if args.render:
-    print(f'video written to {args.render}', file=say)
-  print(f'done in {time.time() - start:.1f} s', file=say)
+  say_done(args, start, say)
   return doc
 
 

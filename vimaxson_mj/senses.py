@@ -34,9 +34,12 @@ def relative_geometry(agent_xy, heading_cos_sin, object_xy):
   """
   dx = object_xy[None, :, 0] - agent_xy[:, None, 0]
   dy = object_xy[None, :, 1] - agent_xy[:, None, 1]
-  c, s = heading_cos_sin[:, 0:1], heading_cos_sin[:, 1:2]
-  ahead, left = dx * c + dy * s, dy * c - dx * s
-  return np.hypot(dx, dy), np.arctan2(left, ahead)
+  return np.hypot(dx, dy), _bearing(dx, dy, heading_cos_sin[:, 0:1], heading_cos_sin[:, 1:2])
+
+
+def _bearing(dx, dy, c, s):
+  """Bearing (radians CCW from the heading cos `c`, sin `s`) of the offset (dx, dy)."""
+  return np.arctan2(dy * c - dx * s, dx * c + dy * s)
 
 
 def in_field_of_view(bearing):
@@ -111,8 +114,8 @@ def touching_wall(contact_geoms, contact_xy, geom_object, reach_geom, n_discs, a
   if not keep.size:
     return out
   a = agent[keep]
-  _, bearing = relative_geometry(agent_xy[a], heading_cos_sin[a], contact_xy[keep])
-  b = bearing[np.arange(a.size), np.arange(a.size)]
+  offset = contact_xy[keep] - agent_xy[a]
+  b = _bearing(offset[:, 0], offset[:, 1], heading_cos_sin[a, 0], heading_cos_sin[a, 1])
   front = np.abs(b) <= WALL_FRONT
   out[a[front], (b[front] <= 0).astype(int)] = 1.0
   return out

@@ -20,6 +20,7 @@ import time
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
 from vimaxson_mj import executor
+from vimaxson_mj.brain import adapter as brain_adapter
 from vimaxson_mj import experiment
 from vimaxson_mj import outputs
 from vimaxson_mj import wall_report
@@ -66,6 +67,10 @@ def build_parser():
                       "or none (default %(default)s)")
   p.add_argument('--no-wall-reflex', dest='wall_reflex', action='store_false',
                  help="switch off the agents' innate turn away from a wall felt in front")
+  p.add_argument('--turn-saturation', default=experiment.Settings.turn_saturation,
+                 choices=brain_adapter.SATURATIONS,
+                 help='turn activations above 1: each clipped to the 4-degree cap on its '
+                      'own, or both scaled by the larger (default %(default)s)')
   p.add_argument('--teacher-forward', action='store_true',
                  help='give the teacher Move_Forward approach weights')
   p.add_argument('--repeat-demonstration', action='store_true',
@@ -132,7 +137,7 @@ def parse_args(argv=None):
     args.settings = experiment.Settings(
         wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
         exploration=args.exploration, teacher_forward=args.teacher_forward,
-        wall_reflex=args.wall_reflex,
+        wall_reflex=args.wall_reflex, turn_saturation=args.turn_saturation,
         arena=args.arena, repeat_demonstration=args.repeat_demonstration,
         conjunctive=args.conjunctive)
   except ValueError as e:

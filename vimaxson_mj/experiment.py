@@ -106,6 +106,8 @@ class Settings:
   teacher_forward: bool = False
   #: The innate turn away from a wall felt in front (brain.wall_reflex), both agents.
   wall_reflex: bool = True
+  #: How turn activations above 1 meet the 4-degree cap (brain.adapter), both agents.
+  turn_saturation: str = 'clip'
   #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
   conjunctive: str = 'none'
   physics_params: PhysicsParams = PhysicsParams()
@@ -120,6 +122,7 @@ class Settings:
                        f'{self.wall_length}')
     if self.max_steps < 1:
       raise ValueError(f'max_steps must be >= 1, got {self.max_steps}')
+    brain.adapter.check_saturation(self.turn_saturation)
     derived = self.n_red is None and self.wall_length is not None
     if self.n_red is None:
       n_red = (WALL_RED if self.wall_length is None else 4 * self.wall_length + 4)
@@ -288,7 +291,8 @@ class Run:
         self.construction.sequence, vocab, rngs[1], index=TEACHER,
         params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
                                   exploration=settings.exploration,
-                                  wall_reflex=settings.wall_reflex),
+                                  wall_reflex=settings.wall_reflex,
+                                  turn_saturation=settings.turn_saturation),
         forward_drive=settings.teacher_forward, conjunctive=settings.conjunctive == 'all',
         needs=() if settings.drives is None else brain.teacher.SURVIVAL_NEEDS)
     self.learner = None
@@ -297,7 +301,8 @@ class Run:
                                         params=brain.agent.Params(
                                             noise=settings.learner_noise,
                                             exploration=settings.exploration,
-                                            wall_reflex=settings.wall_reflex),
+                                            wall_reflex=settings.wall_reflex,
+                                  turn_saturation=settings.turn_saturation),
                                         n_unused=settings.n_unused_goals, mode='observe',
                                         conjunctive=settings.conjunctive != 'none')
     self.timestep = self.env.reset()

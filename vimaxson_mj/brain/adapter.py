@@ -4,9 +4,16 @@ The contract (observation keys, shapes and meaning; the action layout) is
 `vimaxson_mj.contract`'s.
 
 Model choice (outputs -> action): the movement outputs Turn_Left, Turn_Right and
-Move_Forward are activations; each is clipped to [0, 1] and scaled to
-``contract.MOTION_LIMITS`` (4 degrees, 4 degrees, 4 units). Exploration noise is added in
-``agent`` before the clip. An interaction or emote output node writes 1.0 to its trigger when its activation
+Move_Forward are activations in [0, 1] scaled to ``contract.MOTION_LIMITS`` (4 degrees,
+4 degrees, 4 units); negative activations are 0. The paper caps each turn at 4 degrees
+but does not say how larger activations map to it (``saturation``):
+
+* ``'clip'``: each activation is clipped to 1 on its own, so two turns above 1 both give
+  4 degrees and cancel (an agent seeing discs close on both sides stops steering);
+* ``'scale'``: when a turn exceeds 1 both turns are divided by the larger, so the turn
+  keeps its direction and the other its proportion (Move_Forward is clipped alone).
+
+Exploration noise is added in ``agent`` before either. An interaction or emote output node writes 1.0 to its trigger when its activation
 exceeds the vocabulary's ``TRIGGER_THRESHOLD``, else 0.
 """
 
@@ -18,13 +25,24 @@ from vimaxson_mj import contract
 from vimaxson_mj import vocabulary as vocab
 
 Percept = collections.namedtuple('Percept', contract.PERCEPT_KEYS)
+#: How turn activations above 1 meet the cap (module docstring).
+SATURATIONS = ('clip', 'scale')
+
+
+def check_saturation(saturation):
+  """ValueError unless `saturation` is one of SATURATIONS."""
+  if saturation not in SATURATIONS:
+    raise ValueError(f'unknown turn saturation {saturation!r}: valid values are '
+                     f'{list(SATURATIONS)}')
 
 
 class Adapter:
   """Checks and reads one agent's observation dict; writes its action vector."""
 
-  def __init__(self, vocabulary, index):
-    """Precomputes expected shapes and the action layout for agent `index`."""
+  def __init__(self, vocabulary, index, saturation='clip'):
+    """Precomputes expected shapes and the action layout for agent `index`; `saturation`
+    is how turn activations above 1 map to the 4-degree cap (module docstring)."""
+    check_saturation(saturation)
     if not 0 <= index < vocabulary.n_agents:
       raise ValueError(f'agent index {index} out of range for {vocabulary.n_agents} agents')
     self.vocabulary, self.index = vocabulary, index
@@ -34,6 +52,7 @@ class Adapter:
     self.n_actions = len(vocabulary.actions)
     self.n_interactions = len(vocabulary.interactions)
     self._scale = np.array(contract.MOTION_LIMITS)
+    self._scale_turns = saturation == 'scale'
     # The observation row of each agent, or None where the rows are in agent order.
     rows = np.argsort(contract.agent_order(vocabulary.n_agents, index))
     self._rows = None if np.array_equal(rows, np.arange(len(rows))) else rows
@@ -69,6 +88,10 @@ class Adapter:
     act = np.zeros(self.n_actions)
     m = act[:3]
     np.maximum(motion, 0.0, out=m)
+    if self._scale_turns:
+      larger = max(m[0], m[1])
+      if larger > 1.0:
+        m[:2] /= larger
     np.minimum(m, 1.0, out=m)
     m *= self._scale
     k = 3 + self.n_interactions

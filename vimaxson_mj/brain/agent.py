@@ -84,6 +84,8 @@ class Params:
   follow_distance: float = follow_lib.FOLLOW_DISTANCE
   drive_urgent: float = arbitration.DRIVE_URGENT
   wall_reflex: bool = True
+  #: How turn activations above 1 meet the 4-degree cap (`adapter`): 'clip' or 'scale'.
+  turn_saturation: str = 'clip'
   #: Observe mode, the learner judges its own observation: a step it knows already
   #: teaches nothing again (`sequence`), so that passes seen in parts add up, and it
   #: switches to imitate once `seen_enough` says the whole pass has been seen. False
@@ -92,6 +94,7 @@ class Params:
 
   def __post_init__(self):
     explored_outputs(self.exploration)
+    adapter_lib.check_saturation(self.turn_saturation)
 
 
 class Agent:
@@ -105,7 +108,7 @@ class Agent:
     self.vocabulary = nodes.vocabulary
     self.params = params or Params()
     self.networks = networks_lib.Networks(nodes, policy)
-    self.adapter = adapter_lib.Adapter(self.vocabulary, index)
+    self.adapter = adapter_lib.Adapter(self.vocabulary, index, self.params.turn_saturation)
     if teacher is not None and not (0 <= teacher < self.vocabulary.n_agents
                                     and teacher != index):
       raise ValueError(f'teacher index {teacher} must be another of the '

@@ -31,6 +31,7 @@ from vimaxson_mj import drives
 from vimaxson_mj import executor
 from vimaxson_mj import experiment
 from vimaxson_mj import interrupted_experiment
+from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import outputs
 from vimaxson_mj import stats
 from vimaxson_mj import survival
@@ -115,6 +116,9 @@ def build_parser():
   p.add_argument('--n-red', type=positive('--n-red', 0), default=None,
                  help='build, interrupted: red discs (default: the wall experiment\'s, '
                       f'interrupted {DEFAULTS["interrupted"]["n_red"]})')
+  p.add_argument('--felt-walls', default='reach', choices=layout_lib.FELT_WALLS,
+                 help='build: what the body feels as a wall, the reach walls only or also '
+                      'the discs it cannot push (default %(default)s)')
   p.add_argument('--learner-hunger', type=_rate('--learner-hunger'),
                  default=interrupted_experiment.Settings.learner_hunger,
                  help='interrupted: the learner\'s hunger at the start (default %(default)s)')
@@ -161,7 +165,7 @@ def parse_args(argv=None):
     else:
       args.groups = list(experiment.CASES)
       args.settings = experiment.Settings(max_steps=args.max_steps, arena=args.arena,
-                                          n_red=args.n_red,
+                                          n_red=args.n_red, felt_walls=args.felt_walls,
                                           drives=drives.DriveParams(**rates))
   except ValueError as e:
     parser.error(str(e))

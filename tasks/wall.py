@@ -20,6 +20,7 @@ import time
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
 from vimaxson_mj import executor
+from vimaxson_mj import layout as layout_lib
 from vimaxson_mj.brain import adapter as brain_adapter
 from vimaxson_mj import experiment
 from vimaxson_mj import outputs
@@ -71,6 +72,11 @@ def build_parser():
                  choices=brain_adapter.SATURATIONS,
                  help='turn activations above 1: each clipped to the 4-degree cap on its '
                       'own, or both scaled by the larger (default %(default)s)')
+  p.add_argument('--felt-walls', default=experiment.Settings.felt_walls,
+                 choices=layout_lib.FELT_WALLS,
+                 help='what the body feels as a wall (the wall reflex turns from it): the '
+                      'reach walls only, or also the discs it cannot push (default '
+                      '%(default)s)')
   p.add_argument('--teacher-forward', action='store_true',
                  help='give the teacher Move_Forward approach weights')
   p.add_argument('--repeat-demonstration', action='store_true',
@@ -138,6 +144,7 @@ def parse_args(argv=None):
         wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
         exploration=args.exploration, teacher_forward=args.teacher_forward,
         wall_reflex=args.wall_reflex, turn_saturation=args.turn_saturation,
+        felt_walls=args.felt_walls,
         arena=args.arena, repeat_demonstration=args.repeat_demonstration,
         conjunctive=args.conjunctive)
   except ValueError as e:

@@ -108,6 +108,9 @@ class Settings:
   wall_reflex: bool = True
   #: How turn activations above 1 meet the 4-degree cap (brain.adapter), both agents.
   turn_saturation: str = 'clip'
+  #: What the body feels as a wall (layout.FELT_WALLS): the reach walls only ('reach') or
+  #: also the discs it cannot push ('immovable'); the wall reflex turns away from both.
+  felt_walls: str = 'reach'
   #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
   conjunctive: str = 'none'
   physics_params: PhysicsParams = PhysicsParams()
@@ -123,6 +126,9 @@ class Settings:
     if self.max_steps < 1:
       raise ValueError(f'max_steps must be >= 1, got {self.max_steps}')
     brain.adapter.check_saturation(self.turn_saturation)
+    if self.felt_walls not in layout_lib.FELT_WALLS:
+      raise ValueError(f'unknown felt_walls {self.felt_walls!r}: valid values are '
+                       f'{list(layout_lib.FELT_WALLS)}')
     derived = self.n_red is None and self.wall_length is not None
     if self.n_red is None:
       n_red = (WALL_RED if self.wall_length is None else 4 * self.wall_length + 4)
@@ -158,7 +164,7 @@ def scene_layout(settings, n_agents):
   follow = LEARNER_START_BEHIND if n_agents > 1 else None
   lay = layout_lib.wall_layout(n_red=settings.n_red, n_agents=n_agents,
                                **ARENAS[settings.arena],
-                               follow_distance=follow)
+                               follow_distance=follow, felt_walls=settings.felt_walls)
   if settings.scenario == 'stray-green':
     brown = next(g for g in lay.groups if g.colour == 'brown').positions[0]
     stray = layout_lib.DiscGroup('material', colour='green',

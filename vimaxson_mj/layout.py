@@ -23,6 +23,8 @@ MAX_FILL = 0.45
 #: How far from the line between the ends a laid disc's centre may lie, in agent radii
 #: (`building`'s corridor).
 LAID_HALF_WIDTH = 2.5
+#: What an agent's body may feel as a wall (`Layout.felt_walls`).
+FELT_WALLS = ('reach', 'immovable')
 #: Discs per square metre of a hexagonal packing, times the disc radius squared.
 HEX_DENSITY = 1 / (2 * np.sqrt(3))
 
@@ -110,6 +112,9 @@ class Layout:
   sensor_range: Optional[float] = None
   spawn_clearance: float = 0.04
   follow_distance: Optional[float] = None
+  #: What the body feels as a wall (`senses.touching_wall`): 'reach', the reach walls
+  #: only, or 'immovable', also any disc it cannot push (fixed, or laid in place).
+  felt_walls: str = 'reach'
 
   def __post_init__(self):
     object.__setattr__(self, 'palette', vocabulary.check_palette(self.palette))
@@ -124,6 +129,9 @@ class Layout:
                        f'{self.follow_distance}')
     if self.sensor_range is not None and not self.sensor_range > 0:
       raise ValueError(f'sensor_range must be > 0, got {self.sensor_range}')
+    if self.felt_walls not in FELT_WALLS:
+      raise ValueError(f'unknown felt_walls {self.felt_walls!r}: valid values are '
+                       f'{list(FELT_WALLS)}')
     for group in self.groups:
       group.check(self.palette)
     if not any(g.count for g in self.groups):

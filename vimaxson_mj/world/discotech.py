@@ -76,7 +76,8 @@ class World:
         self.state, self.objects, self.binding, self._grasps, self.layout,
         self.drive_params, self.grasp_half_angle)
     self._sensing = sensing_lib.Sensing(self.state, self.objects, self.binding,
-                                        self.layout, self.physics_params.sensor_noise)
+                                        self.layout, self.physics_params.sensor_noise,
+                                        self.physics_params.drive_force)
 
   def initialize_episode(self, physics, random_state):
     """Places discs and agents, resets colours, grasps and drives."""

@@ -38,9 +38,12 @@ class Senses:
 class Sensing:
   """Synthesises and caches the senses of every agent."""
 
-  def __init__(self, world_state, objects, binding, layout, sensor_noise):
-    """`sensor_noise`: std of the Gaussian noise added to the vision activations."""
+  def __init__(self, world_state, objects, binding, layout, sensor_noise, drive_force):
+    """`sensor_noise`: std of the Gaussian noise added to the vision activations;
+    `drive_force`: an agent's thrust bound (N), which a disc set in place resists."""
     self._state, self._objects, self._binding = world_state, objects, binding
+    self._feel_immovable = layout.felt_walls == 'immovable'
+    self._drive_force = drive_force
     self._range = layout.range
     self._n_interactions = len(layout.vocabulary.interactions)
     self._n_types = len(layout.vocabulary.sense_types)
@@ -86,7 +89,7 @@ class Sensing:
         touch, nd, s.held, s.types, self._eye[s.types])
     contact = physics.data.contact
     wall = senses_lib.touching_wall(contact.geom, contact.pos[:, :2],
-                                    self._binding.geom_object, self._binding.reach_geom,
+                                    self._binding.geom_object, self._wall_geoms(physics),
                                     nd, xy[nd:], xmat[:, [0, 3]])
     agents_in_view = in_view[:, nd:].astype(float)                   # (A, A)
     seen_agents = agents_in_view[:, :, None]
@@ -98,6 +101,21 @@ class Sensing:
         others_holding=seen_agents * holding[None],
         others_carry_bump=seen_agents * carry_bump[None], body=s.drives.copy(),
         performed=s.performed.copy(), touch=touch, gap=gap, bearing=bearing)
+
+  def _wall_geoms(self, physics):
+    """(ngeom,) bool: what the body feels as a wall, the reach walls and (with
+    ``felt_walls='immovable'``) every disc it cannot push: fixed, or whose floor friction
+    is above its drive."""
+    if not self._feel_immovable:
+      return self._binding.reach_geom
+    b = self._binding
+    movable = self._objects.movable
+    stuck = ~movable
+    stuck[movable] = (physics.model.dof_frictionloss[b.disc_dof[movable, 0]]
+                      >= self._drive_force)
+    walls = b.reach_geom.copy()
+    walls[b.collision_geoms[stuck]] = True
+    return walls
 
   def _visibility(self, bearing):
     """(A, M) bool each: what each agent's vision sees, and what is in its view.

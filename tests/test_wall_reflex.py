@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from vimaxson_mj import brain
-from world_scenes import small_layout
+from world_scenes import small_layout, touch
 
 
 def _against_east_wall(scene, heading_deg):
@@ -91,3 +91,39 @@ def test_a_corner_does_not_trap_the_reflex(scene):
   assert len(set(turns)) == 1                      # one way, never back and forth
   assert not scene.obs()['touching_wall'].any()
   assert np.linalg.norm(scene.world.positions(scene.physics)[-1]) < np.sqrt(2) * edge - 0.05
+
+
+def _against_laid_disc(make_scene, felt_walls):
+  """Agent 0 picks up a red disc ahead, drops it (which sets it in place) and moves on
+  into it: the `touching_wall` it then feels, and its `touching`."""
+  stage = make_scene(small_layout(n_red=2, felt_walls=felt_walls))
+  stage.park_all()
+  stage.place_agent(0, 0.0, 0.0, 0.0)
+  touch(stage, stage.disc_of('material', 'red'), bearing=np.radians(20))
+  stage.step(stage.action(pick_up=1))
+  assert stage.world.held[0] >= 0
+  stage.step(stage.action(drop=1))
+  assert stage.world.held[0] < 0
+  for _ in range(3):
+    obs = stage.step(stage.action(move_forward=2)).observation[0]
+  assert obs['touching'].any()
+  return obs['touching_wall']
+
+
+def test_a_laid_disc_is_felt_as_a_wall_only_when_immovable_discs_are(make_scene):
+  assert _against_laid_disc(make_scene, 'immovable').sum() == 1
+  np.testing.assert_array_equal(_against_laid_disc(make_scene, 'reach'), [0, 0])
+
+
+def test_a_loose_disc_is_not_felt_as_a_wall(make_scene):
+  stage = make_scene(small_layout(n_red=2, felt_walls='immovable'))
+  stage.park_all()
+  stage.place_agent(0, 0.0, 0.0, 0.0)
+  got = touch(stage, stage.disc_of('material', 'red'), bearing=np.radians(20))
+  np.testing.assert_array_equal(got.observation[0]['touching_wall'], [0, 0])
+  assert got.observation[0]['touching'].any()       # touched, but it can be pushed
+
+
+def test_an_unknown_felt_walls_is_refused_by_name():
+  with pytest.raises(ValueError, match="felt_walls 'glass'"):
+    small_layout(felt_walls='glass')

@@ -39,6 +39,9 @@ key                                                 shape         meaning
                                                                   arena's (reach) wall in front:
                                                                   [left, right] quarter,
                                                                   bearing within 85 degrees
+                                                                  (with Layout.felt_walls
+                                                                  'immovable' also a disc it
+                                                                  cannot push)
 ``events``                                          (N, I, T)     events seen this step:
                                                                   [actor, interaction, type of
                                                                   the object after it] = 1; own

@@ -17,7 +17,8 @@ millimetres of "whisker" that report a touch without exerting force). The body a
 the arena's wall: ``touching_wall`` is [left, right], 1 where a contact of the body with a
 reach wall lies in the front-left or front-right quarter (bearing in (0, FRONT] or
 [-FRONT, 0], FRONT = 85 degrees: an agent sliding along a wall it is parallel to does
-not feel it in front).
+not feel it in front). What counts as a wall is the caller's mask of geoms
+(`Layout.felt_walls`: the reach walls, or also the discs an agent cannot push).
 """
 
 import numpy as np
@@ -100,7 +101,8 @@ def touching_wall(contact_geoms, contact_xy, geom_object, reach_geom, n_discs, a
     contact_geoms: (ncon, 2) geom ids of the contacts; contact_xy: (ncon, 2) their points.
     geom_object: (ngeom,) object of each collision geom (-1 for others); objects are the
       discs, then the agents.
-    reach_geom: (ngeom,) bool, the reach walls.
+    reach_geom: (ngeom,) bool, what is felt as a wall (the reach walls, and with
+      ``Layout.felt_walls='immovable'`` the discs an agent cannot push).
     agent_xy, heading_cos_sin: (A, 2) each agent's position and heading cos, sin.
   """
   out = np.zeros((len(agent_xy), 2))

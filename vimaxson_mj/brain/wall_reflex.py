@@ -13,7 +13,9 @@ turn back and forth. A bout that has not freed the agent after ``BOUT_STEPS`` st
 blocked (its held disc against a marker, say: unblocked, 280 degrees of turning free it
 from any corner) and turns the other way; blocked that way too (the held disc wedged
 among resting discs), the reflex habituates: the agent moves as it otherwise would
-until it no longer feels the wall, and the next bout starts afresh.
+until it no longer feels the wall, and the next bout starts afresh. What the body feels
+as a wall is the world's choice (`Layout.felt_walls`): the reach walls, or also the
+discs it cannot push, such as the wall it has built.
 ``Params.wall_reflex`` switches it off (measured both ways in README "The paper's
 results, reproduced", "What changed from the previous release").
 """

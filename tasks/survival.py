@@ -63,7 +63,10 @@ COUNTS = {'interrupted': (('figure7', 'networks equal Figure 7'),
                           ('observe_steps', 'ended observation itself'))}
 #: Per experiment, the defaults of the flags the experiments share (None: argparse's).
 DEFAULTS = {
-    'build': dict(arena=experiment.Settings.arena, max_steps=experiment.Settings.max_steps),
+    # The build's agents cross the arena for food and water, their wall in the way: the
+    # body feels the discs it cannot push as walls (measured both ways, README "Survival").
+    'build': dict(arena=experiment.Settings.arena, max_steps=experiment.Settings.max_steps,
+                  felt_walls='immovable'),
     'interrupted': dict(arena=interrupted_experiment.Settings.arena,
                         max_steps=interrupted_experiment.Settings.max_steps,
                         n_red=interrupted_experiment.Settings.n_red),
@@ -116,9 +119,9 @@ def build_parser():
   p.add_argument('--n-red', type=positive('--n-red', 0), default=None,
                  help='build, interrupted: red discs (default: the wall experiment\'s, '
                       f'interrupted {DEFAULTS["interrupted"]["n_red"]})')
-  p.add_argument('--felt-walls', default='reach', choices=layout_lib.FELT_WALLS,
+  p.add_argument('--felt-walls', default=None, choices=layout_lib.FELT_WALLS,
                  help='build: what the body feels as a wall, the reach walls only or also '
-                      'the discs it cannot push (default %(default)s)')
+                      f'the discs it cannot push (default {DEFAULTS["build"]["felt_walls"]})')
   p.add_argument('--learner-hunger', type=_rate('--learner-hunger'),
                  default=interrupted_experiment.Settings.learner_hunger,
                  help='interrupted: the learner\'s hunger at the start (default %(default)s)')
@@ -147,6 +150,9 @@ def parse_args(argv=None):
       outputs.check(args.json, '--json')
     outputs.distinct({'--render': args.render, '--json': args.json})
     rates = dict(hunger_rate=args.hunger_rate, thirst_rate=args.thirst_rate)
+    if args.felt_walls is not None and args.experiment != 'build':
+      raise ValueError(f'--felt-walls is a build option; the {args.experiment} experiment '
+                       'keeps the reach walls')
     for name, value in DEFAULTS.get(args.experiment, {}).items():
       if getattr(args, name) is None:
         setattr(args, name, value)

@@ -31,6 +31,8 @@ from vimaxson_mj import vicarious_experiment
      '--learner-hunger must be a finite'),
     (['--experiment', 'interrupted', '--n-red', '400'], 'too many discs to scatter'),
     (['--experiment', 'interrupted', '--arena', 'moon'], "invalid choice: 'moon'"),
+    (['--experiment', 'vicarious', '--felt-walls', 'reach'], '--felt-walls is a build option'),
+    (['--experiment', 'build', '--felt-walls', 'glass'], "invalid choice: 'glass'"),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
   with pytest.raises(SystemExit) as e:
@@ -100,3 +102,9 @@ def test_interrupted_short_run_writes_the_table_json_and_a_video(tmp_path, capsy
   out = capsys.readouterr().out
   assert 'saw the sequence out of order' in out and 'passes watched' in out
   assert len(list(imageio.v3.imiter(str(video)))) == 7      # steps 0, 50, ..., 300
+
+
+def test_the_build_feels_immovable_discs_unless_told_otherwise():
+  assert survival_cli.parse_args(['--experiment', 'build']).settings.felt_walls == 'immovable'
+  args = survival_cli.parse_args(['--experiment', 'build', '--felt-walls', 'reach'])
+  assert args.settings.felt_walls == 'reach'

@@ -109,6 +109,15 @@ class Renderer:
     self.close()
 
 
+def check_video_path(path, fps=20):
+  """The absolute `path` of an mp4 video at `fps`, or ValueError unless it can be written."""
+  if not path.lower().endswith('.mp4'):
+    raise ValueError(f'video path must end in .mp4, got {path!r}')
+  if fps <= 0:
+    raise ValueError(f'fps must be positive, got {fps}')
+  return outputs.check(path, 'video')
+
+
 class VideoWriter:
   """Writes RGB frames to an mp4 file (H.264 through imageio-ffmpeg).
 
@@ -118,11 +127,7 @@ class VideoWriter:
 
   def __init__(self, path, fps=20, quality=7):
     """Opens `path` for writing; fails at once when it cannot be written."""
-    if not path.lower().endswith('.mp4'):
-      raise ValueError(f'video path must end in .mp4, got {path!r}')
-    if fps <= 0:
-      raise ValueError(f'fps must be positive, got {fps}')
-    self.path = outputs.check(path, 'video')
+    self.path = check_video_path(path, fps)
     self._partial = outputs.Partial(self.path)
     try:
       self._writer = imageio.get_writer(self._partial.path, fps=fps, codec='libx264',

@@ -62,22 +62,27 @@ def vision(gap, bearing, seen, types, n_types, sensor_range):
   Returns:
     (A, 4 * T) activations, type-major in DL, AL, DR, AR order.
   """
-  n_agents = gap.shape[0]
+  n_bins = gap.shape[0] * n_types * 2
   agent, obj = np.nonzero(seen)
   # One bin per (agent, type, side); side 0 = left (bearing > 0), 1 = right.
-  bins = (agent * n_types + types[obj]) * 2 + (bearing[agent, obj] <= 0)
+  b = bearing[agent, obj]
+  bins = (agent * n_types + types[obj]) * 2 + (b <= 0)
   g = gap[agent, obj]
-  closest = np.full(n_agents * n_types * 2, np.inf)
+  closest = np.full(n_bins, np.inf)
   np.minimum.at(closest, bins, g)
   winner = g == closest[bins]
-  angle = np.zeros_like(closest)
-  angle[bins[winner]] = bearing[agent[winner], obj[winner]]
-  found = np.isfinite(closest)
-  out = np.zeros((closest.size, 2))
-  out[found, 0] = 1.0 - closest[found] / sensor_range
-  out[found, 1] = 1.0 - np.abs(angle[found]) / HALF_FIELD
-  np.clip(out, 0.0, 1.0, out=out)
-  return out.reshape(n_agents, 4 * n_types)
+  # The bearing of each bin's closest (of equally close ones, the last); a bin of none
+  # keeps HALF_FIELD, whose angle activation is 0.
+  angle = np.full(n_bins, HALF_FIELD)
+  angle[bins[winner]] = b[winner]
+  out = np.empty((n_bins, 2))
+  np.divide(closest, sensor_range, out=out[:, 0])
+  np.abs(angle, out=out[:, 1])
+  np.divide(out[:, 1], HALF_FIELD, out=out[:, 1])
+  np.subtract(1.0, out, out=out)            # a bin of none: -inf and 0, clipped to 0
+  np.maximum(out, 0.0, out=out)
+  np.minimum(out, 1.0, out=out)
+  return out.reshape(gap.shape[0], 4 * n_types)
 
 
 def contact_matrix(contact_geoms, geom_object, n_objects):
@@ -107,6 +112,8 @@ def touching_wall(contact_geoms, contact_xy, geom_object, reach_geom, n_discs, a
   if not len(contact_geoms):
     return out
   wall = reach_geom[contact_geoms]
+  if not wall.any():
+    return out
   obj = geom_object[contact_geoms]
   # A contact of an agent's body (in either slot) with a reach wall (in the other).
   agent = np.where(wall[:, 1], obj[:, 0], np.where(wall[:, 0], obj[:, 1], -1)) - n_discs

@@ -89,7 +89,7 @@ class Updater:
     if not self.plain:
       self._composer.update()
       return
-    out = [kind((name, np.array(read())) for name, read in items)
+    out = [kind([(name, np.array(read())) for name, read in items])
            for kind, items in self._callables]
     self._observation = (type(self._observables)(out) if self._nested else out[0])
 

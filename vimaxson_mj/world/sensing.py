@@ -72,22 +72,23 @@ class Sensing:
     """Synthesises vision, touch, events and body signals from the MuJoCo state."""
     s, nd = self._state, self._objects.n_discs
     xy = self._binding.positions(physics)
-    xmat = self._binding.agent_axes(physics)
-    distance, bearing = senses_lib.relative_geometry(xy[nd:], xmat[:, [0, 3]], xy)
+    heading = self._binding.agent_axes(physics)[:, [0, 3]]          # (A, 2) cos, sin
+    distance, bearing = senses_lib.relative_geometry(xy[nd:], heading, xy)
     gap = distance - self._gap_offset
     seen, in_view = self._visibility(bearing)
     vision = senses_lib.vision(gap, bearing, seen, s.types, self._n_types, self._range)
     if self._sensor_noise:
       vision += self._sensor_noise * noise.standard_normal(vision.shape)
       np.clip(vision, 0.0, 1.0, out=vision)
-    touch = senses_lib.contact_matrix(physics.data.contact.geom,
-                                      self._binding.geom_object, self._objects.n_objects)
+    contact = physics.data.contact
+    contact_geoms = contact.geom
+    touch = senses_lib.contact_matrix(contact_geoms, self._binding.geom_object,
+                                      self._objects.n_objects)
     touching, holding, carry_bump = senses_lib.tactile(
         touch, nd, s.held, s.types, self._eye[s.types])
-    contact = physics.data.contact
-    wall = senses_lib.touching_wall(contact.geom, contact.pos[:, :2],
+    wall = senses_lib.touching_wall(contact_geoms, contact.pos[:, :2],
                                     self._binding.geom_object, self._binding.reach_geom,
-                                    nd, xy[nd:], xmat[:, [0, 3]])
+                                    nd, xy[nd:], heading)
     agents_in_view = in_view[:, nd:].astype(float)                   # (A, A)
     seen_agents = agents_in_view[:, :, None]
     return Senses(

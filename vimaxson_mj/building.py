@@ -113,7 +113,9 @@ class WallBuilding(base_task.DiscoTechTask):
           & (np.abs(local[:, 1]) <= self._half_width) & self._material)
     if self._wall_type is not None:
       ok &= self.world.types[:self.world.n_discs] == self._wall_type
-    ok[self.world.held[self.world.held >= 0]] = False
+    for disc in self.world.held.tolist():
+      if disc >= 0:
+        ok[disc] = False
     return np.flatnonzero(ok)
 
   def agent_rewards(self, physics):

@@ -18,10 +18,14 @@ JOIN_TOLERANCE = 0.04
 def links(xy, radius, tolerance=JOIN_TOLERANCE):
   """(K, K) bool: which of K discs are linked (surface gap <= `tolerance`), no self-links."""
   xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-  radius = np.broadcast_to(np.asarray(radius, dtype=float), (len(xy),))
-  gap = np.linalg.norm(xy[:, None] - xy[None], axis=-1) - radius[:, None] - radius[None]
-  linked = gap <= tolerance
-  np.fill_diagonal(linked, False)
+  radius = np.asarray(radius, dtype=float)
+  if radius.shape != (len(xy),):
+    radius = np.broadcast_to(radius, (len(xy),))
+  offset = xy[:, None] - xy[None]
+  # np.linalg.norm(offset, axis=-1), as it computes it, without its checks.
+  distance = np.sqrt(np.add.reduce(offset * offset, axis=-1))
+  linked = distance - radius[:, None] - radius[None] <= tolerance
+  linked.reshape(-1)[::len(xy) + 1] = False         # no self-links
   return linked
 
 
@@ -135,8 +139,8 @@ class Walls:
     nodes = wall_nodes(candidates, ends)
     linked = node_links(nodes, xy, radius, self._tolerance)
     last = self._last
-    if (last is None or not np.array_equal(last._nodes, nodes)
-        or not np.array_equal(last._linked, linked)):
+    if (last is None or last._nodes.shape != nodes.shape or (last._nodes != nodes).any()
+        or (last._linked != linked).any()):
       self._last = Wall.of_links(nodes, linked)
     return self._last
 

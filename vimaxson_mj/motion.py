@@ -12,6 +12,7 @@ MAX_TURN_DEG = 4.0
 MAX_FORWARD_UNITS = 4.0
 FORWARD_PER_DEGREE = 0.1
 UNITS_PER_DIAMETER = 12.0
+_COMMAND_MAX = np.array([MAX_TURN_DEG, MAX_TURN_DEG, MAX_FORWARD_UNITS])
 
 
 def unit_length(agent_radius):
@@ -21,7 +22,7 @@ def unit_length(agent_radius):
 
 def clip_command(motion):
   """Clips [turn_left, turn_right, move_forward] to the model's ranges."""
-  return np.clip(motion, 0.0, [MAX_TURN_DEG, MAX_TURN_DEG, MAX_FORWARD_UNITS])
+  return np.clip(motion, 0.0, _COMMAND_MAX)
 
 
 def net_motion(motion):

@@ -48,7 +48,7 @@ class Actuation:
       out = None
     if out is None or out.shape != (self._n_agents, self._n_actions):
       self._explain_bad_actions(actions)
-    if not np.all(np.isfinite(out)):
+    if not np.isfinite(out).all():
       a, i = np.argwhere(~np.isfinite(out))[0]
       bad = [self._vocabulary.actions[j] for j in np.flatnonzero(~np.isfinite(out[a]))]
       raise ValueError(f'agent {a}: action is not finite in {bad}')

@@ -64,8 +64,10 @@ class Grasps:
     turns by at most `GRASP_SWING_DEG` a control step until the disc sits dead ahead, so
     that a carried disc leads the agent into what it approaches.
     """
-    for a in np.flatnonzero(held >= 0):
-      eq = self._binding.weld_ids[a, held[a]]
+    for a, disc in enumerate(held.tolist()):
+      if disc < 0:
+        continue
+      eq = self._binding.weld_ids[a, disc]
       x, y = physics.model.eq_data[eq, 3:5]
       angle = np.arctan2(y, x)
       if angle == 0.0:

@@ -50,6 +50,7 @@ class Sensing:
     self._gap_offset = objects.radius[None, nd:].T + objects.radius[None, :]
     self._not_self = np.ones((na, objects.n_objects), dtype=bool)
     self._not_self[np.arange(na), nd + np.arange(na)] = False
+    self._is_self = ~self._not_self
     self.invalidate()
 
   def invalidate(self):
@@ -72,7 +73,7 @@ class Sensing:
     """Synthesises vision, touch, events and body signals from the MuJoCo state."""
     s, nd = self._state, self._objects.n_discs
     xy = self._binding.positions(physics)
-    heading = self._binding.agent_axes(physics)[:, [0, 3]]          # (A, 2) cos, sin
+    heading = self._binding.agent_axes(physics)[:, 0:4:3]           # (A, 2) cos, sin
     distance, bearing = senses_lib.relative_geometry(xy[nd:], heading, xy)
     gap = distance - self._gap_offset
     seen, in_view = self._visibility(bearing)
@@ -113,10 +114,10 @@ class Sensing:
     if not s.active.all():
       seen[:, nd:] &= s.active[None, :]
       in_view[:, nd:] &= s.active[None, :]
-    holders = np.flatnonzero(s.held >= 0)
-    if holders.size:
-      seen[holders, s.held[holders]] = False
-    in_view |= ~self._not_self
+    for agent, disc in enumerate(s.held.tolist()):
+      if disc >= 0:
+        seen[agent, disc] = False
+    in_view |= self._is_self
     return seen, in_view
 
   def _events(self, in_view):

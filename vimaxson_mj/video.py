@@ -23,9 +23,14 @@ PANEL_WIDTH = 320
 STATUS_HEIGHT = 84
 FPS = 25
 AGENT_NAMES = ('teacher', 'learner')
-#: The model arrays the picture reads that a run may change (a disc painted): the
-#: drawing process takes them from each frame's state.
-VISUAL_FIELDS = ('geom_rgba', 'geom_size', 'geom_matid', 'geom_group', 'mat_rgba')
+#: The model arrays the picture reads that a run may change (a disc painted), sent with
+#: each frame.
+MODEL_FIELDS = ('geom_rgba', 'geom_size', 'geom_matid', 'geom_group', 'mat_rgba')
+#: The data arrays ``mjv_updateScene`` reads for this scene (geoms, bodies, cameras and
+#: lights; no contacts, tendons, flexes or skins are drawn), sent with each frame.
+DATA_FIELDS = ('qpos', 'mocap_pos', 'mocap_quat', 'xpos', 'xquat', 'xmat', 'xipos',
+               'ximat', 'geom_xpos', 'geom_xmat', 'site_xpos', 'site_xmat', 'cam_xpos',
+               'cam_xmat', 'light_xpos', 'light_xdir', 'subtree_com')
 #: Frames waiting to be sent before the run waits for the drawing process.
 QUEUED_FRAMES = 4
 
@@ -62,7 +67,8 @@ class Recorder:
     """Sends one annotated frame of `run` to be drawn: its state, tags, panel, text."""
     physics, world = run.env.physics, run.world
     xy = np.array(world.positions(physics)[world.n_discs:])
-    self._post('frame', physics.data.ptr, xy, np.array(world.active),
+    self._post('frame', _arrays(physics.model.ptr, MODEL_FIELDS),
+               _arrays(physics.data.ptr, DATA_FIELDS), xy, np.array(world.active),
                list(self._lines(run)), self._panel(run))
     self.frames += 1
 
@@ -117,6 +123,11 @@ class Recorder:
     self._process = None
     if keep and failure is not None:
       raise RuntimeError(f'video {self.path} not written: {failure}')
+
+
+def _arrays(struct, fields):
+  """Copies of the arrays `fields` of a MuJoCo model or data `struct`."""
+  return [np.array(getattr(struct, name)) for name in fields]
 
 
 def _start_drawing(path):
@@ -224,22 +235,26 @@ class _Drawing:
     from vimaxson_mj import render
     self._render = render
     self._writer = render.VideoWriter(path, fps=FPS)
-    self._renderer = self._model = self._panel = None
+    self._renderer = self._state = self._panel = None
 
   def watch(self, model):
     """A renderer for `model`, the compiled model of the run now recorded."""
     if self._renderer is not None:
       self._renderer.close()
-    self._model = model
-    self._renderer = self._render.Renderer(_State(model, None), VIDEO_SIZE, VIDEO_SIZE)
+    import mujoco
+    self._state = _State(model, mujoco.MjData(model))
+    self._renderer = self._render.Renderer(self._state, VIDEO_SIZE, VIDEO_SIZE)
 
-  def frame(self, data, xy, active, lines, panel):
-    """Draws and writes the frame of state `data`: agents at `xy` tagged where `active`,
-    the status `lines`, the panel drawn again from `panel` unless None."""
+  def frame(self, model_arrays, data_arrays, xy, active, lines, panel):
+    """Draws and writes one frame: the state of `MODEL_FIELDS` and `DATA_FIELDS`, agents
+    at `xy` tagged where `active`, the status `lines`, the panel drawn again from `panel`
+    unless None."""
     from vimaxson_mj import overlay
-    for name in VISUAL_FIELDS:
-      getattr(self._model, name)[:] = getattr(data.model, name)
-    state = _State(self._model, data)
+    state = self._state
+    for struct, fields, arrays in ((state.model, MODEL_FIELDS, model_arrays),
+                                   (state.data, DATA_FIELDS, data_arrays)):
+      for name, array in zip(fields, arrays):
+        getattr(struct, name)[...] = array
     image = self._renderer.render(state)
     for a, (col, row) in enumerate(self._renderer.pixels(state, xy)):
       if active[a]:

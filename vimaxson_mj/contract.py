@@ -113,6 +113,16 @@ def _agent_order(n_agents, observer):
   return (observer,) + tuple(a for a in range(n_agents) if a != observer)
 
 
+def as_slice(rows):
+  """`rows` (indices into an axis) as the slice that picks the same rows, when there is
+  one (reading a view is cheaper than a copy), else `rows` itself."""
+  n = len(rows)
+  for candidate in (slice(None), slice(None, None, -1)):
+    if np.array_equal(np.arange(n)[candidate], rows):
+      return candidate
+  return rows
+
+
 def agent_row(n_agents, observer, agent):
   """The row of `agent` in `observer`'s per-agent arrays (0 for the observer itself)."""
   return int(np.flatnonzero(agent_order(n_agents, observer) == agent)[0])

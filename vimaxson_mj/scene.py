@@ -86,7 +86,7 @@ class Scene:
     """An observable callable reading one of `agent`'s senses (agent rows in its order)."""
     world = self.world
     if key in contract.AGENT_KEYS:
-      order = _as_slice(contract.agent_order(len(self.agents), agent))
+      order = contract.as_slice(contract.agent_order(len(self.agents), agent))
 
       def read_rows(physics):
         return getattr(world.senses(physics), key)[agent][order]
@@ -105,16 +105,6 @@ class Scene:
     for agent in self.agents:
       for obs in agent.observables.as_dict().values():
         obs.enabled = True
-
-
-def _as_slice(order):
-  """`order` (indices) as the slice that picks the same rows when there is one (a view
-  is cheaper to read than a copy), else `order` itself."""
-  n = len(order)
-  for candidate in (slice(None), slice(None, None, -1)):
-    if np.array_equal(np.arange(n)[candidate], order):
-      return candidate
-  return order
 
 
 class _Bounded(observable.Generic):

@@ -34,9 +34,11 @@ class Adapter:
     self.n_actions = len(vocabulary.actions)
     self.n_interactions = len(vocabulary.interactions)
     self._scale = np.array(contract.MOTION_LIMITS)
-    # The observation row of each agent, or None where the rows are in agent order.
-    rows = np.argsort(contract.agent_order(vocabulary.n_agents, index))
-    self._rows = None if np.array_equal(rows, np.arange(len(rows))) else rows
+    # The observation row of each agent (a slice where there is one), or None where the
+    # rows are in agent order.
+    rows = contract.as_slice(np.argsort(contract.agent_order(vocabulary.n_agents, index)))
+    self._rows = None if isinstance(rows, slice) and rows == slice(None) else rows
+    self._keys = tuple(self.shapes)
 
   def check(self, observation):
     """Raises ValueError naming the first missing key or wrongly shaped array."""
@@ -60,9 +62,9 @@ class Adapter:
     addresses agents by index."""
     self.check(observation)
     if self._rows is None:
-      return Percept(*(observation[k] for k, _ in self._items))
-    return Percept(*(observation[k][self._rows] if k in contract.AGENT_KEYS
-                     else observation[k] for k, _ in self._items))
+      return Percept._make(map(observation.__getitem__, self._keys))
+    return Percept._make(observation[k][self._rows] if k in contract.AGENT_KEYS
+                         else observation[k] for k in self._keys)
 
   def action(self, motion, interactions, grin, grimace):
     """Action vector from motion activations (3,), interaction activations (I,), emotes."""

@@ -1,9 +1,10 @@
 """Faults, interrupts and outputs of the command lines, with real processes and signals.
 
 Each test reproduces one fault of issue 14 on tiny runs (one-disc walls, few runs) and
-checks what the command does now: a killed worker's runs are retried, workers die with a
-killed parent, Ctrl-C keeps finished runs, unwritable outputs are refused before any
-run, and a second study on one folder is refused.
+checks what the command does now: a killed worker's runs are retried, workers (and the
+video's drawing process) die with a killed parent, Ctrl-C keeps finished runs,
+unwritable outputs are refused before any run, and a second study on one folder is
+refused.
 """
 
 import vimaxson_mj  # noqa: F401
@@ -232,6 +233,23 @@ def test_ctrl_c_while_rendering_keeps_the_old_video(tmp_path):
   assert 'no video written' in err
   assert video.read_bytes() == b'an earlier video'
   assert os.listdir(tmp_path) == ['v.mp4']          # no partial file left
+
+
+def test_the_video_is_dropped_when_its_run_is_killed(tmp_path):
+  video = tmp_path / 'v.mp4'
+  proc = _start(['tasks.wall', '--case', 'A', '--render', str(video), '--quiet',
+                 '--frame-every', '50'])
+  try:
+    _until(lambda: any(n.endswith('.partial.mp4') for n in os.listdir(tmp_path)), proc,
+           'the video starting')
+    drawing = _children(proc.pid)                 # the video's drawing process
+    assert len(drawing) == 1
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=WAIT)
+    _until(lambda: _state(drawing[0]) in ('', 'Z', 'X'), what='the drawing process exiting')
+    _until(lambda: not os.listdir(tmp_path), what='the partial video removed')
+  finally:
+    _kill_group(proc)
 
 
 # ---- outputs refused before any run -------------------------------------------------

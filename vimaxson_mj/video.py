@@ -31,8 +31,9 @@ MODEL_FIELDS = ('geom_rgba', 'geom_size', 'geom_matid', 'geom_group', 'mat_rgba'
 DATA_FIELDS = ('qpos', 'mocap_pos', 'mocap_quat', 'xpos', 'xquat', 'xmat', 'xipos',
                'ximat', 'geom_xpos', 'geom_xmat', 'site_xpos', 'site_xmat', 'cam_xpos',
                'cam_xmat', 'light_xpos', 'light_xdir', 'subtree_com')
-#: Frames waiting to be sent before the run waits for the drawing process.
-QUEUED_FRAMES = 4
+#: Frames waiting to be sent before the run waits for the drawing process (a frame's
+#: message is about 40 kB).
+QUEUED_FRAMES = 64
 
 
 class Recorder:
@@ -232,8 +233,12 @@ class _Drawing:
   """The drawing process's side: a renderer per run watched, the panel, the writer."""
 
   def __init__(self, path):
+    # matplotlib (plots) is imported now, while the run is being built, not at the
+    # first frame.
+    from vimaxson_mj import overlay
+    from vimaxson_mj import plots
     from vimaxson_mj import render
-    self._render = render
+    self._overlay, self._plots, self._render = overlay, plots, render
     self._writer = render.VideoWriter(path, fps=FPS)
     self._renderer = self._state = self._panel = None
 
@@ -249,7 +254,7 @@ class _Drawing:
     """Draws and writes one frame: the state of `MODEL_FIELDS` and `DATA_FIELDS`, agents
     at `xy` tagged where `active`, the status `lines`, the panel drawn again from `panel`
     unless None."""
-    from vimaxson_mj import overlay
+    overlay = self._overlay
     state = self._state
     for struct, fields, arrays in ((state.model, MODEL_FIELDS, model_arrays),
                                    (state.data, DATA_FIELDS, data_arrays)):
@@ -260,9 +265,8 @@ class _Drawing:
       if active[a]:
         image = overlay.label(image, AGENT_NAMES[a], (int(col), int(row) - 16))
     if panel is not None:
-      from vimaxson_mj import plots
       sequence, interaction, title = panel
-      self._panel = plots.network_panel(sequence, interaction, PANEL_WIDTH,
+      self._panel = self._plots.network_panel(sequence, interaction, PANEL_WIDTH,
                                         VIDEO_SIZE - STATUS_HEIGHT, title=title)
     status = np.full((STATUS_HEIGHT, PANEL_WIDTH, 3), 255, np.uint8)
     status = overlay.text_block(status, lines, xy=(4, 4), size=12,

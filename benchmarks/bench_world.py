@@ -1,7 +1,7 @@
 """World benchmark: environment control step vs bare physics, renderer vs bare renderer.
 
-Run: python benchmarks/bench_world.py [--reps 5]
-     python benchmarks/bench_world.py --baseline REV [--rounds 3] [--reps 5]
+Run: python benchmarks/bench_world.py [--reps 5] [--cpu]
+     python benchmarks/bench_world.py --baseline REV [--rounds 3] [--reps 5] [--cpu]
 
 With ``--baseline``, this script runs as a subprocess on this tree and on REV (a
 temporary git worktree, on PYTHONPATH) alternately, ``--rounds`` times, and prints the
@@ -30,12 +30,18 @@ from vimaxson_mj import render
 from vimaxson_mj import suite
 
 
+#: The clock of `_time`: wall-clock, or with ``--cpu`` this process's CPU time (which a
+#: loaded machine's waits for a core do not inflate).
+CLOCK = [time.perf_counter]
+
+
 def _time(fn, n):
-  """Seconds per call of `fn`, over `n` calls."""
-  start = time.perf_counter()
+  """Seconds per call of `fn`, over `n` calls (on `CLOCK`)."""
+  clock = CLOCK[0]
+  start = clock()
   for _ in range(n):
     fn()
-  return (time.perf_counter() - start) / n
+  return (clock() - start) / n
 
 
 def _actions(spec, steps, rng, trigger_rate=0.05):
@@ -153,12 +159,17 @@ def main():
   parser.add_argument('--discs', type=int, default=30, help='discs in the scene (>= 2)')
   parser.add_argument('--baseline', help='git revision to compare, run alternately')
   parser.add_argument('--rounds', type=int, default=3, help='alternations with --baseline')
+  parser.add_argument('--cpu', action='store_true',
+                      help="time on this process's CPU time instead of the wall clock")
   args = parser.parse_args()
   if args.baseline:
     against_baseline(args.baseline, args.rounds,
                      ['--reps', str(args.reps), '--steps', str(args.steps), '--frames',
-                      str(args.frames), '--discs', str(args.discs)])
+                      str(args.frames), '--discs', str(args.discs)]
+                     + ['--cpu'] * args.cpu)
     return
+  if args.cpu:
+    CLOCK[0] = time.process_time
   env_s, bare_s, substeps, n_obs, n_discs = bench_step(args.reps, args.steps, args.discs)
   print(f'control step (2 agents, {n_discs} discs, {n_obs} observables, {substeps} substeps):')
   print(f'  environment step   {env_s * 1e6:8.1f} us')

@@ -1,10 +1,11 @@
 """The experiment's video: top-down frames of runs with name tags, the networks panel
 and a status box, written to one mp4 (``python -m tasks.wall --render``).
 
-A `Recorder` sends a copy of each frame's MuJoCo state, with the frame's text, to a
-drawing process, which renders, overlays and encodes it while the run goes on: the
-pictures are the ones the run's own process would draw (the same model, state, camera
-and overlay code), and on a second core the run no longer waits for them.
+A `Recorder` sends a copy of each frame's MuJoCo state (the arrays the picture reads),
+with the frame's text, to a drawing process, which renders, overlays and encodes it
+while the run goes on: the pictures are the ones the run's own process would draw (the
+same model, state, camera and overlay code), and on a second core the run no longer
+waits for them.
 """
 
 from multiprocessing import connection

@@ -86,7 +86,7 @@ class Scene:
     """An observable callable reading one of `agent`'s senses (agent rows in its order)."""
     world = self.world
     if key in contract.AGENT_KEYS:
-      order = contract.agent_order(len(self.agents), agent)
+      order = contract.as_slice(contract.agent_order(len(self.agents), agent))
 
       def read_rows(physics):
         return getattr(world.senses(physics), key)[agent][order]

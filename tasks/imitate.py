@@ -216,11 +216,19 @@ def summarize(args, results):
     if case != 'A':
       entry['as_predicted'] = sum(bool(r['as_predicted_first_pass']) for r in runs)
     cases[case] = entry
-  return {'spec': os.path.abspath(args.spec), 'name': spec.name,
+  return {'spec': spec_path(args.spec), 'name': spec.name,
           'description': spec.description, 'rule': spec.rule.describe(),
           'pass': [[e.state.name, e.interaction] for e in spec.events],
           'predicted': imitation.network_lines(spec), 'seeds': args.seeds,
           'settings': dataclasses.asdict(args.settings), 'cases': cases}
+
+
+def spec_path(path):
+  """The sequence file as the JSON names it: relative to the working directory when it
+  lies inside it (so records do not depend on where the tree is), else absolute."""
+  full = os.path.abspath(path)
+  relative = os.path.relpath(full)
+  return full if relative.startswith(os.pardir) else relative
 
 
 def summarize_chains(args, chains):

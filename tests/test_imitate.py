@@ -171,6 +171,7 @@ def test_the_command_runs_and_writes_json(tmp_path, capsys):
   assert 'Interaction Carry_Bump_Blue -> Colour_Blue' in out
   assert "case B: the learner's networks equal the predicted ones after the first pass in 1 of 1" in out
   saved = json.loads(path.read_text())
+  assert saved['spec'] == imitate.spec_path(FETCH) and not os.path.isabs(saved['spec'])
   assert saved['cases']['B']['as_predicted'] == 1 == doc['cases']['B']['as_predicted']
   run, = saved['cases']['B']['runs_detail']
   assert run['complete'] == (run['steps'] is not None)

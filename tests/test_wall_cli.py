@@ -160,3 +160,10 @@ def test_the_table_says_when_the_repeat_oracle_was_on(tmp_path, capsys):
   wall.main(argv + ['--repeat-demonstration', '--json', str(tmp_path / 'r.json')])
   assert "The experimenter's repeat oracle was on" in capsys.readouterr().out
   assert json.loads((tmp_path / 'r.json').read_text())['settings']['repeat_demonstration']
+
+
+def test_the_green_weights_diagnostic_refuses_bad_flags_before_running(capsys):
+  from tasks import green_weights
+  with pytest.raises(SystemExit) as e:
+    green_weights.main(['--runs', '0'])
+  assert e.value.code == 2 and '--runs >= 1' in capsys.readouterr().err

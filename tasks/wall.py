@@ -20,11 +20,11 @@ import time
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
 from vimaxson_mj import executor
-from vimaxson_mj import layout as layout_lib
-from vimaxson_mj.brain import adapter as brain_adapter
 from vimaxson_mj import experiment
+from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import outputs
 from vimaxson_mj import wall_report
+from vimaxson_mj.brain import adapter as brain_adapter
 
 
 # ---- command line -------------------------------------------------------------------

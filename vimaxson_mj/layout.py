@@ -29,6 +29,13 @@ FELT_WALLS = ('reach', 'immovable')
 HEX_DENSITY = 1 / (2 * np.sqrt(3))
 
 
+def check_felt_walls(felt_walls):
+  """ValueError unless `felt_walls` is one of FELT_WALLS."""
+  if felt_walls not in FELT_WALLS:
+    raise ValueError(f'unknown felt_walls {felt_walls!r}: valid values are '
+                     f'{list(FELT_WALLS)}')
+
+
 def _plain_xy(value):
   """A fixed position as an (x, y) float array, or None for a distribution."""
   if isinstance(value, variation.Variation):
@@ -129,9 +136,7 @@ class Layout:
                        f'{self.follow_distance}')
     if self.sensor_range is not None and not self.sensor_range > 0:
       raise ValueError(f'sensor_range must be > 0, got {self.sensor_range}')
-    if self.felt_walls not in FELT_WALLS:
-      raise ValueError(f'unknown felt_walls {self.felt_walls!r}: valid values are '
-                       f'{list(FELT_WALLS)}')
+    check_felt_walls(self.felt_walls)
     for group in self.groups:
       group.check(self.palette)
     if not any(g.count for g in self.groups):

@@ -72,6 +72,9 @@ def build_parser():
                  choices=brain_adapter.SATURATIONS,
                  help='turn activations above 1: each clipped to the 4-degree cap on its '
                       'own, or both scaled by the larger (default %(default)s)')
+  p.add_argument('--bilateral', action='store_true',
+                 help="the learner's Policy learns each change for the connection's "
+                      "mirror image too (left and right swapped)")
   p.add_argument('--felt-walls', default=experiment.Settings.felt_walls,
                  choices=layout_lib.FELT_WALLS,
                  help='what the body feels as a wall (the wall reflex turns from it): the '
@@ -144,7 +147,7 @@ def parse_args(argv=None):
         wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
         exploration=args.exploration, teacher_forward=args.teacher_forward,
         wall_reflex=args.wall_reflex, turn_saturation=args.turn_saturation,
-        felt_walls=args.felt_walls,
+        felt_walls=args.felt_walls, bilateral=args.bilateral,
         arena=args.arena, repeat_demonstration=args.repeat_demonstration,
         conjunctive=args.conjunctive)
   except ValueError as e:

@@ -108,6 +108,8 @@ class Settings:
   wall_reflex: bool = True
   #: How turn activations above 1 meet the 4-degree cap (brain.adapter), both agents.
   turn_saturation: str = 'clip'
+  #: Bilateral Policy learning for the learner (brain.agent.Params.bilateral).
+  bilateral: bool = False
   #: What the body feels as a wall (layout.FELT_WALLS): the reach walls only ('reach') or
   #: also the discs it cannot push ('immovable'); the wall reflex turns away from both.
   felt_walls: str = 'reach'
@@ -306,7 +308,8 @@ class Run:
                                             noise=settings.learner_noise,
                                             exploration=settings.exploration,
                                             wall_reflex=settings.wall_reflex,
-                                  turn_saturation=settings.turn_saturation),
+                                            turn_saturation=settings.turn_saturation,
+                                            bilateral=settings.bilateral),
                                         n_unused=settings.n_unused_goals, mode='observe',
                                         conjunctive=settings.conjunctive != 'none')
     self.timestep = self.env.reset()

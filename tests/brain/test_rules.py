@@ -52,6 +52,34 @@ def test_policy_learning_changes_only_the_goal_and_output_column_and_clips():
   np.testing.assert_allclose(w[:, 1, 2], [-0.25, 0.65, -1.0])
 
 
+def test_bilateral_learning_changes_the_mirror_image_too():
+  # two sense types (8 sensors): DL AL DR AR of each; outputs TL TR MF.
+  mirror = policy.mirror_sensors(8)
+  np.testing.assert_array_equal(mirror, [2, 3, 0, 1, 6, 7, 4, 5])
+  r = np.array([0.1, 0.2, 0.0, -0.3, 0.0, 0.0, 0.4, 0.0])
+  w = np.zeros((8, 2, 3))
+  policy.policy_learning(w, r, goal=0, output=0, rate=1.0, mirror=mirror)   # Turn_Left
+  np.testing.assert_allclose(w[:, 0, 0], r)
+  np.testing.assert_allclose(w[:, 0, 1], r[mirror])      # RDR -> TR gets RDL -> TL's change
+  assert not w[:, 1].any() and not w[:, 0, 2].any()
+  w[:] = 0
+  policy.policy_learning(w, r, goal=1, output=2, rate=1.0, mirror=mirror)   # Move_Forward
+  np.testing.assert_allclose(w[:, 1, 2], r + r[mirror])  # its own mirror: both changes
+  policy.policy_learning(w, 10 * r, goal=1, output=2, rate=1.0, mirror=mirror)
+  assert np.abs(w).max() == 1.0                          # clipped on both columns
+  with pytest.raises(ValueError, match='4 sensors per sense type'):
+    policy.mirror_sensors(6)
+
+
+def test_bilateral_learning_keeps_mirror_symmetric_weights_symmetric():
+  rng = np.random.default_rng(0)
+  mirror = policy.mirror_sensors(8)
+  w = np.zeros((8, 1, 3))
+  for _ in range(200):
+    policy.policy_learning(w, rng.normal(0, 0.1, 8), 0, int(rng.integers(3)), 1.0, mirror)
+  np.testing.assert_allclose(w[mirror][:, :, [1, 0, 2]], w)
+
+
 def test_policy_forward_is_equation_1():
   p = policy.Policy(NODES, np.random.default_rng(0).uniform(-1, 1, (
       len(NODES.sensors), len(NODES.goals), 3)))

@@ -86,6 +86,9 @@ class Params:
   wall_reflex: bool = True
   #: How turn activations above 1 meet the 4-degree cap (`adapter`): 'clip' or 'scale'.
   turn_saturation: str = 'clip'
+  #: Bilateral Policy learning (`policy.policy_learning`): each learned change is made
+  #: to the connection's mirror image too.
+  bilateral: bool = False
   #: Observe mode, the learner judges its own observation: a step it knows already
   #: teaches nothing again (`sequence`), so that passes seen in parts add up, and it
   #: switches to imitate once `seen_enough` says the whole pass has been seen. False
@@ -126,6 +129,7 @@ class Agent:
     self._prev_drives = None
     self._drive_delta = np.zeros(len(nodes_lib.DRIVES))
     self._reinf = np.zeros(n_sensors)
+    self._mirror = policy_lib.mirror_sensors(n_sensors) if self.params.bilateral else None
     self._motion = np.zeros(3)
     self._no_interaction = np.zeros(len(nodes.interactions))
     self.reflexes = reflexes_lib.Reflexes(self.vocabulary, nodes.interactions)
@@ -286,7 +290,7 @@ class Agent:
       policy_lib.reinforcement(n.value.weights[goal], self._prev_sensors, p.vision,
                                self._reinf)
       policy_lib.policy_learning(n.policy.weights, self._reinf, goal, out,
-                                 self.params.policy_rate)
+                                 self.params.policy_rate, self._mirror)
     self._credit = None
     best = arbitration.in_control(g, nd)
     urgent = arbitration.urgent_need(g, best, nd)

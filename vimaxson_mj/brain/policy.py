@@ -24,6 +24,11 @@ Model choices (see brain/README.md):
 * the change is proportional to the reinforcement (not a fixed step), so the small
   distance improvements made while turning make the distance weights rise slowly, as
   the paper describes.
+* ``bilateral`` learning (``Params.bilateral``, off unless chosen): the agent is
+  bilateral (section 2: two sensors on each side), and a change learned for a
+  connection is learned for its mirror image too (left and right sensors swapped,
+  Turn_Left and Turn_Right swapped, Move_Forward its own mirror), as if each mirror pair
+  were one connection. Off, the paper's rule updates the credited connections only.
 * a sensor whose activation is 0 on either step gets no reinforcement: an object that
   appears in, leaves, or crosses between the half-fields (its angle activation jumps
   between ~1 and 0 at the midline) did not get nearer or farther, and counting those
@@ -39,6 +44,17 @@ POLICY_RATE = 1.5
 #: Sensor offsets in observation order DL=0, AL=1, DR=2, AR=3; outputs TL=0, TR=1, MF=2.
 FIGURE8_SENSORS = (1, 0, 3, 2)        # BAL, BDL, BAR, BDR
 FIGURE8_OUTPUTS = (0, 2, 1)           # TL, MF, TR
+#: Mirror images (bilateral learning): output o <-> MIRROR_OUTPUT[o]; within each sense
+#: type's four sensors, offset k <-> MIRROR_SENSOR[k] (DL <-> DR, AL <-> AR).
+MIRROR_OUTPUT = (1, 0, 2)
+MIRROR_SENSOR = (2, 3, 0, 1)
+
+
+def mirror_sensors(n_sensors):
+  """The permutation of a vision bank of `n_sensors` (4 per sense type) that swaps sides."""
+  if n_sensors % 4:
+    raise ValueError(f'a vision bank has 4 sensors per sense type, got {n_sensors}')
+  return np.array([4 * (i // 4) + MIRROR_SENSOR[i % 4] for i in range(n_sensors)])
 
 
 class Policy:
@@ -113,10 +129,18 @@ def reinforcement(value_row, sensors_prev, sensors_now, out):
   return out
 
 
-def policy_learning(weights, reinf, goal, output, rate=POLICY_RATE):
-  """Adds rate * r_i to W[i, goal, output] for every sensor i, keeping W in [-1, 1]."""
+def policy_learning(weights, reinf, goal, output, rate=POLICY_RATE, mirror=None):
+  """Adds rate * r_i to W[i, goal, output] for every sensor i, keeping W in [-1, 1].
+
+  With `mirror` (`mirror_sensors`), also adds rate * r_i to the mirror image
+  W[mirror[i], goal, MIRROR_OUTPUT[output]] (bilateral learning).
+  """
   col = weights[:, goal, output]
   col += rate * reinf
-  np.maximum(col, -1.0, out=col)
-  np.minimum(col, 1.0, out=col)
+  if mirror is not None:
+    weights[mirror, goal, MIRROR_OUTPUT[output]] += rate * reinf
+  for o in {output, MIRROR_OUTPUT[output]} if mirror is not None else (output,):
+    c = weights[:, goal, o]
+    np.maximum(c, -1.0, out=c)
+    np.minimum(c, 1.0, out=c)
   return col

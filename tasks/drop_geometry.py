@@ -1,7 +1,7 @@
 """How each drop meets the wall's tip: the geometry that makes a wall zigzag or drift.
 
 Run: python -m tasks.drop_geometry [--case A] [--seed 0] [--runs 10]
-     [--turn-saturation clip|scale] [--bilateral]
+     [--turn-saturation scale|clip] [--no-bilateral]
 
 For every drop that joins the wall it records the *contact angle* (the direction from
 the disc it was dropped against to the dropped disc, against the end-to-end line's
@@ -96,9 +96,11 @@ def main(argv=None):
   p.add_argument('--case', default='A', help='A, B, C or all (default A)')
   p.add_argument('--seed', type=int, default=0, help='first seed (default 0)')
   p.add_argument('--runs', type=int, default=10, help='seeds to run (default 10)')
-  p.add_argument('--turn-saturation', default='clip', choices=brain_adapter.SATURATIONS)
-  p.add_argument('--bilateral', action='store_true',
-                 help="the learner's bilateral Policy learning")
+  p.add_argument('--turn-saturation', default=experiment.Settings.turn_saturation,
+                 choices=brain_adapter.SATURATIONS)
+  p.add_argument('--bilateral', action=argparse.BooleanOptionalAction,
+                 default=experiment.Settings.bilateral,
+                 help="the learner's bilateral Policy learning (default: on)")
   args = p.parse_args(argv)
   cases = list(experiment.CASES) if args.case.upper() == 'ALL' else [args.case.upper()]
   if any(c not in experiment.CASES for c in cases):

@@ -1,6 +1,7 @@
 """What a learner alone (case C) ends with for approaching green: its 12 Policy weights.
 
-Run: python -m tasks.green_weights [--seed 0] [--runs 10] [--turn-saturation clip|scale]
+Run: python -m tasks.green_weights [--seed 0] [--runs 10] [--turn-saturation scale|clip]
+     [--no-bilateral]
 
 For each seed, runs case C to its end and prints the learner's Policy weights from the
 green sensors through the goal that learned to approach green (Figure 8's order), the
@@ -35,11 +36,16 @@ def main(argv=None):
   p = argparse.ArgumentParser(prog='python -m tasks.green_weights', description=__doc__)
   p.add_argument('--seed', type=int, default=0, help='first seed (default 0)')
   p.add_argument('--runs', type=int, default=10, help='seeds to run (default 10)')
-  p.add_argument('--turn-saturation', default='clip', choices=brain_adapter.SATURATIONS)
+  p.add_argument('--turn-saturation', default=experiment.Settings.turn_saturation,
+                 choices=brain_adapter.SATURATIONS)
+  p.add_argument('--bilateral', action=argparse.BooleanOptionalAction,
+                 default=experiment.Settings.bilateral,
+                 help="the learner's bilateral Policy learning (default: on)")
   args = p.parse_args(argv)
   if args.seed < 0 or args.runs < 1:
     p.error('--seed must be >= 0 and --runs >= 1')
-  settings = experiment.Settings(turn_saturation=args.turn_saturation)
+  settings = experiment.Settings(turn_saturation=args.turn_saturation,
+                                 bilateral=args.bilateral)
   print('seed steps ' + ' '.join(NAMES) + ' drop-offset')
   for seed in range(args.seed, args.seed + args.runs):
     steps, w, offset = green_weights(seed, settings)

@@ -67,6 +67,7 @@ DEFAULTS = {
     # body feels the discs it cannot push as walls (measured both ways, README "Survival").
     'build': dict(arena=experiment.Settings.arena, max_steps=experiment.Settings.max_steps,
                   felt_walls='immovable'),
+    # (The build keeps the learning it was measured with: experiment.PREVIOUS_LEARNING.)
     'interrupted': dict(arena=interrupted_experiment.Settings.arena,
                         max_steps=interrupted_experiment.Settings.max_steps,
                         n_red=interrupted_experiment.Settings.n_red),
@@ -172,7 +173,8 @@ def parse_args(argv=None):
       args.groups = list(experiment.CASES)
       args.settings = experiment.Settings(max_steps=args.max_steps, arena=args.arena,
                                           n_red=args.n_red, felt_walls=args.felt_walls,
-                                          drives=drives.DriveParams(**rates))
+                                          drives=drives.DriveParams(**rates),
+                                          **experiment.PREVIOUS_LEARNING)
   except ValueError as e:
     parser.error(str(e))
   args.seeds = list(range(args.seed, args.seed + args.runs))

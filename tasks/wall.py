@@ -72,9 +72,10 @@ def build_parser():
                  choices=brain_adapter.SATURATIONS,
                  help='turn activations above 1: each clipped to the 4-degree cap on its '
                       'own, or both scaled by the larger (default %(default)s)')
-  p.add_argument('--bilateral', action='store_true',
+  p.add_argument('--bilateral', action=argparse.BooleanOptionalAction,
+                 default=experiment.Settings.bilateral,
                  help="the learner's Policy learns each change for the connection's "
-                      "mirror image too (left and right swapped)")
+                      "mirror image too, left and right swapped (default: on)")
   p.add_argument('--felt-walls', default=experiment.Settings.felt_walls,
                  choices=layout_lib.FELT_WALLS,
                  help='what the body feels as a wall (the wall reflex turns from it): the '

@@ -3,7 +3,7 @@
 The paper's claims tested here: one observed pass of the teacher gives the learner the
 Sequence and Interaction networks of Figure 7 (the table of docs/readings.md), and a
 learner that then builds alone (case C) lays discs into the wall with the Policy it
-learns itself.
+learns itself, bilaterally (each weight as its mirror image).
 """
 
 import vimaxson_mj  # noqa: F401
@@ -51,6 +51,12 @@ def test_the_learner_alone_lays_discs_into_the_wall(observed):
   goal = experiment.goal_valuing(run.learner, 'brown')
   weights = run.learner.figure8(goal, 'brown')
   assert max(weights[0], weights[10]) > 0.3      # BAL->TL or BAR->TR; they start < 0.1
+  # Bilateral learning (the default): every weight learned as its mirror image learned,
+  # so the 12 differ from their mirror images (left and right swapped, TL and TR
+  # swapped) by no more than the random start (< 0.1). One-sided learning gives this
+  # learner crossed weights far apart.
+  mirror = [10, 11, 8, 9, 6, 7, 4, 5, 2, 3, 0, 1]
+  assert abs(weights - weights[mirror]).max() < 0.1
 
 
 def test_a_conjunctive_learner_learns_the_conjunctive_figure7_in_one_pass():

@@ -29,7 +29,11 @@ Model choices recorded in `Settings` (README "The experiment"): the arena (``ARE
 exploration noise on the turns only (``exploration='turns'``), chosen over noise on all
 three motion outputs by the measured comparison of ``tasks/studies/exploration.toml``;
 the teacher without forward drive (``teacher_forward``), measured both ways in
-``tasks/studies/teacher.toml``.
+``tasks/studies/teacher.toml``; the learner's bilateral Policy learning with scaled turns
+(``bilateral``, ``turn_saturation``), measured both ways over 30 seeds of case C.
+``PREVIOUS_LEARNING`` is the earlier pair (one-sided learning, clipped turns), which the
+survival experiments and the shipped sequences other than the wall were measured with
+and keep.
 """
 
 import dataclasses
@@ -49,6 +53,10 @@ from vimaxson_mj import records
 from vimaxson_mj import suite
 
 CASES = ('A', 'B', 'C')
+#: The Settings fields of the releases before bilateral learning became the default:
+#: the experiments measured with them (survival, the sequences other than the wall) keep
+#: them.
+PREVIOUS_LEARNING = dict(bilateral=False, turn_saturation='clip')
 #: Which agents detect conjunctively (Settings.conjunctive).
 CONJUNCTIVE = ('none', 'learner', 'all')
 SCENARIOS = ('default', 'stray-green')
@@ -106,10 +114,13 @@ class Settings:
   teacher_forward: bool = False
   #: The innate turn away from a wall felt in front (brain.wall_reflex), both agents.
   wall_reflex: bool = True
-  #: How turn activations above 1 meet the 4-degree cap (brain.adapter), both agents.
-  turn_saturation: str = 'clip'
-  #: Bilateral Policy learning for the learner (brain.agent.Params.bilateral).
-  bilateral: bool = False
+  #: How turn activations above 1 meet the 4-degree cap (brain.adapter), both agents:
+  #: scaled by the larger (default), or each clipped (the releases before bilateral
+  #: learning; README "Bilateral learning").
+  turn_saturation: str = 'scale'
+  #: Bilateral Policy learning for the learner (brain.agent.Params.bilateral): measured
+  #: both ways, README "Bilateral learning".
+  bilateral: bool = True
   #: What the body feels as a wall (layout.FELT_WALLS): the reach walls only ('reach') or
   #: also the discs it cannot push ('immovable'); the wall reflex turns away from both.
   felt_walls: str = 'reach'

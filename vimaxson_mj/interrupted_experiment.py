@@ -99,7 +99,8 @@ class Settings:
   def wall_settings(self):
     """The `experiment.Settings` of the wall run (case B, drives on, no oracle)."""
     return experiment.Settings(arena=self.arena, n_red=self.n_red,
-                               max_steps=self.max_steps, drives=self.drives())
+                               max_steps=self.max_steps, drives=self.drives(),
+                               **experiment.PREVIOUS_LEARNING)
 
 
 def give_foraging(learner):

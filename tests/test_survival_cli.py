@@ -108,3 +108,10 @@ def test_the_build_feels_immovable_discs_unless_told_otherwise():
   assert survival_cli.parse_args(['--experiment', 'build']).settings.felt_walls == 'immovable'
   args = survival_cli.parse_args(['--experiment', 'build', '--felt-walls', 'reach'])
   assert args.settings.felt_walls == 'reach'
+
+
+def test_the_survival_walls_keep_the_learning_they_were_measured_with():
+  build = survival_cli.parse_args(['--experiment', 'build']).settings
+  wall = survival_cli.parse_args(['--experiment', 'interrupted']).settings.wall_settings()
+  for settings in (build, wall):
+    assert not settings.bilateral and settings.turn_saturation == 'clip'

@@ -51,6 +51,10 @@ def test_defaults_are_case_b_seed_0():
   args = wall.parse_args([])
   assert args.cases == ['B'] and args.seeds == [0]
   assert wall.parse_args(['--case', 'all', '--runs', '3', '--seed', '5']).seeds == [5, 6, 7]
+  # The learning of the table: bilateral, scaled turns; the previous release's on request.
+  assert args.settings.bilateral and args.settings.turn_saturation == 'scale'
+  previous = wall.parse_args(['--no-bilateral', '--turn-saturation', 'clip']).settings
+  assert not previous.bilateral and previous.turn_saturation == 'clip'
 
 
 @pytest.mark.parametrize('case', ['A', 'B', 'C'])

@@ -6,6 +6,8 @@ learner that then builds alone (case C) lays discs into the wall with the Policy
 learns itself, bilaterally (each weight as its mirror image).
 """
 
+import dataclasses
+
 import vimaxson_mj  # noqa: F401
 
 import pytest
@@ -57,6 +59,10 @@ def test_the_learner_alone_lays_discs_into_the_wall(observed):
   # learner crossed weights far apart.
   mirror = [10, 11, 8, 9, 6, 7, 4, 5, 2, 3, 0, 1]
   assert abs(weights - weights[mirror]).max() < 0.1
+  one_sided = experiment.Run('C', 0, dataclasses.replace(SMALL, bilateral=False))
+  one_sided.run()
+  w = one_sided.learner.figure8(experiment.goal_valuing(one_sided.learner, 'brown'), 'brown')
+  assert abs(w - w[mirror]).max() > 0.3
 
 
 def test_a_conjunctive_learner_learns_the_conjunctive_figure7_in_one_pass():

@@ -32,8 +32,7 @@ the teacher without forward drive (``teacher_forward``), measured both ways in
 ``tasks/studies/teacher.toml``; the learner's bilateral Policy learning with scaled turns
 (``bilateral``, ``turn_saturation``), measured both ways over 30 seeds of case C.
 ``PREVIOUS_LEARNING`` is the earlier pair (one-sided learning, clipped turns), which the
-survival experiments and the shipped sequences other than the wall were measured with
-and keep.
+survival experiments were measured with and keep.
 """
 
 import dataclasses
@@ -54,8 +53,8 @@ from vimaxson_mj import suite
 
 CASES = ('A', 'B', 'C')
 #: The Settings fields of the releases before bilateral learning became the default:
-#: the experiments measured with them (survival, the sequences other than the wall) keep
-#: them.
+#: the experiments measured with them (survival: the build and the interrupted
+#: demonstration) keep them.
 PREVIOUS_LEARNING = dict(bilateral=False, turn_saturation='clip')
 #: Which agents detect conjunctively (Settings.conjunctive).
 CONJUNCTIVE = ('none', 'learner', 'all')

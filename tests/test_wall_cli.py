@@ -171,3 +171,25 @@ def test_the_green_weights_diagnostic_refuses_bad_flags_before_running(capsys):
   with pytest.raises(SystemExit) as e:
     green_weights.main(['--runs', '0'])
   assert e.value.code == 2 and '--runs >= 1' in capsys.readouterr().err
+
+
+def test_the_drop_geometry_diagnostic_refuses_bad_flags_before_running(capsys):
+  from tasks import drop_geometry
+  for argv, message in ((['--case', 'D'], '--case must be one of'),
+                        (['--runs', '0'], '--runs >= 1')):
+    with pytest.raises(SystemExit):
+      drop_geometry.main(argv)
+    assert message in capsys.readouterr().err
+
+
+def test_drop_geometry_measures_the_teachers_wall_drops():
+  from tasks import drop_geometry
+  drops, alternations, straightness = drop_geometry.measure(
+      'A', [0], experiment.Settings(wall_length=4))
+  assert len(drops) == 4 and all(d[0] == experiment.TEACHER for d in drops)
+  for _, contact, heading, capped in drops:
+    assert -180 <= contact <= 180 and -180 <= heading <= 180 and 0 <= capped <= 1
+  # The first drop extends the green end along the line; later ones zigzag off it.
+  assert abs(drops[0][1]) < 45 and 0 <= alternations[0] <= 1 and straightness[0] > 0
+  assert drop_geometry.alternation([10, -20, 30, -5]) == 1.0
+  assert drop_geometry.alternation([10, 20, 30]) == 0.0

@@ -137,9 +137,11 @@ def policy_learning(weights, reinf, goal, output, rate=POLICY_RATE, mirror=None)
   """
   col = weights[:, goal, output]
   col += rate * reinf
+  changed = (output,)
   if mirror is not None:
     weights[mirror, goal, MIRROR_OUTPUT[output]] += rate * reinf
-  for o in {output, MIRROR_OUTPUT[output]} if mirror is not None else (output,):
+    changed = sorted({output, MIRROR_OUTPUT[output]})
+  for o in changed:
     c = weights[:, goal, o]
     np.maximum(c, -1.0, out=c)
     np.minimum(c, 1.0, out=c)

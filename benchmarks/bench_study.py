@@ -63,7 +63,7 @@ def main():
   for workers, seconds in best.items():
     print(f'  {workers} worker(s): {seconds:6.1f} s  {60 * n / seconds:6.1f} runs/minute')
   if 1 in best and 2 in best:
-    print(f'  speed-up 1 -> 2 workers: {best[1] / best[2]:.2f}x (goal >= 1.8x)')
+    print(f'  speed-up 1 -> 2 workers: {best[1] / best[2]:.2f}x (goal >= 1.9x, issue 13)')
 
 
 if __name__ == '__main__':

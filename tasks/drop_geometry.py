@@ -16,12 +16,12 @@ drift to one side), the share of capped steps and the walls' straightness. A dia
 of the README's "Straight walls" section.
 """
 
-import argparse
+import collections
 
 import numpy as np
 
+from tasks import diagnostics
 from vimaxson_mj import experiment
-from vimaxson_mj.brain import adapter as brain_adapter
 
 #: Control steps before a drop whose commands are looked at.
 LOOK_BACK = 20
@@ -38,24 +38,22 @@ class DropGeometry:
   """Watches a run (`on_step`) and records the geometry of each drop that joins the wall."""
 
   def __init__(self, run):
-    """Empty records for `run`."""
-    self.run = run
+    """Empty records for the agents of `run`."""
     self.drops = []           # (actor, contact angle, heading, capped share)
-    self._capped = [[] for _ in run.commands]
+    self._capped = [collections.deque(maxlen=LOOK_BACK) for _ in run.commands]
 
   def on_step(self, run):
     """Keeps the last commands' caps; records the step's wall drops."""
-    for a, c in enumerate(run.commands):
-      self._capped[a] = (self._capped[a] + [c is not None and min(c[0], c[1]) >= CAPPED]
-                         )[-LOOK_BACK:]
+    for capped, c in zip(self._capped, run.commands):
+      capped.append(c is not None and min(c[0], c[1]) >= CAPPED)
     names = run.world.vocabulary.interactions
     for e in run.world.events:
       if names[e.interaction] == 'drop' and e.disc in run.task.wall:
-        self._record(e.actor, e.disc)
+        self._record(run, e.actor, e.disc)
 
-  def _record(self, actor, disc):
+  def _record(self, run, actor, disc):
     """Appends the contact angle, heading and capped share of `actor`'s drop of `disc`."""
-    run, physics = self.run, self.run.env.physics
+    physics = run.env.physics
     xy = run.world.positions(physics)[:run.world.n_discs]
     brown, green = run.task.ends_xy(physics)
     u = (brown - green) / np.linalg.norm(brown - green)
@@ -92,23 +90,12 @@ def measure(case, seeds, settings):
 
 def main(argv=None):
   """Parses the flags, runs the seeds of each case, prints one line a case."""
-  p = argparse.ArgumentParser(prog='python -m tasks.drop_geometry', description=__doc__)
+  p = diagnostics.parser('python -m tasks.drop_geometry', __doc__)
   p.add_argument('--case', default='A', help='A, B, C or all (default A)')
-  p.add_argument('--seed', type=int, default=0, help='first seed (default 0)')
-  p.add_argument('--runs', type=int, default=10, help='seeds to run (default 10)')
-  p.add_argument('--turn-saturation', default=experiment.Settings.turn_saturation,
-                 choices=brain_adapter.SATURATIONS)
-  p.add_argument('--bilateral', action=argparse.BooleanOptionalAction,
-                 default=experiment.Settings.bilateral,
-                 help="the learner's bilateral Policy learning (default: on)")
-  args = p.parse_args(argv)
+  args, settings = diagnostics.parse(p, argv)
   cases = list(experiment.CASES) if args.case.upper() == 'ALL' else [args.case.upper()]
   if any(c not in experiment.CASES for c in cases):
     p.error(f'--case must be one of {list(experiment.CASES)} or all, got {args.case!r}')
-  if args.seed < 0 or args.runs < 1:
-    p.error('--seed must be >= 0 and --runs >= 1')
-  settings = experiment.Settings(turn_saturation=args.turn_saturation,
-                                 bilateral=args.bilateral)
   seeds = range(args.seed, args.seed + args.runs)
   print('case wall-drops |contact angle| |heading| alternation capped straightness')
   for case in cases:

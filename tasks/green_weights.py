@@ -10,12 +10,10 @@ and the mean signed offset of the learner's drops from the end-to-end line (agen
 diameters). A diagnostic of the README's "Straight walls" section.
 """
 
-import argparse
-
 import numpy as np
 
+from tasks import diagnostics
 from vimaxson_mj import experiment
-from vimaxson_mj.brain import adapter as brain_adapter
 
 #: Figure 8's order of the 12 weights (sensor -> output).
 NAMES = [f'G{s}->{o}' for o in ('TL', 'MF', 'TR') for s in ('AL', 'DL', 'AR', 'DR')]
@@ -33,19 +31,8 @@ def green_weights(seed, settings):
 
 def main(argv=None):
   """Parses the flags, runs the seeds one after the other, prints one line each."""
-  p = argparse.ArgumentParser(prog='python -m tasks.green_weights', description=__doc__)
-  p.add_argument('--seed', type=int, default=0, help='first seed (default 0)')
-  p.add_argument('--runs', type=int, default=10, help='seeds to run (default 10)')
-  p.add_argument('--turn-saturation', default=experiment.Settings.turn_saturation,
-                 choices=brain_adapter.SATURATIONS)
-  p.add_argument('--bilateral', action=argparse.BooleanOptionalAction,
-                 default=experiment.Settings.bilateral,
-                 help="the learner's bilateral Policy learning (default: on)")
-  args = p.parse_args(argv)
-  if args.seed < 0 or args.runs < 1:
-    p.error('--seed must be >= 0 and --runs >= 1')
-  settings = experiment.Settings(turn_saturation=args.turn_saturation,
-                                 bilateral=args.bilateral)
+  args, settings = diagnostics.parse(
+      diagnostics.parser('python -m tasks.green_weights', __doc__), argv)
   print('seed steps ' + ' '.join(NAMES) + ' drop-offset')
   for seed in range(args.seed, args.seed + args.runs):
     steps, w, offset = green_weights(seed, settings)

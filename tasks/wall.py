@@ -33,6 +33,19 @@ JSON_HELP = ("write the results as JSON ('-': to standard output, the table and 
              'then to standard error)')
 
 
+
+def add_learning_flags(p):
+  """Adds the learning flags, --turn-saturation and --bilateral, to parser `p`
+  (experiment.Settings' defaults; also the diagnostics')."""
+  p.add_argument('--turn-saturation', default=experiment.Settings.turn_saturation,
+                 choices=brain_adapter.SATURATIONS,
+                 help='turn activations above 1: each clipped to the 4-degree cap on its '
+                      'own, or both scaled by the larger (default %(default)s)')
+  p.add_argument('--bilateral', action=argparse.BooleanOptionalAction,
+                 default=experiment.Settings.bilateral,
+                 help="the learner's Policy learns each change for the connection's "
+                      "mirror image too, left and right swapped (default: on)")
+
 def _positive(name, minimum=1):
   """An argparse type for integers >= `minimum`."""
   def parse(text):
@@ -68,14 +81,7 @@ def build_parser():
                       "or none (default %(default)s)")
   p.add_argument('--no-wall-reflex', dest='wall_reflex', action='store_false',
                  help="switch off the agents' innate turn away from a wall felt in front")
-  p.add_argument('--turn-saturation', default=experiment.Settings.turn_saturation,
-                 choices=brain_adapter.SATURATIONS,
-                 help='turn activations above 1: each clipped to the 4-degree cap on its '
-                      'own, or both scaled by the larger (default %(default)s)')
-  p.add_argument('--bilateral', action=argparse.BooleanOptionalAction,
-                 default=experiment.Settings.bilateral,
-                 help="the learner's Policy learns each change for the connection's "
-                      "mirror image too, left and right swapped (default: on)")
+  add_learning_flags(p)
   p.add_argument('--felt-walls', default=experiment.Settings.felt_walls,
                  choices=layout_lib.FELT_WALLS,
                  help='what the body feels as a wall (the wall reflex turns from it): the '

@@ -187,6 +187,13 @@ def scene_layout(settings, n_agents):
   return lay
 
 
+def agent_params(settings, noise, **kwargs):
+  """The brain.agent.Params both agents take from `settings`, with exploration `noise`."""
+  return brain.agent.Params(noise=noise, exploration=settings.exploration,
+                            wall_reflex=settings.wall_reflex,
+                            turn_saturation=settings.turn_saturation, **kwargs)
+
+
 #: What one run measured (its fields are filled by the Run and its observers).
 RunResult = records.RunResult
 
@@ -305,21 +312,15 @@ class Run:
     vocab = self.task.layout.vocabulary
     self.teacher = teacher(rngs[1]) if teacher is not None else brain.make_teacher(
         self.construction.sequence, vocab, rngs[1], index=TEACHER,
-        params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
-                                  exploration=settings.exploration,
-                                  wall_reflex=settings.wall_reflex,
-                                  turn_saturation=settings.turn_saturation),
+        params=agent_params(settings, brain.agent.TEACHER_NOISE),
         forward_drive=settings.teacher_forward, conjunctive=settings.conjunctive == 'all',
         needs=() if settings.drives is None else brain.teacher.SURVIVAL_NEEDS)
     self.learner = None
     if n_agents == 2:
       self.learner = brain.make_learner(vocab, rngs[2], index=LEARNER, teacher=TEACHER,
-                                        params=brain.agent.Params(
-                                            noise=settings.learner_noise,
-                                            exploration=settings.exploration,
-                                            wall_reflex=settings.wall_reflex,
-                                            turn_saturation=settings.turn_saturation,
-                                            bilateral=settings.bilateral),
+                                        params=agent_params(settings,
+                                                            settings.learner_noise,
+                                                            bilateral=settings.bilateral),
                                         n_unused=settings.n_unused_goals, mode='observe',
                                         conjunctive=settings.conjunctive != 'none')
     self.timestep = self.env.reset()

@@ -46,6 +46,26 @@ def add_learning_flags(p):
                  help="the learner's Policy learns each change for the connection's "
                       "mirror image too, left and right swapped (default: on)")
 
+
+def add_vision_flags(p):
+  """Adds the vision flags, --occlusion and --distance-sense, to parser `p`
+  (experiment.Settings' defaults; also the diagnostics')."""
+  p.add_argument('--occlusion', action=argparse.BooleanOptionalAction,
+                 default=experiment.Settings.occlusion,
+                 help='a nearer disc or agent hides what lies behind it from vision '
+                      '(default: %(default)s)')
+  p.add_argument('--distance-sense', default=experiment.Settings.distance_sense,
+                 choices=layout_lib.DISTANCE_SENSES,
+                 help="how vision reads distance: linear in the gap over the sensor's "
+                      "range, or from the object's apparent size (default %(default)s)")
+
+
+def learning_and_vision(args):
+  """The experiment.Settings keywords of the learning and vision flags in `args`."""
+  return dict(turn_saturation=args.turn_saturation, bilateral=args.bilateral,
+              occlusion=args.occlusion, distance_sense=args.distance_sense)
+
+
 def _positive(name, minimum=1):
   """An argparse type for integers >= `minimum`."""
   def parse(text):
@@ -82,6 +102,7 @@ def build_parser():
   p.add_argument('--no-wall-reflex', dest='wall_reflex', action='store_false',
                  help="switch off the agents' innate turn away from a wall felt in front")
   add_learning_flags(p)
+  add_vision_flags(p)
   p.add_argument('--felt-walls', default=experiment.Settings.felt_walls,
                  choices=layout_lib.FELT_WALLS,
                  help='what the body feels as a wall (the wall reflex turns from it): the '
@@ -153,9 +174,8 @@ def parse_args(argv=None):
     args.settings = experiment.Settings(
         wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
         exploration=args.exploration, teacher_forward=args.teacher_forward,
-        wall_reflex=args.wall_reflex, turn_saturation=args.turn_saturation,
-        felt_walls=args.felt_walls, bilateral=args.bilateral,
-        arena=args.arena, repeat_demonstration=args.repeat_demonstration,
+        wall_reflex=args.wall_reflex, felt_walls=args.felt_walls,
+        **learning_and_vision(args), arena=args.arena, repeat_demonstration=args.repeat_demonstration,
         conjunctive=args.conjunctive)
   except ValueError as e:
     parser.error(str(e))

@@ -82,3 +82,56 @@ def test_markers_and_agents_are_seen(make_scene):
   np.testing.assert_array_equal(vision[v.vision_slice('agent')], 0)
   vision1 = s.timestep.observation[1]['vision']
   assert vision1[v.vision_slice('agent')].max() > 0   # agent 1 looks east, sees 0 on its left
+
+
+def _scene_with(make_scene, **layout):
+  s = make_scene(small_layout(n_red=2, **layout))
+  s.park_all()
+  s.place_agent(0, 0.0, 0.0, 0.0)
+  return s
+
+
+@pytest.mark.parametrize('occlusion', [False, True])
+def test_a_nearer_disc_hides_the_one_behind_only_with_occlusion(make_scene, occlusion):
+  s = _scene_with(make_scene, occlusion=occlusion)
+  near, far = _red(s)
+  _place_polar(s, near, 20, 0.3)
+  # Behind the near disc, on the same ray from the agent's centre.
+  _place_polar(s, far, 20, 0.7)
+  green = s.disc_of('marker', 'green')
+  s.place_disc(green, 1.3, np.tan(np.radians(20)) * 1.3 - 0.02)   # on the ray: hidden
+  got = _sensors(s, 'red')
+  np.testing.assert_allclose(got[:2], _expected(s, 20, 0.3), atol=1e-6)
+  green_left = _sensors(s, 'green')[:2]
+  assert (green_left[0] == 0) == occlusion, green_left
+
+
+def test_occlusion_spares_what_lies_beside_the_nearer_disc(make_scene):
+  s = _scene_with(make_scene, occlusion=True)
+  near, far = _red(s)
+  _place_polar(s, near, 20, 0.3)
+  _place_polar(s, far, -25, 0.7)      # the other half: nothing in front of it
+  np.testing.assert_allclose(_sensors(s, 'red')[2:], _expected(s, -25, 0.7), atol=1e-6)
+
+
+@pytest.mark.parametrize('gap', [0.05, 0.2, 1.0, 2.5])
+def test_apparent_size_distance_reads_the_angular_size(make_scene, gap):
+  s = _scene_with(make_scene, distance_sense='apparent-size')
+  red = _red(s)[0]
+  _place_polar(s, red, 30, gap)
+  r, ra = s.world.radius[red], s.world.radius[-1]
+  want = np.arcsin(r / (gap + r + ra)) / np.arcsin(r / (r + ra))
+  np.testing.assert_allclose(_sensors(s, 'red')[:2], [want, 1 - 30 / 90], atol=1e-6)
+
+
+def test_apparent_size_falls_steeply_near_and_slowly_far():
+  from vimaxson_mj import senses
+  distance = np.array([[0.2, 0.4, 2.0, 4.0]])
+  radius = np.full(4, 0.08)
+  got = senses.apparent_size(distance, radius, np.full((1, 4), 0.2), 10.0)[0]
+  assert got[0] == 1.0 and got[0] - got[1] > 0.4 and got[2] - got[3] < 0.06, got
+
+
+def test_bad_distance_sense_is_refused():
+  with pytest.raises(ValueError, match="unknown distance_sense 'sonar'"):
+    small_layout(distance_sense='sonar')

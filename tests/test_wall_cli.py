@@ -36,6 +36,7 @@ def _error(capsys, argv):
     (['--render', '/no/such/dir/out.mp4'], 'folder /no/such/dir does not exist'),
     (['--json', '/no/such/dir/r.json'], 'does not exist'),
     (['--scenario', 'chaos'], "invalid choice: 'chaos'"),
+    (['--distance-sense', 'sonar'], "invalid choice: 'sonar'"),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
   assert message in _error(capsys, argv)
@@ -55,6 +56,12 @@ def test_defaults_are_case_b_seed_0():
   assert args.settings.bilateral and args.settings.turn_saturation == 'scale'
   previous = wall.parse_args(['--no-bilateral', '--turn-saturation', 'clip']).settings
   assert not previous.bilateral and previous.turn_saturation == 'clip'
+  # Vision as the paper's world has it; occlusion and apparent size on request.
+  assert not args.settings.occlusion and args.settings.distance_sense == 'linear'
+  vision = wall.parse_args(['--occlusion', '--distance-sense', 'apparent-size']).settings
+  assert vision.occlusion and vision.distance_sense == 'apparent-size'
+  layout = experiment.scene_layout(vision, 2)
+  assert layout.occlusion and layout.distance_sense == 'apparent-size'
 
 
 @pytest.mark.parametrize('case', ['A', 'B', 'C'])

@@ -123,6 +123,10 @@ class Settings:
   #: What the body feels as a wall (layout.FELT_WALLS): the reach walls only ('reach') or
   #: also the discs it cannot push ('immovable'); the wall reflex turns away from both.
   felt_walls: str = 'reach'
+  #: Whether a nearer object hides what lies behind it from vision (layout.Layout.occlusion).
+  occlusion: bool = False
+  #: How vision reads distance (layout.DISTANCE_SENSES).
+  distance_sense: str = 'linear'
   #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
   conjunctive: str = 'none'
   physics_params: PhysicsParams = PhysicsParams()
@@ -174,7 +178,9 @@ def scene_layout(settings, n_agents):
   follow = LEARNER_START_BEHIND if n_agents > 1 else None
   lay = layout_lib.wall_layout(n_red=settings.n_red, n_agents=n_agents,
                                **ARENAS[settings.arena],
-                               follow_distance=follow, felt_walls=settings.felt_walls)
+                               follow_distance=follow, felt_walls=settings.felt_walls,
+                               occlusion=settings.occlusion,
+                               distance_sense=settings.distance_sense)
   if settings.scenario == 'stray-green':
     brown = next(g for g in lay.groups if g.colour == 'brown').positions[0]
     stray = layout_lib.DiscGroup('material', colour='green',

@@ -25,6 +25,9 @@ MAX_FILL = 0.45
 LAID_HALF_WIDTH = 2.5
 #: What an agent's body may feel as a wall (`Layout.felt_walls`).
 FELT_WALLS = ('reach', 'immovable')
+#: How vision reads distance (`Layout.distance_sense`, `senses`): linear in the gap over
+#: the sensor range, or from the object's apparent (angular) size.
+DISTANCE_SENSES = ('linear', 'apparent-size')
 #: Discs per square metre of a hexagonal packing, times the disc radius squared.
 HEX_DENSITY = 1 / (2 * np.sqrt(3))
 
@@ -122,6 +125,10 @@ class Layout:
   #: What the body feels as a wall (`senses.touching_wall`): 'reach', the reach walls
   #: only, or 'immovable', also any disc it cannot push (fixed, or laid in place).
   felt_walls: str = 'reach'
+  #: Whether a nearer object hides what lies behind it from vision (`senses.occluded`).
+  occlusion: bool = False
+  #: How vision reads distance: one of DISTANCE_SENSES.
+  distance_sense: str = 'linear'
 
   def __post_init__(self):
     object.__setattr__(self, 'palette', vocabulary.check_palette(self.palette))
@@ -137,6 +144,9 @@ class Layout:
     if self.sensor_range is not None and not self.sensor_range > 0:
       raise ValueError(f'sensor_range must be > 0, got {self.sensor_range}')
     check_felt_walls(self.felt_walls)
+    if self.distance_sense not in DISTANCE_SENSES:
+      raise ValueError(f'unknown distance_sense {self.distance_sense!r}: valid values are '
+                       f'{list(DISTANCE_SENSES)}')
     for group in self.groups:
       group.check(self.palette)
     if not any(g.count for g in self.groups):

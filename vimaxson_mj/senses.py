@@ -6,11 +6,17 @@ whose centre lies at bearing b (radians, counter-clockwise from the heading, wra
 
 * the object is seen only when |b| <= pi/2 (the 180-degree field in front);
 * it is on the *left* when b > 0 and on the *right* when b <= 0;
-* ``distance = clip(1 - g / range, 0, 1)`` (1 at contact, 0 at ``range`` or beyond);
+* ``distance = clip(1 - g / range, 0, 1)`` (1 at contact, 0 at ``range`` or beyond;
+  `linear_distance`), or with ``Layout.distance_sense='apparent-size'`` the object's
+  angular size over its angular size at contact (`apparent_size`);
 * ``angle = 1 - |b| / (pi/2)`` (1 dead ahead, 0 at 90 degrees to the side);
 * each of the four sensors of a sense type reads the *closest* object of that type in its
   half (both 0 when the half holds none). Sensors are ordered type-major, ``DL, AL, DR,
-  AR`` (``RDL, RAL, RDR, RAR`` for red), as ``Vocabulary.vision_sensors``.
+  AR`` (``RDL, RAL, RDR, RAR`` for red), as ``Vocabulary.vision_sensors``;
+* with occlusion on (`Layout.occlusion`), an object is not seen when the ray from the
+  agent's centre to its centre passes through a nearer object (a disc or another agent;
+  not the agent itself nor the disc it carries): the disc behind a wall's tip is hidden
+  by the tip.
 
 Touch comes from MuJoCo contacts, including those inside the agents' contact gap (a few
 millimetres of "whisker" that report a touch without exerting force). The body also feels
@@ -48,17 +54,60 @@ def in_field_of_view(bearing):
   return np.abs(bearing) <= HALF_FIELD
 
 
-def vision(gap, bearing, seen, types, n_types, sensor_range):
+def occluded(distance, bearing, radius, occluder):
+  """(A, M) bool: objects whose centre ray from each agent passes through an occluder.
+
+  Args:
+    distance, bearing: (A, M) centre distances and bearings of the objects.
+    radius: (M,) the objects' radii.
+    occluder: (A, M) bool, what may hide things from each agent.
+  """
+  # For the ray from agent a to object j, where each other object k lies along it and
+  # how far from it.
+  delta = bearing[:, :, None] - bearing[:, None, :]                  # (A, j, k)
+  along = distance[:, None, :] * np.cos(delta)
+  across = distance[:, None, :] * np.abs(np.sin(delta))
+  blocks = (along > 0) & (along < distance[:, :, None]) & (across < radius[None, None, :])
+  blocks &= occluder[:, None, :]
+  m = distance.shape[1]
+  blocks[:, np.arange(m), np.arange(m)] = False
+  return blocks.any(axis=2)
+
+
+def linear_distance(gap, sensor_range):
+  """Distance activations ``clip(1 - gap / range, 0, 1)`` of surface gaps (any shape)."""
+  return np.clip(1.0 - gap / sensor_range, 0.0, 1.0)
+
+
+def apparent_size(distance, radius, contact, sensor_range):
+  """Distance activations read from apparent size: each object's angular radius seen
+  from the agent, over its angular radius at contact (1 at contact, about
+  ``contact / distance`` far away), 0 beyond the range (a gap of `sensor_range`).
+
+  Args:
+    distance: (A, M) centre distances; radius: (M,) the objects' radii;
+    contact: (A, M) the centre distance at contact (agent radius plus object radius);
+    sensor_range: the gap beyond which nothing is seen.
+  """
+  size = np.arcsin(np.minimum(radius[None, :] / np.maximum(distance, 1e-9), 1.0))
+  at_contact = np.arcsin(radius[None, :] / contact)
+  activation = np.minimum(size / at_contact, 1.0)
+  activation[distance - contact >= sensor_range] = 0.0
+  return activation
+
+
+def vision(gap, bearing, seen, types, n_types, distance_activation):
   """The bilateral vision sensors of every agent.
 
   Args:
     gap: (A, M) surface-to-surface distances from each agent to each object.
     bearing: (A, M) bearings of the objects.
     seen: (A, M) bool, objects each agent sees: in its field of view, not itself, not
-      what it holds.
+      what it holds (nor, with occlusion, what a nearer object hides).
     types: (M,) sense-type index of each object.
     n_types: number of sense types T.
-    sensor_range: the gap at which the distance activation reaches 0.
+    distance_activation: (A, M) each object's distance activation (`linear_distance`
+      or `apparent_size`); a sensor reads that of the closest object (smallest gap).
 
   Returns:
     (A, 4 * T) activations, type-major in DL, AL, DR, AR order.
@@ -72,17 +121,11 @@ def vision(gap, bearing, seen, types, n_types, sensor_range):
   closest = np.full(n_bins, np.inf)
   np.minimum.at(closest, bins, g)
   winner = g == closest[bins]
-  # The bearing of each bin's closest (of equally close ones, the last); a bin of none
-  # keeps HALF_FIELD, whose angle activation is 0.
-  angle = np.full(n_bins, HALF_FIELD)
-  angle[bins[winner]] = b[winner]
-  out = np.empty((n_bins, 2))
-  np.divide(closest, sensor_range, out=out[:, 0])
-  np.abs(angle, out=out[:, 1])
-  np.divide(out[:, 1], HALF_FIELD, out=out[:, 1])
-  np.subtract(1.0, out, out=out)            # a bin of none: -inf and 0, clipped to 0
-  np.maximum(out, 0.0, out=out)
-  np.minimum(out, 1.0, out=out)
+  # The activations of each bin's closest (of equally close ones, the last); a bin of
+  # none reads 0 and 0.
+  out = np.zeros((n_bins, 2))
+  out[bins[winner], 0] = distance_activation[agent[winner], obj[winner]]
+  out[bins[winner], 1] = np.maximum(1.0 - np.abs(b[winner]) / HALF_FIELD, 0.0)
   return out.reshape(gap.shape[0], 4 * n_types)
 
 

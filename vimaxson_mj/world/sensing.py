@@ -43,6 +43,8 @@ class Sensing:
     `drive_force`: an agent's thrust bound (N), which a disc set in place resists."""
     self._state, self._objects, self._binding = world_state, objects, binding
     self._feel_immovable = layout.felt_walls == 'immovable'
+    self._occlusion = layout.occlusion
+    self._apparent_size = layout.distance_sense == 'apparent-size'
     self._drive_force = drive_force
     self._range = layout.range
     self._n_interactions = len(layout.vocabulary.interactions)
@@ -80,7 +82,14 @@ class Sensing:
     distance, bearing = senses_lib.relative_geometry(xy[nd:], heading, xy)
     gap = distance - self._gap_offset
     seen, in_view = self._visibility(bearing)
-    vision = senses_lib.vision(gap, bearing, seen, s.types, self._n_types, self._range)
+    if self._occlusion:
+      seen &= ~senses_lib.occluded(distance, bearing, self._objects.radius, seen)
+    if self._apparent_size:
+      activation = senses_lib.apparent_size(distance, self._objects.radius,
+                                            self._gap_offset, self._range)
+    else:
+      activation = senses_lib.linear_distance(gap, self._range)
+    vision = senses_lib.vision(gap, bearing, seen, s.types, self._n_types, activation)
     if self._sensor_noise:
       vision += self._sensor_noise * noise.standard_normal(vision.shape)
       np.clip(vision, 0.0, 1.0, out=vision)

@@ -50,6 +50,9 @@ def build_parser():
                       'observing; all: A, B and C (default: B; C with --generations)')
   p.add_argument('--generations', type=positive('--generations'), default=None,
                  help='run chains of learners of this many generations (case C each)')
+  p.add_argument('--teacher-mode', default='learning', choices=tuple(generations.TEACHER_MODES),
+                 help="with --generations: a learned teacher goes on learning from its own "
+                      "acts as it did while building, or is frozen (default %(default)s)")
   p.add_argument('--seed', type=positive('--seed', 0), default=0, help='first seed')
   p.add_argument('--runs', type=positive('--runs'), default=1,
                  help='runs per case, seeds seed..seed+runs-1 (default 1)')
@@ -74,6 +77,8 @@ def parse_args(argv=None):
   args.settings = args.loaded.settings
   if args.max_steps is not None:
     args.settings = dataclasses.replace(args.settings, max_steps=args.max_steps)
+  if args.teacher_mode != 'learning' and not args.generations:
+    parser.error('--teacher-mode applies to chains of learners: give --generations')
   if args.generations and args.case not in (None, 'C'):
     parser.error(f'--generations runs case C in every generation, not {args.case}')
   args.case = args.case or ('C' if args.generations else 'B')
@@ -91,10 +96,11 @@ def run_job(job):
 
 
 def chain_job(job):
-  """Worker: one (spec, seed, generations, settings) chain; its results as dicts."""
-  spec, seed, n, settings = job
-  return [r.as_dict() for r in
-          generations.chain(imitation.Construction(spec), seed, n, settings)]
+  """Worker: one (spec, seed, generations, settings, teacher mode) chain; its results as
+  dicts."""
+  spec, seed, n, settings, teacher_mode = job
+  return [r.as_dict() for r in generations.chain(imitation.Construction(spec), seed, n,
+                                                 settings, teacher_mode=teacher_mode)]
 
 
 def run_chains(args, progress):
@@ -104,8 +110,8 @@ def run_chains(args, progress):
   """
   chains = [None] * len(args.seeds)
   rendered = args.seeds[:1] if args.render else []
-  remote = [(args.loaded, s, args.generations, args.settings) for s in args.seeds
-            if s not in rendered]
+  remote = [(args.loaded, s, args.generations, args.settings, args.teacher_mode)
+            for s in args.seeds if s not in rendered]
 
   def record(seed, results):
     chains[args.seeds.index(seed)] = results
@@ -116,7 +122,7 @@ def run_chains(args, progress):
                          key=lambda job: f'chain-{job[1]}') as finished:
       for seed in rendered:
         record(seed, render_chain(args, seed))
-      for (_, seed, _, _), results in finished:
+      for (_, seed, *_), results in finished:
         record(seed, results)
   except KeyboardInterrupt:
     return chains, True
@@ -137,7 +143,7 @@ def render_chain(args, seed):
     return recorder
   try:
     results = generations.chain(imitation.Construction(args.loaded), seed,
-                                args.generations, args.settings, watch)
+                                args.generations, args.settings, watch, args.teacher_mode)
   except BaseException:
     recorder.close(keep=False)
     raise
@@ -249,7 +255,7 @@ def summarize_chains(args, chains):
   for k in range(args.generations):
     per[k + 1]['intact_so_far'] = sum(all(r['as_predicted_first_pass'] for r in c[:k + 1])
                                       for c in done)
-  doc.update(generations=per, chains=done)
+  doc.update(generations=per, chains=done, teacher_mode=args.teacher_mode)
   return doc
 
 

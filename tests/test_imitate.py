@@ -185,15 +185,40 @@ def test_check_runs_nothing(capsys):
 def test_one_generation_of_the_chain_teaches_the_next():
   spec = sequence_spec.load(FETCH)
   settings = dataclasses.replace(spec.settings, max_steps=4000)
-  runs = []
-  watch = lambda k, run: runs.append(run)
+  runs, at_start = [], []
+
+  def watch(k, run):
+    runs.append(run)
+    at_start.append({name: getattr(run.teacher.networks, name).weights.copy()
+                     for name in generations.NETWORKS})
   first, second = generations.chain(imitation.Construction(spec), 4, 2, settings, watch)
   assert first.complete and first.as_predicted_first_pass
   teacher = runs[1].teacher
   # No hand-set networks: the teacher is generation 1's learner, its weights as learned.
   assert not any(g.startswith('Approach_') for g in teacher.nodes.goals)
   for name in generations.NETWORKS:
-    assert np.array_equal(getattr(teacher.networks, name).weights,
-                          getattr(runs[0].learner.networks, name).weights)
-  assert teacher.mode == 'perform' and teacher.index == experiment.TEACHER
+    assert np.array_equal(at_start[1][name], getattr(runs[0].learner.networks, name).weights)
+  # It goes on learning as it demonstrates (the default teacher mode): its Policy moved.
+  assert teacher.mode == 'imitate' and teacher.index == experiment.TEACHER
+  assert not np.array_equal(teacher.networks.policy.weights, at_start[1]['policy'])
   assert second.as_predicted_first_pass, 'generation 2 did not learn the sequence intact'
+
+
+def test_a_frozen_teacher_keeps_its_weights():
+  spec = sequence_spec.load(FETCH)
+  settings = dataclasses.replace(spec.settings, max_steps=1500)
+  runs = []
+  generations.chain(imitation.Construction(spec), 4, 2, settings,
+                    lambda k, run: runs.append(run), teacher_mode='frozen')
+  teacher = runs[1].teacher
+  assert teacher.mode == 'perform'
+  assert np.array_equal(teacher.networks.policy.weights,
+                        runs[0].learner.networks.policy.weights)
+
+
+def test_bad_teacher_mode_is_refused_before_running(capsys):
+  with pytest.raises(ValueError, match="unknown teacher mode 'sleepy'"):
+    generations.chain(None, 0, 2, None, teacher_mode='sleepy')
+  with pytest.raises(SystemExit):
+    imitate.parse_args([FETCH, '--teacher-mode', 'frozen'])
+  assert '--teacher-mode applies to chains of learners' in capsys.readouterr().err

@@ -43,6 +43,7 @@ import numpy as np
 from vimaxson_mj import brain
 from vimaxson_mj import chain
 from vimaxson_mj import drives as drives_lib
+from vimaxson_mj import exhaustion
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import observers
 from vimaxson_mj import physics_params
@@ -332,6 +333,7 @@ class Run:
     self.timestep = self.env.reset()
     self.step_count = 0
     self.finished_at = None
+    self.exhausted_at = None   # the step after which nothing was left to build with
     self.commands = [None] * n_agents   # what each brain commanded at the last step
     self.protocol = protocol_lib.Demonstration(
         self.learner, settings.repeat_demonstration, self.construction.matches)
@@ -360,8 +362,10 @@ class Run:
 
   @property
   def done(self):
-    """Whether the wall is complete or the step budget is spent."""
-    return self.finished_at is not None or self.step_count >= self.settings.max_steps
+    """Whether the wall is complete, nothing is left to build with (`exhaustion`) or
+    the step budget is spent."""
+    return (self.finished_at is not None or self.exhausted_at is not None
+            or self.step_count >= self.settings.max_steps)
 
   def step(self):
     """One control step of every agent, the protocol's phase changes and the records."""
@@ -390,6 +394,10 @@ class Run:
       observer.after_step(self)
     if self.finished_at is None and self.task.done():
       self.finished_at = self.step_count
+    elif (self.exhausted_at is None and self.settings.drives is None
+          and exhaustion.exhausted(self.world, self.agents)):
+      # With the drives on, survival goes on mattering after the building is decided.
+      self.exhausted_at = self.step_count
 
   def _end_observation(self):
     """The learner stops following and starts imitating; in case C the teacher leaves."""
@@ -403,10 +411,13 @@ class Run:
   def run(self, on_step=None, stop_at_wall=True):
     """Steps until done (or, with `stop_at_wall` false, until max_steps); returns the result.
 
+    A run whose material is used up (`exhaustion`) stops there, unfinished; with the
+    drives on (the survival wall) it goes on, since survival still counts.
+
     `on_step(run)` is called after every step (a progress bar or a video recorder).
     """
     while self.step_count < self.settings.max_steps:
-      if stop_at_wall and self.finished_at is not None:
+      if stop_at_wall and (self.finished_at is not None or self.exhausted_at is not None):
         break
       self.step()
       if on_step is not None:
@@ -416,7 +427,8 @@ class Run:
   def result(self):
     """The RunResult of the run so far."""
     fields = dict(case=self.case, seed=self.seed, steps=self.finished_at,
-                  steps_run=self.step_count, figure7=self.figure7,
+                  steps_run=self.step_count, exhausted_at=self.exhausted_at,
+                  figure7=self.figure7,
                   networks=self.networks_text, observe_steps=self.observe_steps,
                   demonstrations=self.protocol.demonstrations or None,
                   figure7_first_pass=self.protocol.figure7_first_pass)

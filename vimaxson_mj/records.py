@@ -16,6 +16,7 @@ class RunResult:
   seed: int
   steps: Optional[int]            # time to build; None when not finished in max_steps
   steps_run: int
+  exhausted_at: Optional[int]     # the step after which nothing was left to build with
   wall_discs: int
   complete: bool                  # the wall joins the two ends
   straightness: Optional[float]   # RMS distance of wall discs from the line, agent diameters

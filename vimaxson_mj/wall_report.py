@@ -165,9 +165,12 @@ def unfinished_lines(doc, max_steps, wall_length):
     for r in e['runs_detail']:
       if r['steps'] is None:
         red = sum(d[2] == 'red' and d[3] == 'material' for d in r['final_discs'])
+        when = (f'within --max-steps {max_steps}' if r.get('exhausted_at') is None else
+                f'when nothing was left to build with, at step {r["exhausted_at"]} '
+                f'(the run stopped there)')
         lines.append(
-            f'case {case} seed {r["seed"]}: the wall was not {goal} within --max-steps '
-            f'{max_steps}: {r["wall_discs"]} discs joined to an end at the end, '
+            f'case {case} seed {r["seed"]}: the wall was not {goal} {when}: '
+            f'{r["wall_discs"]} discs joined to an end at the end, '
             f'{sum(r["laid_by"])} drops had joined it; {r["misplaced_drops"]} misplaced '
             f'drops, longest stray chain {r["largest_stray_chain"]}; {red} red left')
   return lines

@@ -1,0 +1,50 @@
+"""When a run can build no more: no agent holds a disc and none would work any disc left.
+
+An agent changes the material only through its Interaction Network: holding nothing, it
+picks up or colours a disc it touches when its ``Touching_X`` node drives ``Pick_Up`` or
+a ``Colour_*`` output (``Null`` touches nothing, and ``Holding``/``Carry_Bump`` nodes,
+conjunctive ones too, are active only while it holds a disc). Laid discs are set in
+place, so an agent cannot push them either. So once no agent holds a disc, every agent
+acting has finished observing (it learns no new interaction), and no movable disc has a
+colour X that an acting agent works when touching it, the world's material can no longer
+change and the run's outcome is decided. `experiment.Run` then stops, unless the drives
+are on (survival still counts after the building is decided). In the wall's table every
+unfinished run had coloured its last red disc green long before its step budget.
+"""
+
+import numpy as np
+
+from vimaxson_mj.brain import nodes as nodes_lib
+
+#: Interaction outputs that change a touched disc (eat and drink do not make material).
+_WORKING = ('Pick_Up',)
+_COLOURING = 'Colour_'
+
+
+def worked_types(agent):
+  """Sense-type names of the discs `agent` picks up or colours when touching them."""
+  n = agent.nodes
+  weights = agent.networks.interaction.weights
+  works = [i for i, name in enumerate(n.interactions)
+           if name in _WORKING or name.startswith(_COLOURING)]
+  out = set()
+  for t in n.tactile_types:
+    row = n.detection_index(nodes_lib.detection_node('Touching', t))
+    if (weights[row, works] > 0).any():
+      out.add(t)
+  return out
+
+
+def exhausted(world, agents):
+  """Whether nothing is left that the acting `agents` (None: taken out) would work."""
+  if (world.held >= 0).any():
+    return False
+  acting = [a for a, active in zip(agents, world.active) if a is not None and active]
+  if any(a.mode == 'observe' for a in acting):
+    return False
+  worked = set().union(*(worked_types(a) for a in acting))
+  if not worked:
+    return True
+  names = world.vocabulary.sense_types
+  movable = np.flatnonzero(world.movable)
+  return not any(names[t] in worked for t in world.types[movable])

@@ -29,6 +29,9 @@ key                                                 shape         meaning
                                                                   abs(bearing) <= 90 seen);
                                                                   closest object per half; type
                                                                   ``agent`` sees other agents.
+                                                                  Options (Layout): occlusion,
+                                                                  distance_sense 'apparent-size'
+                                                                  (`senses`).
 ``touching``                                        (T,)          1 per type the body touches
                                                                   (a held disc does not count)
 ``holding``                                         (T,)          one-hot of the held disc's

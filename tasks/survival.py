@@ -123,6 +123,9 @@ def build_parser():
   p.add_argument('--felt-walls', default=None, choices=layout_lib.FELT_WALLS,
                  help='build: what the body feels as a wall, the reach walls only or also '
                       f'the discs it cannot push (default {DEFAULTS["build"]["felt_walls"]})')
+  p.add_argument('--value-gated', action='store_true',
+                 help="build: the learner's goals steer only by the sensors they value, "
+                      'not by the random start of the others (default: off)')
   p.add_argument('--learner-hunger', type=_rate('--learner-hunger'),
                  default=interrupted_experiment.Settings.learner_hunger,
                  help='interrupted: the learner\'s hunger at the start (default %(default)s)')
@@ -154,6 +157,9 @@ def parse_args(argv=None):
     if args.felt_walls is not None and args.experiment != 'build':
       raise ValueError(f'--felt-walls is a build option; the {args.experiment} experiment '
                        'keeps the reach walls')
+    if args.value_gated and args.experiment != 'build':
+      raise ValueError(f'--value-gated is a build option; the {args.experiment} experiment '
+                       "keeps the paper's forward pass")
     for name, value in DEFAULTS.get(args.experiment, {}).items():
       if getattr(args, name) is None:
         setattr(args, name, value)
@@ -174,6 +180,7 @@ def parse_args(argv=None):
       args.settings = experiment.Settings(max_steps=args.max_steps, arena=args.arena,
                                           n_red=args.n_red, felt_walls=args.felt_walls,
                                           drives=drives.DriveParams(**rates),
+                                          value_gated=args.value_gated,
                                           **experiment.PREVIOUS_LEARNING)
   except ValueError as e:
     parser.error(str(e))

@@ -35,7 +35,7 @@ JSON_HELP = ("write the results as JSON ('-': to standard output, the table and 
 
 
 def add_learning_flags(p):
-  """Adds the learning flags, --turn-saturation and --bilateral, to parser `p`
+  """Adds the learning flags, --turn-saturation, --bilateral and --value-gated, to `p`
   (experiment.Settings' defaults; also the diagnostics')."""
   p.add_argument('--turn-saturation', default=experiment.Settings.turn_saturation,
                  choices=brain_adapter.SATURATIONS,
@@ -45,6 +45,10 @@ def add_learning_flags(p):
                  default=experiment.Settings.bilateral,
                  help="the learner's Policy learns each change for the connection's "
                       "mirror image too, left and right swapped (default: on)")
+  p.add_argument('--value-gated', action=argparse.BooleanOptionalAction,
+                 default=experiment.Settings.value_gated,
+                 help="a learner's goal steers only by the sensors it values (its Value "
+                      "weights), not by the random start of the others (default: off)")
 
 
 def add_vision_flags(p):
@@ -63,7 +67,8 @@ def add_vision_flags(p):
 def learning_and_vision(args):
   """The experiment.Settings keywords of the learning and vision flags in `args`."""
   return dict(turn_saturation=args.turn_saturation, bilateral=args.bilateral,
-              occlusion=args.occlusion, distance_sense=args.distance_sense)
+              value_gated=args.value_gated, occlusion=args.occlusion,
+              distance_sense=args.distance_sense)
 
 
 def _positive(name, minimum=1):

@@ -121,6 +121,10 @@ class Settings:
   #: Bilateral Policy learning for the learner (brain.agent.Params.bilateral): measured
   #: both ways, README "Bilateral learning".
   bilateral: bool = True
+  #: The learner's value-gated Policy (brain.agent.Params.value_gated): a goal's
+  #: connections carry only from the sensors it values. Measured both ways, README
+  #: "Survival".
+  value_gated: bool = False
   #: What the body feels as a wall (layout.FELT_WALLS): the reach walls only ('reach') or
   #: also the discs it cannot push ('immovable'); the wall reflex turns away from both.
   felt_walls: str = 'reach'
@@ -327,7 +331,8 @@ class Run:
       self.learner = brain.make_learner(vocab, rngs[2], index=LEARNER, teacher=TEACHER,
                                         params=agent_params(settings,
                                                             settings.learner_noise,
-                                                            bilateral=settings.bilateral),
+                                                            bilateral=settings.bilateral,
+                                                            value_gated=settings.value_gated),
                                         n_unused=settings.n_unused_goals, mode='observe',
                                         conjunctive=settings.conjunctive != 'none')
     self.timestep = self.env.reset()

@@ -89,6 +89,9 @@ class Params:
   #: Bilateral Policy learning (`policy.policy_learning`): each learned change is made
   #: to the connection's mirror image too.
   bilateral: bool = False
+  #: The value-gated Policy forward pass (`policy.value_gate`): a goal's connections
+  #: carry only from the sensors it values.
+  value_gated: bool = False
   #: Observe mode, the learner judges its own observation: a step it knows already
   #: teaches nothing again (`sequence`), so that passes seen in parts add up, and it
   #: switches to imitate once `seen_enough` says the whole pass has been seen. False
@@ -266,7 +269,7 @@ class Agent:
     alone = self._need_alone
     alone[:] = 0.0
     alone[need] = self.goals[need]
-    out = n.policy.forward(p.vision, alone)
+    out = n.policy.forward(p.vision, alone, self._gate())
     if out.max() < self.params.idle_output:
       return self._wander(), inter
     motion = self._motion
@@ -308,7 +311,7 @@ class Agent:
       # Nothing this goal cares about is in view: search instead of obeying the random
       # weights of sensors the goal does not value.
       return self._wander(), self._interactions(p, d, urgent)
-    out = n.policy.forward(p.vision, g)
+    out = n.policy.forward(p.vision, g, self._gate())
     if out.max() < self.params.idle_output:
       return self._wander(), self._interactions(p, d, urgent)
     motion = self._motion
@@ -317,6 +320,12 @@ class Agent:
     self._credit = (best, int(motion.argmax()))
     self.motion_source = 'policy'
     return motion, self._interactions(p, d, urgent)
+
+  def _gate(self):
+    """The Policy's value gate this step (None when `Params.value_gated` is off)."""
+    if not self.params.value_gated:
+      return None
+    return policy_lib.value_gate(self.networks.value.weights)
 
   def _interactions(self, p, d, urgent):
     """The Interaction Network's outputs for state `d` plus the innate reflexes (`urgent`:

@@ -29,6 +29,10 @@ Model choices (see brain/README.md):
   connection is learned for its mirror image too (left and right sensors swapped,
   Turn_Left and Turn_Right swapped, Move_Forward its own mirror), as if each mirror pair
   were one connection. Off, the paper's rule updates the credited connections only.
+* the ``value_gated`` forward pass (``Params.value_gated``, off unless chosen): a goal's
+  connections carry only from the sensors it values (`value_gate`). Off, as the paper
+  writes eq. 1, every connection carries, and the random start of the weights the rule
+  never changes (sensors a goal does not value) pulls weakly toward whatever is seen.
 * a sensor whose activation is 0 on either step gets no reinforcement: an object that
   appears in, leaves, or crosses between the half-fields (its angle activation jumps
   between ~1 and 0 at the midline) did not get nearer or farther, and counting those
@@ -48,6 +52,17 @@ FIGURE8_OUTPUTS = (0, 2, 1)           # TL, MF, TR
 #: type's four sensors, offset k <-> MIRROR_SENSOR[k] (DL <-> DR, AL <-> AR).
 MIRROR_OUTPUT = (1, 0, 2)
 MIRROR_SENSOR = (2, 3, 0, 1)
+
+
+def value_gate(value_weights):
+  """(goals, sensors) bool: the sensors each goal values (a non-zero Value weight).
+
+  With the value gate (``Params.value_gated``) a goal's Policy connections carry only
+  from the sensors it values: the weights of the others, which the learning rule never
+  changes (their reinforcement is 0), keep their random start and would otherwise pull
+  the agent toward every object of every colour it sees.
+  """
+  return value_weights != 0
 
 
 def mirror_sensors(n_sensors):
@@ -73,10 +88,15 @@ class Policy:
         raise ValueError(f'Policy: weights have shape {weights.shape}, expected {shape}')
       self.weights[...] = weights
 
-  def forward(self, sensors, goals):
-    """Output activations O (eq. 1) for sensor activations I and goal activations G."""
+  def forward(self, sensors, goals, gate=None):
+    """Output activations O (eq. 1) for sensor activations I and goal activations G.
+
+    `gate`, if given, is (goals, sensors) bool: only the connections it marks carry
+    (`value_gate`).
+    """
     s, g, o = self.weights.shape
-    return goals @ (sensors @ self.weights.reshape(s, g * o)).reshape(g, o)
+    w = self.weights if gate is None else self.weights * gate.T[:, :, None]
+    return goals @ (sensors @ w.reshape(s, g * o)).reshape(g, o)
 
   def get(self, sensor, goal, output):
     """Weight W[sensor, goal, output] by node names."""

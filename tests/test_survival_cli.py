@@ -33,6 +33,7 @@ from vimaxson_mj import vicarious_experiment
     (['--experiment', 'interrupted', '--arena', 'moon'], "invalid choice: 'moon'"),
     (['--experiment', 'vicarious', '--felt-walls', 'reach'], '--felt-walls is a build option'),
     (['--experiment', 'build', '--felt-walls', 'glass'], "invalid choice: 'glass'"),
+    (['--experiment', 'interrupted', '--value-gated'], '--value-gated is a build option'),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
   with pytest.raises(SystemExit) as e:
@@ -108,6 +109,11 @@ def test_the_build_feels_immovable_discs_unless_told_otherwise():
   assert survival_cli.parse_args(['--experiment', 'build']).settings.felt_walls == 'immovable'
   args = survival_cli.parse_args(['--experiment', 'build', '--felt-walls', 'reach'])
   assert args.settings.felt_walls == 'reach'
+
+
+def test_the_build_gates_the_learners_policy_only_when_asked():
+  assert not survival_cli.parse_args(['--experiment', 'build']).settings.value_gated
+  assert survival_cli.parse_args(['--experiment', 'build', '--value-gated']).settings.value_gated
 
 
 def test_the_survival_walls_keep_the_learning_they_were_measured_with():

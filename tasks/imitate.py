@@ -50,7 +50,8 @@ def build_parser():
                       'observing; all: A, B and C (default: B; C with --generations)')
   p.add_argument('--generations', type=positive('--generations'), default=None,
                  help='run chains of learners of this many generations (case C each)')
-  p.add_argument('--teacher-mode', default='learning', choices=tuple(generations.TEACHER_MODES),
+  p.add_argument('--teacher-mode', default='learning',
+                 choices=tuple(generations.TEACHER_MODES),
                  help="with --generations: a learned teacher goes on learning from its own "
                       "acts as it did while building, or is frozen (default %(default)s)")
   p.add_argument('--seed', type=positive('--seed', 0), default=0, help='first seed')

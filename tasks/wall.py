@@ -33,7 +33,6 @@ JSON_HELP = ("write the results as JSON ('-': to standard output, the table and 
              'then to standard error)')
 
 
-
 def add_learning_flags(p):
   """Adds the learning flags, --turn-saturation, --bilateral and --value-gated, to `p`
   (experiment.Settings' defaults; also the diagnostics')."""
@@ -180,8 +179,8 @@ def parse_args(argv=None):
         wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
         exploration=args.exploration, teacher_forward=args.teacher_forward,
         wall_reflex=args.wall_reflex, felt_walls=args.felt_walls,
-        **learning_and_vision(args), arena=args.arena, repeat_demonstration=args.repeat_demonstration,
-        conjunctive=args.conjunctive)
+        **learning_and_vision(args), arena=args.arena,
+        repeat_demonstration=args.repeat_demonstration, conjunctive=args.conjunctive)
   except ValueError as e:
     parser.error(str(e))
   return args

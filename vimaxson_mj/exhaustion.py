@@ -12,6 +12,8 @@ are on (survival still counts after the building is decided). In the wall's tabl
 unfinished run had coloured its last red disc green long before its step budget.
 """
 
+import functools
+
 import numpy as np
 
 from vimaxson_mj.brain import nodes as nodes_lib
@@ -21,18 +23,22 @@ _WORKING = ('Pick_Up',)
 _COLOURING = 'Colour_'
 
 
+@functools.lru_cache(maxsize=None)
+def _working_columns(interactions):
+  """Indices of the interaction outputs in `interactions` that pick up or colour."""
+  return np.array([i for i, name in enumerate(interactions)
+                   if name in _WORKING or name.startswith(_COLOURING)], dtype=int)
+
+
 def worked_types(agent):
   """Sense-type names of the discs `agent` picks up or colours when touching them."""
   n = agent.nodes
-  weights = agent.networks.interaction.weights
-  works = [i for i, name in enumerate(n.interactions)
-           if name in _WORKING or name.startswith(_COLOURING)]
-  out = set()
-  for t in n.tactile_types:
-    row = n.detection_index(nodes_lib.detection_node('Touching', t))
-    if (weights[row, works] > 0).any():
-      out.add(t)
-  return out
+  types = n.tactile_types
+  # The Touching_X nodes are one block of the detection bank, in tactile-type order.
+  first = n.detection_index(nodes_lib.detection_node('Touching', types[0]))
+  rows = agent.networks.interaction.weights[first:first + len(types)]
+  works = (rows[:, _working_columns(n.interactions)] > 0).any(axis=1)
+  return {t for t, w in zip(types, works) if w}
 
 
 def exhausted(world, agents):

@@ -6,8 +6,9 @@ generation is case C again in a fresh episode, with the previous generation's le
 the teacher: a copy of its brain as it ended (Policy, Sequence, Interaction and Value
 weights as it learned them, no hand-set weight) at the teacher's place, still learning
 from its own acts as it did while it built (``imitate`` mode, the default) or frozen
-(``perform`` mode, `TEACHER_MODES`). A generation's sequence *survives intact* when its learner's networks after the
-pass equal the ones predicted for the original sequence (`observed_pass.predicted`).
+(``perform`` mode, `TEACHER_MODES`). A generation's sequence *survives intact* when its
+learner's networks after the pass equal the ones predicted for the original sequence
+(`observed_pass.predicted`).
 
 Model choices: the copied teacher keeps the exploration the learner had (its Policy was
 learned with it); generation 1 of seed s is the case C run of seed s, generation k > 1

@@ -51,7 +51,7 @@ def add_learning_flags(p):
 
 
 def add_vision_flags(p):
-  """Adds the vision flags, --occlusion and --distance-sense, to parser `p`
+  """Adds the vision flags, --occlusion, --distance-sense and --closest, to parser `p`
   (experiment.Settings' defaults; also the diagnostics')."""
   p.add_argument('--occlusion', action=argparse.BooleanOptionalAction,
                  default=experiment.Settings.occlusion,
@@ -61,13 +61,18 @@ def add_vision_flags(p):
                  choices=layout_lib.DISTANCE_SENSES,
                  help="how vision reads distance: linear in the gap over the sensor's "
                       "range, or from the object's apparent size (default %(default)s)")
+  p.add_argument('--closest', default=experiment.Settings.closest,
+                 choices=layout_lib.CLOSEST,
+                 help='what a colour\'s two sensor pairs read: the closest object of the '
+                      'colour in each half of the field, or the one closest in the whole '
+                      'field, on its side\'s pair (default %(default)s)')
 
 
 def learning_and_vision(args):
   """The experiment.Settings keywords of the learning and vision flags in `args`."""
   return dict(turn_saturation=args.turn_saturation, bilateral=args.bilateral,
               value_gated=args.value_gated, occlusion=args.occlusion,
-              distance_sense=args.distance_sense)
+              distance_sense=args.distance_sense, closest=args.closest)
 
 
 def _positive(name, minimum=1):

@@ -132,6 +132,8 @@ class Settings:
   occlusion: bool = False
   #: How vision reads distance (layout.DISTANCE_SENSES).
   distance_sense: str = 'linear'
+  #: Which closest object a vision sensor pair reads (layout.CLOSEST).
+  closest: str = 'each-half'
   #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
   conjunctive: str = 'none'
   physics_params: PhysicsParams = PhysicsParams()
@@ -185,7 +187,8 @@ def scene_layout(settings, n_agents):
                                **ARENAS[settings.arena],
                                follow_distance=follow, felt_walls=settings.felt_walls,
                                occlusion=settings.occlusion,
-                               distance_sense=settings.distance_sense)
+                               distance_sense=settings.distance_sense,
+                               closest=settings.closest)
   if settings.scenario == 'stray-green':
     brown = next(g for g in lay.groups if g.colour == 'brown').positions[0]
     stray = layout_lib.DiscGroup('material', colour='green',

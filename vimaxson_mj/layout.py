@@ -28,6 +28,9 @@ FELT_WALLS = ('reach', 'immovable')
 #: How vision reads distance (`Layout.distance_sense`, `senses`): linear in the gap over
 #: the sensor range, or from the object's apparent (angular) size.
 DISTANCE_SENSES = ('linear', 'apparent-size')
+#: What a vision sensor pair reads (`Layout.closest`, `senses.vision`): the closest object
+#: of its colour in its own half of the field, or the closest in the whole field.
+CLOSEST = ('each-half', 'whole-field')
 #: Discs per square metre of a hexagonal packing, times the disc radius squared.
 HEX_DENSITY = 1 / (2 * np.sqrt(3))
 
@@ -129,6 +132,8 @@ class Layout:
   occlusion: bool = False
   #: How vision reads distance: one of DISTANCE_SENSES.
   distance_sense: str = 'linear'
+  #: Which closest object the vision sensors read: one of CLOSEST.
+  closest: str = 'each-half'
 
   def __post_init__(self):
     object.__setattr__(self, 'palette', vocabulary.check_palette(self.palette))
@@ -147,6 +152,8 @@ class Layout:
     if self.distance_sense not in DISTANCE_SENSES:
       raise ValueError(f'unknown distance_sense {self.distance_sense!r}: valid values are '
                        f'{list(DISTANCE_SENSES)}')
+    if self.closest not in CLOSEST:
+      raise ValueError(f'unknown closest {self.closest!r}: valid values are {list(CLOSEST)}')
     for group in self.groups:
       group.check(self.palette)
     if not any(g.count for g in self.groups):

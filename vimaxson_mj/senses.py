@@ -11,7 +11,9 @@ whose centre lies at bearing b (radians, counter-clockwise from the heading, wra
   angular size over its angular size at contact (`apparent_size`);
 * ``angle = 1 - |b| / (pi/2)`` (1 dead ahead, 0 at 90 degrees to the side);
 * each of the four sensors of a sense type reads the *closest* object of that type in its
-  half (both 0 when the half holds none). Sensors are ordered type-major, ``DL, AL, DR,
+  half (both 0 when the half holds none); or, with ``Layout.closest='whole-field'``, the
+  four read the one closest object of that type in the whole field, on the pair of its
+  side, the other pair reading 0 (`vision`'s `per_half`). Sensors are ordered type-major, ``DL, AL, DR,
   AR`` (``RDL, RAL, RDR, RAR`` for red), as ``Vocabulary.vision_sensors``;
 * with occlusion on (`Layout.occlusion`), an object is not seen when the ray from the
   agent's centre to its centre passes through a nearer object (a disc or another agent;
@@ -96,7 +98,7 @@ def apparent_size(distance, radius, contact, sensor_range):
   return activation
 
 
-def vision(gap, bearing, seen, types, n_types, distance_activation):
+def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=True):
   """The bilateral vision sensors of every agent.
 
   Args:
@@ -108,6 +110,8 @@ def vision(gap, bearing, seen, types, n_types, distance_activation):
     n_types: number of sense types T.
     distance_activation: (A, M) each object's distance activation (`linear_distance`
       or `apparent_size`); a sensor reads that of the closest object (smallest gap).
+    per_half: the closest object of each type in each half (True), or the closest in the
+      whole field, read on its own side's pair (False).
 
   Returns:
     (A, 4 * T) activations, type-major in DL, AL, DR, AR order.
@@ -116,10 +120,15 @@ def vision(gap, bearing, seen, types, n_types, distance_activation):
   agent, obj = np.nonzero(seen)
   # One bin per (agent, type, side); side 0 = left (bearing > 0), 1 = right.
   b = bearing[agent, obj]
-  bins = (agent * n_types + types[obj]) * 2 + (b <= 0)
+  side = b <= 0
+  bins = (agent * n_types + types[obj]) * 2 + side
   g = gap[agent, obj]
   closest = np.full(n_bins, np.inf)
   np.minimum.at(closest, bins, g)
+  if not per_half:
+    # Each (agent, type)'s closest over both halves; only it keeps its bin.
+    both = np.minimum(closest[0::2], closest[1::2])
+    closest[0::2] = closest[1::2] = both
   winner = g == closest[bins]
   # The activations of each bin's closest (of equally close ones, the last); a bin of
   # none reads 0 and 0.

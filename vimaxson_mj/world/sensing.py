@@ -45,6 +45,7 @@ class Sensing:
     self._feel_immovable = layout.felt_walls == 'immovable'
     self._occlusion = layout.occlusion
     self._apparent_size = layout.distance_sense == 'apparent-size'
+    self._per_half = layout.closest == 'each-half'
     self._drive_force = drive_force
     self._range = layout.range
     self._n_interactions = len(layout.vocabulary.interactions)
@@ -89,7 +90,8 @@ class Sensing:
                                             self._gap_offset, self._range)
     else:
       activation = senses_lib.linear_distance(gap, self._range)
-    vision = senses_lib.vision(gap, bearing, seen, s.types, self._n_types, activation)
+    vision = senses_lib.vision(gap, bearing, seen, s.types, self._n_types, activation,
+                               self._per_half)
     if self._sensor_noise:
       vision += self._sensor_noise * noise.standard_normal(vision.shape)
       np.clip(vision, 0.0, 1.0, out=vision)

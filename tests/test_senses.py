@@ -135,3 +135,20 @@ def test_apparent_size_falls_steeply_near_and_slowly_far():
 def test_bad_distance_sense_is_refused():
   with pytest.raises(ValueError, match="unknown distance_sense 'sonar'"):
     small_layout(distance_sense='sonar')
+
+
+@pytest.mark.parametrize('closest', ['each-half', 'whole-field'])
+def test_whole_field_reads_only_the_one_closest_disc(make_scene, closest):
+  s = _scene_with(make_scene, closest=closest)
+  near, far = _red(s)
+  _place_polar(s, near, -25, 0.3)
+  _place_polar(s, far, 20, 0.7)       # the other half, further
+  got = _sensors(s, 'red')
+  np.testing.assert_allclose(got[2:], _expected(s, -25, 0.3), atol=1e-6)
+  want_left = _expected(s, 20, 0.7) if closest == 'each-half' else (0, 0)
+  np.testing.assert_allclose(got[:2], want_left, atol=1e-6)
+
+
+def test_bad_closest_is_refused():
+  with pytest.raises(ValueError, match="unknown closest 'nearest'"):
+    small_layout(closest='nearest')

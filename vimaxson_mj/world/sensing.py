@@ -82,7 +82,7 @@ class Sensing:
     heading = self._binding.agent_axes(physics)[:, 0:4:3]           # (A, 2) cos, sin
     distance, bearing = senses_lib.relative_geometry(xy[nd:], heading, xy)
     gap = distance - self._gap_offset
-    seen, in_view = self._visibility(bearing)
+    seen, in_view = self._visibility(bearing, gap)
     if self._occlusion:
       seen &= ~senses_lib.occluded(distance, bearing, self._objects.radius, seen)
     if self._apparent_size:
@@ -130,12 +130,14 @@ class Sensing:
     walls[b.collision_geoms[stuck]] = True
     return walls
 
-  def _visibility(self, bearing):
+  def _visibility(self, bearing, gap):
     """(A, M) bool each: what each agent's vision sees, and what is in its view.
 
     Vision sees what lies in the field of view, but not the agent itself, the disc it
-    holds or an inactive agent; "in view" (for others' events and emotes) includes the
-    agent itself and the disc it holds.
+    holds, an inactive agent, nor a disc another agent holds while it passes over the
+    agent (a held disc is lifted clear of agents, `grasp`; overlapping the body, it is
+    above the eyes); "in view" (for others' events and emotes) includes the agent itself
+    and the disc it holds.
     """
     s, nd = self._state, self._objects.n_discs
     in_view = senses_lib.in_field_of_view(bearing)                  # (A, M)
@@ -143,9 +145,11 @@ class Sensing:
     if not s.active.all():
       seen[:, nd:] &= s.active[None, :]
       in_view[:, nd:] &= s.active[None, :]
-    for agent, disc in enumerate(s.held.tolist()):
-      if disc >= 0:
-        seen[agent, disc] = False
+    held = [disc for disc in s.held.tolist() if disc >= 0]
+    if held:
+      seen[:, held] &= gap[:, held] >= 0.0
+      holders = np.flatnonzero(s.held >= 0)
+      seen[holders, s.held[holders]] = False
     in_view |= self._is_self
     return seen, in_view
 

@@ -152,3 +152,21 @@ def test_whole_field_reads_only_the_one_closest_disc(make_scene, closest):
 def test_bad_closest_is_refused():
   with pytest.raises(ValueError, match="unknown closest 'nearest'"):
     small_layout(closest='nearest')
+
+
+@pytest.mark.parametrize('below,seen', [(0.35, True), (0.15, False)])
+def test_a_disc_another_agent_carries_over_the_body_is_not_seen(make_scene, below, seen):
+  from world_scenes import touch
+  s = make_scene(small_layout(n_agents=2))
+  s.park_all()
+  s.place_agent(1, 0.6, 0.0, np.pi)          # facing west
+  red = _red(s)[0]
+  s.place_agent(0, -1.0, -1.0, np.pi)        # out of the way while agent 1 picks up
+  touch(s, red, agent=1)
+  s.step(s.action(), s.action(pick_up=1))
+  held = s.world.positions(s.physics)[red]
+  # Agent 0 faces north below the held disc: overlapped by it (lifted over the body, above
+  # the eyes) or clear of it.
+  s.place_agent(0, held[0], held[1] - below, np.pi / 2)
+  red_vision = s.step().observation[0]['vision'][s.vocabulary.vision_slice('red')]
+  assert (red_vision.max() > 0) == seen, red_vision

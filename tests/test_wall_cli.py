@@ -37,6 +37,7 @@ def _error(capsys, argv):
     (['--json', '/no/such/dir/r.json'], 'does not exist'),
     (['--scenario', 'chaos'], "invalid choice: 'chaos'"),
     (['--distance-sense', 'sonar'], "invalid choice: 'sonar'"),
+    (['--closest', 'nearest'], "invalid choice: 'nearest'"),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
   assert message in _error(capsys, argv)
@@ -62,6 +63,9 @@ def test_defaults_are_case_b_seed_0():
   assert vision.occlusion and vision.distance_sense == 'apparent-size'
   layout = experiment.scene_layout(vision, 2)
   assert layout.occlusion and layout.distance_sense == 'apparent-size'
+  assert args.settings.closest == 'each-half'
+  whole = wall.parse_args(['--closest', 'whole-field']).settings
+  assert experiment.scene_layout(whole, 2).closest == 'whole-field'
 
 
 @pytest.mark.parametrize('case', ['A', 'B', 'C'])

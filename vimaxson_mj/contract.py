@@ -30,7 +30,8 @@ key                                                 shape         meaning
                                                                   closest object per half; type
                                                                   ``agent`` sees other agents.
                                                                   Options (Layout): occlusion,
-                                                                  distance_sense 'apparent-size'
+                                                                  distance_sense 'apparent-size',
+                                                                  closest 'whole-field'
                                                                   (`senses`).
 ``touching``                                        (T,)          1 per type the body touches
                                                                   (a held disc does not count)

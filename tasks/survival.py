@@ -36,6 +36,7 @@ from vimaxson_mj import outputs
 from vimaxson_mj import stats
 from vimaxson_mj import survival
 from vimaxson_mj import vicarious_experiment
+from vimaxson_mj.brain import adapter as brain_adapter
 from tasks import wall as wall_cli
 
 EXPERIMENTS = ('vicarious', 'build', 'interrupted')
@@ -66,8 +67,9 @@ DEFAULTS = {
     # The build's agents cross the arena for food and water, their wall in the way: the
     # body feels the discs it cannot push as walls (measured both ways, README "Survival").
     'build': dict(arena=experiment.Settings.arena, max_steps=experiment.Settings.max_steps,
-                  felt_walls='immovable'),
-    # (The build keeps the learning it was measured with: experiment.PREVIOUS_LEARNING.)
+                  felt_walls='immovable', closest=experiment.Settings.closest,
+                  # The build keeps the learning it was measured with.
+                  **experiment.PREVIOUS_LEARNING),
     'interrupted': dict(arena=interrupted_experiment.Settings.arena,
                         max_steps=interrupted_experiment.Settings.max_steps,
                         n_red=interrupted_experiment.Settings.n_red),
@@ -123,6 +125,15 @@ def build_parser():
   p.add_argument('--felt-walls', default=None, choices=layout_lib.FELT_WALLS,
                  help='build: what the body feels as a wall, the reach walls only or also '
                       f'the discs it cannot push (default {DEFAULTS["build"]["felt_walls"]})')
+  p.add_argument('--bilateral', action=argparse.BooleanOptionalAction, default=None,
+                 help="build: the learner's Policy learns each change for the mirror image "
+                      'too (default: off, as the build was measured)')
+  p.add_argument('--turn-saturation', default=None, choices=brain_adapter.SATURATIONS,
+                 help='build: turn activations above 1 clipped each or scaled by the larger '
+                      f'(default {DEFAULTS["build"]["turn_saturation"]}, as measured)')
+  p.add_argument('--closest', default=None, choices=layout_lib.CLOSEST,
+                 help="build: what a colour's sensor pairs read, the closest object in each "
+                      f'half or in the whole field (default {DEFAULTS["build"]["closest"]})')
   p.add_argument('--value-gated', action='store_true',
                  help="build: the learner's goals steer only by the sensors they value, "
                       'not by the random start of the others (default: off)')
@@ -154,9 +165,10 @@ def parse_args(argv=None):
       outputs.check(args.json, '--json')
     outputs.distinct({'--render': args.render, '--json': args.json})
     rates = dict(hunger_rate=args.hunger_rate, thirst_rate=args.thirst_rate)
-    if args.felt_walls is not None and args.experiment != 'build':
-      raise ValueError(f'--felt-walls is a build option; the {args.experiment} experiment '
-                       'keeps the reach walls')
+    for flag in ('felt_walls', 'bilateral', 'turn_saturation', 'closest'):
+      if getattr(args, flag) is not None and args.experiment != 'build':
+        raise ValueError(f'--{flag.replace("_", "-")} is a build option; the '
+                         f'{args.experiment} experiment keeps what it was measured with')
     if args.value_gated and args.experiment != 'build':
       raise ValueError(f'--value-gated is a build option; the {args.experiment} experiment '
                        "keeps the paper's forward pass")
@@ -181,7 +193,9 @@ def parse_args(argv=None):
                                           n_red=args.n_red, felt_walls=args.felt_walls,
                                           drives=drives.DriveParams(**rates),
                                           value_gated=args.value_gated,
-                                          **experiment.PREVIOUS_LEARNING)
+                                          bilateral=args.bilateral,
+                                          turn_saturation=args.turn_saturation,
+                                          closest=args.closest)
   except ValueError as e:
     parser.error(str(e))
   args.seeds = list(range(args.seed, args.seed + args.runs))

@@ -34,6 +34,9 @@ from vimaxson_mj import vicarious_experiment
     (['--experiment', 'vicarious', '--felt-walls', 'reach'], '--felt-walls is a build option'),
     (['--experiment', 'build', '--felt-walls', 'glass'], "invalid choice: 'glass'"),
     (['--experiment', 'interrupted', '--value-gated'], '--value-gated is a build option'),
+    (['--experiment', 'vicarious', '--closest', 'whole-field'], '--closest is a build option'),
+    (['--experiment', 'interrupted', '--bilateral'], '--bilateral is a build option'),
+    (['--experiment', 'build', '--closest', 'nearest'], "invalid choice: 'nearest'"),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
   with pytest.raises(SystemExit) as e:
@@ -121,3 +124,12 @@ def test_the_survival_walls_keep_the_learning_they_were_measured_with():
   wall = survival_cli.parse_args(['--experiment', 'interrupted']).settings.wall_settings()
   for settings in (build, wall):
     assert not settings.bilateral and settings.turn_saturation == 'clip'
+
+
+def test_the_build_keeps_the_learning_it_was_measured_with_unless_asked():
+  kept = survival_cli.parse_args(['--experiment', 'build']).settings
+  assert (kept.bilateral, kept.turn_saturation, kept.closest) == (False, 'clip', 'each-half')
+  asked = survival_cli.parse_args(['--experiment', 'build', '--bilateral', '--turn-saturation',
+                                   'scale', '--closest', 'whole-field']).settings
+  assert (asked.bilateral, asked.turn_saturation, asked.closest) == (True, 'scale',
+                                                                     'whole-field')

@@ -140,14 +140,12 @@ def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=Tru
 
 def contact_matrix(contact_geoms, geom_object, n_objects):
   """(M, M) bool: which objects touch, from the (ncon, 2) geom ids of the contacts."""
-  touching = np.zeros((n_objects, n_objects), dtype=bool)
+  # One row and column more, for the geoms of no object: `geom_object`'s -1 indexes them.
+  touching = np.zeros((n_objects + 1, n_objects + 1), dtype=bool)
   if len(contact_geoms):
-    objects = geom_object[contact_geoms]
-    keep = (objects[:, 0] >= 0) & (objects[:, 1] >= 0)
-    a, b = objects[keep, 0], objects[keep, 1]
-    touching[a, b] = True
-    touching[b, a] = True
-  return touching
+    a, b = geom_object[contact_geoms].T
+    touching[a, b] = touching[b, a] = True
+  return touching[:n_objects, :n_objects]
 
 
 def touching_wall(contact_geoms, contact_xy, geom_object, reach_geom, n_discs, agent_xy,
@@ -165,18 +163,16 @@ def touching_wall(contact_geoms, contact_xy, geom_object, reach_geom, n_discs, a
   out = np.zeros((len(agent_xy), 2))
   if not len(contact_geoms):
     return out
-  wall = reach_geom[contact_geoms]
-  if not wall.any():
+  # Each slot's agent (object index past the discs) where the other slot is a wall.
+  agent = np.where(reach_geom[contact_geoms][:, ::-1], geom_object[contact_geoms] - n_discs,
+                   -1)
+  contact, slot = np.nonzero(agent >= 0)
+  if not contact.size:
     return out
-  obj = geom_object[contact_geoms]
-  # A contact of an agent's body (in either slot) with a reach wall (in the other).
-  agent = np.where(wall[:, 1], obj[:, 0], np.where(wall[:, 0], obj[:, 1], -1)) - n_discs
-  keep = np.flatnonzero(agent >= 0)
-  if not keep.size:
-    return out
-  a = agent[keep]
-  offset = contact_xy[keep] - agent_xy[a]
-  b = _bearing(offset[:, 0], offset[:, 1], heading_cos_sin[a, 0], heading_cos_sin[a, 1])
+  a = agent[contact, slot]
+  offset = contact_xy[contact] - agent_xy[a]
+  c, s = heading_cos_sin[a].T
+  b = _bearing(offset[:, 0], offset[:, 1], c, s)
   front = np.abs(b) <= WALL_FRONT
   out[a[front], (b[front] <= 0).astype(int)] = 1.0
   return out
@@ -194,14 +190,13 @@ def tactile(touch, n_discs, held, types, onehot):
   """
   n_agents, n_types = len(held), onehot.shape[1]
   rows = touch[n_discs:n_discs + n_agents].astype(float)           # (A, M)
-  holders = np.flatnonzero(held >= 0)
   holding = np.zeros((n_agents, n_types))
   carry_bump = np.zeros((n_agents, n_types))
-  if holders.size:
-    discs = held[holders]
-    rows[holders, discs] = 0.0                                     # a held disc is not touched
-    holding[holders, types[discs]] = 1.0
-    bump = touch[discs].astype(float)
-    bump[np.arange(holders.size), n_discs + holders] = 0.0         # nor is its holder bumped
-    carry_bump[holders] = np.minimum(bump @ onehot, 1.0)
+  for agent, disc in enumerate(held.tolist()):
+    if disc >= 0:
+      rows[agent, disc] = 0.0                                      # a held disc is not touched
+      holding[agent, types[disc]] = 1.0
+      bump = touch[disc].astype(float)
+      bump[n_discs + agent] = 0.0                                  # nor is its holder bumped
+      carry_bump[agent] = np.minimum(bump @ onehot, 1.0)
   return np.minimum(rows @ onehot, 1.0), holding, carry_bump

@@ -145,11 +145,10 @@ class Sensing:
     if not s.active.all():
       seen[:, nd:] &= s.active[None, :]
       in_view[:, nd:] &= s.active[None, :]
-    held = [disc for disc in s.held.tolist() if disc >= 0]
-    if held:
-      seen[:, held] &= gap[:, held] >= 0.0
-      holders = np.flatnonzero(s.held >= 0)
-      seen[holders, s.held[holders]] = False
+    for holder, disc in enumerate(s.held.tolist()):
+      if disc >= 0:
+        seen[:, disc] &= gap[:, disc] >= 0.0
+        seen[holder, disc] = False
     in_view |= self._is_self
     return seen, in_view
 

@@ -80,3 +80,17 @@ def test_a_conjunctive_learner_learns_the_conjunctive_figure7_in_one_pass():
                           ('Holding_Green', 'Drop'), ('Touching_Red', 'Pick_Up')]
   rows = {r for r, _, _ in run.learner.networks.sequence.nonzero()}
   assert rows == {'Null', 'Holding_Red', 'Holding_Brown', 'Carry_Bump_Green_Holding_Brown'}
+
+
+@pytest.mark.parametrize('closest', ['each-half', 'whole-field'])
+def test_seeing_two_discs_at_once_raises_the_crossed_distance_weights(closest):
+  """README "Vision: the closest in each half": a learner that sees the closest green disc
+  in each half (the default) is credited for a disc on the other side whenever a turn
+  carries it forward, so its crossed distance weight GDR->TL rises with GDL->TL; one
+  that sees the one closest disc in the whole field keeps it near its random start."""
+  run = experiment.Run('C', 0, dataclasses.replace(SMALL, closest=closest))
+  assert run.run().steps is not None                   # seed 0 completes the small wall
+  w = run.learner.figure8(experiment.goal_valuing(run.learner, 'green'), 'green')
+  same_side, crossed = w[1], w[3]                      # GDL->TL, GDR->TL
+  assert same_side > 0.6, w
+  assert (crossed > 0.6) if closest == 'each-half' else (crossed < 0.3), w

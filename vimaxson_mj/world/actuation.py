@@ -85,9 +85,10 @@ class Actuation:
       speed = speed * (1 + self._actuator_noise * noise.standard_normal(self._n_agents))
       yaw_rate = yaw_rate * (1 + self._actuator_noise
                              * noise.standard_normal(self._n_agents))
-    physics.data.ctrl[binding.thrust] = speed
-    physics.data.ctrl[binding.yaw] = yaw_rate
-    physics.data.ctrl[binding.grip] = 0.0
+    ctrl = physics.data.ctrl
+    ctrl[binding.thrust] = speed
+    ctrl[binding.yaw] = yaw_rate
+    ctrl[binding.grip] = 0.0
 
   def impose(self, physics, binding, n_discs, held, active):
     """In 'ideal' mode, imposes each free agent's commanded velocity exactly.

@@ -100,10 +100,9 @@ class World:
     current = self.senses(physics)
     self.state.begin_step()
     self.actuation.command(physics, self.binding, actions, self._noise)
-    triggers = self.actuation.triggers(actions)
-    for a in range(self.n_agents):
-      if triggers[a].any():
-        self._interactions.perform(physics, a, triggers[a], current, random_state)
+    for a, triggers in enumerate(self.actuation.triggers(actions).tolist()):
+      if any(triggers):
+        self._interactions.perform(physics, a, triggers, current, random_state)
     self._grasps.centre(physics, self.held)
     drives_lib.drift(self.drives, self.drive_params, current.touching[:, self._sharp])
     self.state.step_count += 1

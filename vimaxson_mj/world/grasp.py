@@ -72,7 +72,7 @@ class Grasps:
       angle = np.arctan2(y, x)
       if angle == 0.0:
         continue
-      step = np.clip(-angle, -self._swing, self._swing)
+      step = min(max(-angle, -self._swing), self._swing)
       c, s = np.cos(step), np.sin(step)
       physics.model.eq_data[eq, 3:5] = (c * x - s * y, s * x + c * y)
 

@@ -21,6 +21,11 @@ def links(xy, radius, tolerance=JOIN_TOLERANCE):
   radius = np.asarray(radius, dtype=float)
   if radius.shape != (len(xy),):
     radius = np.broadcast_to(radius, (len(xy),))
+  return _links(xy, radius, tolerance)
+
+
+def _links(xy, radius, tolerance):
+  """`links` of (K, 2) float `xy` and (K,) float `radius`, unchecked."""
   offset = xy[:, None] - xy[None]
   # np.linalg.norm(offset, axis=-1), as it computes it, without its checks.
   distance = np.sqrt(np.add.reduce(offset * offset, axis=-1))
@@ -123,8 +128,8 @@ def wall_nodes(candidates, ends):
 
 def node_links(nodes, xy, radius, tolerance=JOIN_TOLERANCE):
   """`links` of the discs `nodes`, the discs being at (M, 2) `xy` with (M,) `radius`."""
-  return links(np.asarray(xy, dtype=float)[nodes], np.asarray(radius, dtype=float)[nodes],
-               tolerance)
+  return _links(np.asarray(xy, dtype=float)[nodes], np.asarray(radius, dtype=float)[nodes],
+                tolerance)
 
 
 class Walls:
@@ -139,10 +144,14 @@ class Walls:
     nodes = wall_nodes(candidates, ends)
     linked = node_links(nodes, xy, radius, self._tolerance)
     last = self._last
-    if (last is None or last._nodes.shape != nodes.shape or (last._nodes != nodes).any()
-        or (last._linked != linked).any()):
+    if last is None or not (_same(last._nodes, nodes) and _same(last._linked, linked)):
       self._last = Wall.of_links(nodes, linked)
     return self._last
+
+
+def _same(a, b):
+  """Whether int or bool arrays `a` and `b` hold the same values in the same shape."""
+  return a.shape == b.shape and a.tobytes() == b.tobytes()
 
 
 def offsets(xy, ends_xy):

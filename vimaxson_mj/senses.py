@@ -78,7 +78,8 @@ def occluded(distance, bearing, radius, occluder):
 
 def linear_distance(gap, sensor_range):
   """Distance activations ``clip(1 - gap / range, 0, 1)`` of surface gaps (any shape)."""
-  return np.clip(1.0 - gap / sensor_range, 0.0, 1.0)
+  # np.minimum and np.maximum, not np.clip, whose wrapper costs more than both ufuncs.
+  return np.minimum(np.maximum(1.0 - gap / sensor_range, 0.0), 1.0)
 
 
 def apparent_size(distance, radius, contact, sensor_range):
@@ -118,11 +119,9 @@ def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=Tru
   """
   n_bins = gap.shape[0] * n_types * 2
   agent, obj = np.nonzero(seen)
+  b, g = bearing[seen], gap[seen]                 # in the order of `agent`, `obj`
   # One bin per (agent, type, side); side 0 = left (bearing > 0), 1 = right.
-  b = bearing[agent, obj]
-  side = b <= 0
-  bins = (agent * n_types + types[obj]) * 2 + side
-  g = gap[agent, obj]
+  bins = (agent * n_types + types[obj]) * 2 + (b <= 0)
   closest = np.full(n_bins, np.inf)
   np.minimum.at(closest, bins, g)
   if not per_half:
@@ -132,9 +131,10 @@ def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=Tru
   winner = g == closest[bins]
   # The activations of each bin's closest (of equally close ones, the last); a bin of
   # none reads 0 and 0.
+  at = bins[winner]
   out = np.zeros((n_bins, 2))
-  out[bins[winner], 0] = distance_activation[agent[winner], obj[winner]]
-  out[bins[winner], 1] = np.maximum(1.0 - np.abs(b[winner]) / HALF_FIELD, 0.0)
+  out[at, 0] = distance_activation[seen][winner]
+  out[at, 1] = np.maximum(1.0 - np.abs(b[winner]) / HALF_FIELD, 0.0)
   return out.reshape(gap.shape[0], 4 * n_types)
 
 

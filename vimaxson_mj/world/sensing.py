@@ -61,7 +61,7 @@ class Sensing:
 
   def invalidate(self):
     """Forgets the cached senses: the state changed within a control step."""
-    self._cache_key = None
+    self._cache_step = self._cache_time = None
     self._cache = None
 
   def senses(self, physics, noise):
@@ -69,10 +69,10 @@ class Sensing:
 
     `noise`: a numpy Generator for the sensor noise (drawn only when it is on).
     """
-    key = (self._state.step_count, physics.data.time)
-    if self._cache_key != key:
+    step, time = self._state.step_count, physics.data.time
+    if self._cache_time != time or self._cache_step != step:
       self._cache = self._compute(physics, noise)
-      self._cache_key = key
+      self._cache_step, self._cache_time = step, time
     return self._cache
 
   def _compute(self, physics, noise):

@@ -1,6 +1,7 @@
 """Builds a DiscoTech scene from a layout: arena, agents, discs, grasp welds, world state."""
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -118,3 +119,7 @@ class _Bounded(observable.Generic):
   @property
   def array_spec(self):
     return self._spec
+
+  def _callable(self, physics):
+    """The raw callable bound to `physics` (Generic's lambda costs a frame more a read)."""
+    return functools.partial(self._raw_callable, physics)

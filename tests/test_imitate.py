@@ -108,6 +108,19 @@ def test_bad_sequence_files_are_named(tmp_path, old, new, named):
   assert named in str(e.value)
 
 
+def test_the_settings_of_the_layout_reach_the_scene(tmp_path):
+  # What the body feels and how it sees are Settings fields the sequence's own layout
+  # must carry, not drop.
+  text = FETCH_TEXT.replace('max_steps = 30000', 'max_steps = 30000\nclosest = "whole-field"'
+                            '\nocclusion = true\nfelt_walls = "immovable"', 1)
+  _, load = _load(tmp_path, text)
+  lay = load().layout(2)
+  assert (lay.closest, lay.occlusion, lay.felt_walls) == ('whole-field', True, 'immovable')
+  default = sequence_spec.load(FETCH).layout(2)
+  assert (default.closest, default.occlusion, default.felt_walls) == ('each-half', False,
+                                                                       'reach')
+
+
 def test_malformed_toml_is_named(tmp_path):
   path, load = _load(tmp_path, FETCH_TEXT.replace('count = 5', 'count = = 5'))
   with pytest.raises(ValueError, match=f'{path}: not valid TOML'):

@@ -180,15 +180,18 @@ class Settings:
                        f'per wall disc + 4; set n_red to choose): {e}') from None
 
 
+def layout_settings(settings):
+  """The `layout.Layout` keywords `settings` decides: what the body feels and how it sees."""
+  return dict(felt_walls=settings.felt_walls, occlusion=settings.occlusion,
+              distance_sense=settings.distance_sense, closest=settings.closest)
+
+
 def scene_layout(settings, n_agents):
   """The wall layout of `settings`; 'stray-green' adds a green disc before brown."""
   follow = LEARNER_START_BEHIND if n_agents > 1 else None
   lay = layout_lib.wall_layout(n_red=settings.n_red, n_agents=n_agents,
-                               **ARENAS[settings.arena],
-                               follow_distance=follow, felt_walls=settings.felt_walls,
-                               occlusion=settings.occlusion,
-                               distance_sense=settings.distance_sense,
-                               closest=settings.closest)
+                               **ARENAS[settings.arena], follow_distance=follow,
+                               **layout_settings(settings))
   if settings.scenario == 'stray-green':
     brown = next(g for g in lay.groups if g.colour == 'brown').positions[0]
     stray = layout_lib.DiscGroup('material', colour='green',

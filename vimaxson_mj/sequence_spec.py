@@ -88,7 +88,8 @@ class Spec:
         arena_half_size=self.arena.get('half_size', 2.0),
         agent_region=self.arena.get('agent_region'),
         keep_out=self.arena.get('keep_out', ()),
-        follow_distance=experiment.LEARNER_START_BEHIND if n_agents > 1 else None)
+        follow_distance=experiment.LEARNER_START_BEHIND if n_agents > 1 else None,
+        **experiment.layout_settings(self.settings))
 
   def predicted(self, conjunctive=False):
     """The networks one pass should give the learner (`observed_pass.predicted`)."""

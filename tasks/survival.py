@@ -72,7 +72,10 @@ DEFAULTS = {
                   **experiment.PREVIOUS_LEARNING),
     'interrupted': dict(arena=interrupted_experiment.Settings.arena,
                         max_steps=interrupted_experiment.Settings.max_steps,
-                        n_red=interrupted_experiment.Settings.n_red),
+                        n_red=interrupted_experiment.Settings.n_red,
+                        bilateral=interrupted_experiment.Settings.bilateral,
+                        turn_saturation=interrupted_experiment.Settings.turn_saturation,
+                        closest=interrupted_experiment.Settings.closest),
 }
 
 
@@ -126,14 +129,16 @@ def build_parser():
                  help='build: what the body feels as a wall, the reach walls only or also '
                       f'the discs it cannot push (default {DEFAULTS["build"]["felt_walls"]})')
   p.add_argument('--bilateral', action=argparse.BooleanOptionalAction, default=None,
-                 help="build: the learner's Policy learns each change for the mirror image "
-                      'too (default: off, as the build was measured)')
+                 help="build, interrupted: the learner's Policy learns each change for the "
+                      'mirror image too (default: off, as both were measured)')
   p.add_argument('--turn-saturation', default=None, choices=brain_adapter.SATURATIONS,
-                 help='build: turn activations above 1 clipped each or scaled by the larger '
-                      f'(default {DEFAULTS["build"]["turn_saturation"]}, as measured)')
+                 help='build, interrupted: turn activations above 1 clipped each or scaled '
+                      f'by the larger (default {DEFAULTS["build"]["turn_saturation"]}, as '
+                      'measured)')
   p.add_argument('--closest', default=None, choices=layout_lib.CLOSEST,
-                 help="build: what a colour's sensor pairs read, the closest object in each "
-                      f'half or in the whole field (default {DEFAULTS["build"]["closest"]})')
+                 help="build, interrupted: what a colour's sensor pairs read, the closest "
+                      'object in each half or in the whole field (default '
+                      f'{DEFAULTS["build"]["closest"]})')
   p.add_argument('--value-gated', action='store_true',
                  help="build: the learner's goals steer only by the sensors they value, "
                       'not by the random start of the others (default: off)')
@@ -165,10 +170,14 @@ def parse_args(argv=None):
       outputs.check(args.json, '--json')
     outputs.distinct({'--render': args.render, '--json': args.json})
     rates = dict(hunger_rate=args.hunger_rate, thirst_rate=args.thirst_rate)
-    for flag in ('felt_walls', 'bilateral', 'turn_saturation', 'closest'):
-      if getattr(args, flag) is not None and args.experiment != 'build':
-        raise ValueError(f'--{flag.replace("_", "-")} is a build option; the '
-                         f'{args.experiment} experiment keeps what it was measured with')
+    for flag, experiments in (('felt_walls', ('build',)),
+                              ('bilateral', ('build', 'interrupted')),
+                              ('turn_saturation', ('build', 'interrupted')),
+                              ('closest', ('build', 'interrupted'))):
+      if getattr(args, flag) is not None and args.experiment not in experiments:
+        raise ValueError(f'--{flag.replace("_", "-")} is a {" and ".join(experiments)} '
+                         f'option; the {args.experiment} experiment keeps what it was '
+                         'measured with')
     if args.value_gated and args.experiment != 'build':
       raise ValueError(f'--value-gated is a build option; the {args.experiment} experiment '
                        "keeps the paper's forward pass")
@@ -186,7 +195,8 @@ def parse_args(argv=None):
       args.groups = list(interrupted_experiment.CONDITIONS)
       args.settings = interrupted_experiment.Settings(
           arena=args.arena, n_red=args.n_red, max_steps=args.max_steps,
-          learner_hunger=args.learner_hunger, **rates)
+          learner_hunger=args.learner_hunger, bilateral=args.bilateral,
+          turn_saturation=args.turn_saturation, closest=args.closest, **rates)
     else:
       args.groups = list(experiment.CASES)
       args.settings = experiment.Settings(max_steps=args.max_steps, arena=args.arena,

@@ -34,8 +34,10 @@ from vimaxson_mj import vicarious_experiment
     (['--experiment', 'vicarious', '--felt-walls', 'reach'], '--felt-walls is a build option'),
     (['--experiment', 'build', '--felt-walls', 'glass'], "invalid choice: 'glass'"),
     (['--experiment', 'interrupted', '--value-gated'], '--value-gated is a build option'),
-    (['--experiment', 'vicarious', '--closest', 'whole-field'], '--closest is a build option'),
-    (['--experiment', 'interrupted', '--bilateral'], '--bilateral is a build option'),
+    (['--experiment', 'vicarious', '--closest', 'whole-field'],
+     '--closest is a build and interrupted option'),
+    (['--experiment', 'vicarious', '--bilateral'], '--bilateral is a build and interrupted'),
+    (['--experiment', 'interrupted', '--felt-walls', 'reach'], '--felt-walls is a build option'),
     (['--experiment', 'build', '--closest', 'nearest'], "invalid choice: 'nearest'"),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
@@ -131,5 +133,15 @@ def test_the_build_keeps_the_learning_it_was_measured_with_unless_asked():
   assert (kept.bilateral, kept.turn_saturation, kept.closest) == (False, 'clip', 'each-half')
   asked = survival_cli.parse_args(['--experiment', 'build', '--bilateral', '--turn-saturation',
                                    'scale', '--closest', 'whole-field']).settings
+  assert (asked.bilateral, asked.turn_saturation, asked.closest) == (True, 'scale',
+                                                                     'whole-field')
+
+
+def test_the_interrupted_experiment_takes_the_learning_and_vision_flags():
+  kept = survival_cli.parse_args(['--experiment', 'interrupted']).settings.wall_settings()
+  assert (kept.bilateral, kept.turn_saturation, kept.closest) == (False, 'clip', 'each-half')
+  asked = survival_cli.parse_args(['--experiment', 'interrupted', '--bilateral',
+                                   '--turn-saturation', 'scale', '--closest',
+                                   'whole-field']).settings.wall_settings()
   assert (asked.bilateral, asked.turn_saturation, asked.closest) == (True, 'scale',
                                                                      'whole-field')

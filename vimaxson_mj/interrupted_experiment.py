@@ -76,6 +76,11 @@ class Settings:
   hunger_rate: float = drives_lib.DriveParams.hunger_rate
   thirst_rate: float = drives_lib.DriveParams.thirst_rate
   forager: bool = True
+  #: The learning and vision of the wall run (experiment.Settings' fields); by default
+  #: those the experiment was measured with (experiment.PREVIOUS_LEARNING, each half).
+  bilateral: bool = experiment.PREVIOUS_LEARNING['bilateral']
+  turn_saturation: str = experiment.PREVIOUS_LEARNING['turn_saturation']
+  closest: str = experiment.Settings.closest
 
   def __post_init__(self):
     if not isinstance(self.forager, (bool, np.bool_)):
@@ -100,7 +105,8 @@ class Settings:
     """The `experiment.Settings` of the wall run (case B, drives on, no oracle)."""
     return experiment.Settings(arena=self.arena, n_red=self.n_red,
                                max_steps=self.max_steps, drives=self.drives(),
-                               **experiment.PREVIOUS_LEARNING)
+                               bilateral=self.bilateral,
+                               turn_saturation=self.turn_saturation, closest=self.closest)
 
 
 def give_foraging(learner):

@@ -13,8 +13,9 @@ whose centre lies at bearing b (radians, counter-clockwise from the heading, wra
 * each of the four sensors of a sense type reads the *closest* object of that type in its
   half (both 0 when the half holds none); or, with ``Layout.closest='whole-field'``, the
   four read the one closest object of that type in the whole field, on the pair of its
-  side, the other pair reading 0 (`vision`'s `per_half`). Sensors are ordered type-major, ``DL, AL, DR,
-  AR`` (``RDL, RAL, RDR, RAR`` for red), as ``Vocabulary.vision_sensors``;
+  side, the other pair reading 0 (`vision`'s `per_half`; two exactly as close on either
+  side are both read). Sensors are ordered type-major, ``DL, AL, DR, AR`` (``RDL, RAL,
+  RDR, RAR`` for red), as ``Vocabulary.vision_sensors``;
 * with occlusion on (`Layout.occlusion`), an object is not seen when the ray from the
   agent's centre to its centre passes through a nearer object (a disc or another agent;
   not the agent itself nor the disc it carries): the disc behind a wall's tip is hidden

@@ -68,6 +68,7 @@ DEFAULTS = {
     # body feels the discs it cannot push as walls (measured both ways, README "Survival").
     'build': dict(arena=experiment.Settings.arena, max_steps=experiment.Settings.max_steps,
                   felt_walls='immovable', closest=experiment.Settings.closest,
+                  value_gated=experiment.Settings.value_gated,
                   # The build keeps the learning it was measured with.
                   **experiment.PREVIOUS_LEARNING),
     'interrupted': dict(arena=interrupted_experiment.Settings.arena,
@@ -77,6 +78,12 @@ DEFAULTS = {
                         turn_saturation=interrupted_experiment.Settings.turn_saturation,
                         closest=interrupted_experiment.Settings.closest),
 }
+#: Flags that only some experiments take (None when not given): the others keep the
+#: settings they were measured with.
+SCOPED_FLAGS = {'felt_walls': ('build',), 'value_gated': ('build',),
+                'bilateral': ('build', 'interrupted'),
+                'turn_saturation': ('build', 'interrupted'),
+                'closest': ('build', 'interrupted')}
 
 
 def _rate(name):
@@ -139,7 +146,7 @@ def build_parser():
                  help="build, interrupted: what a colour's sensor pairs read, the closest "
                       'object in each half or in the whole field (default '
                       f'{DEFAULTS["build"]["closest"]})')
-  p.add_argument('--value-gated', action='store_true',
+  p.add_argument('--value-gated', action='store_true', default=None,
                  help="build: the learner's goals steer only by the sensors they value, "
                       'not by the random start of the others (default: off)')
   p.add_argument('--learner-hunger', type=_rate('--learner-hunger'),
@@ -170,17 +177,11 @@ def parse_args(argv=None):
       outputs.check(args.json, '--json')
     outputs.distinct({'--render': args.render, '--json': args.json})
     rates = dict(hunger_rate=args.hunger_rate, thirst_rate=args.thirst_rate)
-    for flag, experiments in (('felt_walls', ('build',)),
-                              ('bilateral', ('build', 'interrupted')),
-                              ('turn_saturation', ('build', 'interrupted')),
-                              ('closest', ('build', 'interrupted'))):
+    for flag, experiments in SCOPED_FLAGS.items():
       if getattr(args, flag) is not None and args.experiment not in experiments:
         raise ValueError(f'--{flag.replace("_", "-")} is a {" and ".join(experiments)} '
                          f'option; the {args.experiment} experiment keeps what it was '
                          'measured with')
-    if args.value_gated and args.experiment != 'build':
-      raise ValueError(f'--value-gated is a build option; the {args.experiment} experiment '
-                       "keeps the paper's forward pass")
     for name, value in DEFAULTS.get(args.experiment, {}).items():
       if getattr(args, name) is None:
         setattr(args, name, value)

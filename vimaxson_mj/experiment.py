@@ -149,7 +149,7 @@ class Settings:
     if self.max_steps < 1:
       raise ValueError(f'max_steps must be >= 1, got {self.max_steps}')
     brain.adapter.check_saturation(self.turn_saturation)
-    layout_lib.check_felt_walls(self.felt_walls)
+    layout_lib.check_choice('felt_walls', self.felt_walls, layout_lib.FELT_WALLS)
     derived = self.n_red is None and self.wall_length is not None
     if self.n_red is None:
       n_red = (WALL_RED if self.wall_length is None else 4 * self.wall_length + 4)

@@ -35,11 +35,10 @@ CLOSEST = ('each-half', 'whole-field')
 HEX_DENSITY = 1 / (2 * np.sqrt(3))
 
 
-def check_felt_walls(felt_walls):
-  """ValueError unless `felt_walls` is one of FELT_WALLS."""
-  if felt_walls not in FELT_WALLS:
-    raise ValueError(f'unknown felt_walls {felt_walls!r}: valid values are '
-                     f'{list(FELT_WALLS)}')
+def check_choice(name, value, choices):
+  """ValueError naming `name` unless `value` is one of `choices`."""
+  if value not in choices:
+    raise ValueError(f'unknown {name} {value!r}: valid values are {list(choices)}')
 
 
 def _plain_xy(value):
@@ -148,12 +147,9 @@ class Layout:
                        f'{self.follow_distance}')
     if self.sensor_range is not None and not self.sensor_range > 0:
       raise ValueError(f'sensor_range must be > 0, got {self.sensor_range}')
-    check_felt_walls(self.felt_walls)
-    if self.distance_sense not in DISTANCE_SENSES:
-      raise ValueError(f'unknown distance_sense {self.distance_sense!r}: valid values are '
-                       f'{list(DISTANCE_SENSES)}')
-    if self.closest not in CLOSEST:
-      raise ValueError(f'unknown closest {self.closest!r}: valid values are {list(CLOSEST)}')
+    check_choice('felt_walls', self.felt_walls, FELT_WALLS)
+    check_choice('distance_sense', self.distance_sense, DISTANCE_SENSES)
+    check_choice('closest', self.closest, CLOSEST)
     for group in self.groups:
       group.check(self.palette)
     if not any(g.count for g in self.groups):

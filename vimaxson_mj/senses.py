@@ -142,11 +142,11 @@ def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=Tru
 
 def contact_matrix(contact_object, n_objects):
   """(M, M) bool: which objects touch, from the (ncon, 2) objects of the contacts' geoms
-  (-1 for a geom of no object)."""
+  (-1 for a geom of no object; a list of pairs or an array)."""
   # One row and column more, for the geoms of no object: -1 indexes them.
   touching = np.zeros((n_objects + 1, n_objects + 1), dtype=bool)
   if len(contact_object):
-    a, b = contact_object.T
+    a, b = zip(*_as_list(contact_object))
     touching[a, b] = touching[b, a] = True
   return touching[:n_objects, :n_objects]
 
@@ -157,9 +157,10 @@ def touching_wall(contact_object, contact_wall, contact_xy, n_discs, agent_xy,
 
   Args:
     contact_object: (ncon, 2) object of each contact's geoms (-1 for a geom of no
-      object); objects are the discs, then the agents.
+      object; a list of pairs or an array); objects are the discs, then the agents.
     contact_wall: (ncon, 2) bool, whether each contact's geom is felt as a wall (a reach
-      wall, and with ``Layout.felt_walls='immovable'`` a disc an agent cannot push).
+      wall, and with ``Layout.felt_walls='immovable'`` a disc an agent cannot push; a
+      list of pairs or an array).
     contact_xy: (ncon, 2) the contacts' points.
     agent_xy, heading_cos_sin: (A, 2) each agent's position and heading cos, sin.
   """
@@ -167,7 +168,7 @@ def touching_wall(contact_object, contact_wall, contact_xy, n_discs, agent_xy,
   # The contacts of an agent (one slot) with a wall (the other slot): few, found in Python.
   contacts, agents = [], []
   for k, ((first, second), (first_wall, second_wall)) in enumerate(
-      zip(contact_object.tolist(), contact_wall.tolist())):
+      zip(_as_list(contact_object), _as_list(contact_wall))):
     if second_wall and first >= n_discs:
       contacts.append(k)
       agents.append(first - n_discs)
@@ -185,25 +186,44 @@ def touching_wall(contact_object, contact_wall, contact_xy, n_discs, agent_xy,
   return out
 
 
-def tactile(touch, n_discs, held, types, onehot):
+def _as_list(pairs):
+  """`pairs` as a list (an array's `tolist`)."""
+  return pairs if isinstance(pairs, list) else pairs.tolist()
+
+
+def tactile(contact_object, n_discs, held, types, n_types):
   """Touching, holding and carry-bump signals per agent, each (A, T).
 
   Args:
-    touch: (M, M) object contact matrix; objects are the discs then the agents.
+    contact_object: the (ncon, 2) objects of the contacts' geoms (-1 for a geom of no
+      object; a list of pairs or an array); objects are the discs then the agents.
     n_discs: how many of the objects are discs.
     held: (A,) index of the disc each agent holds, -1 for none.
     types: (M,) sense-type index of each object.
-    onehot: (M, T) float one-hot of `types`.
+    n_types: the number of sense types T.
+
+  An agent touches a type when its body touches an object of that type other than the
+  disc it holds; it is carry-bumped by a type when the disc it holds touches an object of
+  that type other than its holder: each 0 or 1, the contact matrix's rows times the types'
+  one-hot capped at 1, counted in Python over the few contacts.
   """
-  n_agents, n_types = len(held), onehot.shape[1]
-  rows = touch[n_discs:n_discs + n_agents].astype(float)           # (A, M)
-  holding = np.zeros((n_agents, n_types))
-  carry_bump = np.zeros((n_agents, n_types))
-  for agent, disc in enumerate(held.tolist()):
+  held, types = held.tolist(), types.tolist()
+  touching = [[0.0] * n_types for _ in held]
+  holding = [[0.0] * n_types for _ in held]
+  carry_bump = [[0.0] * n_types for _ in held]
+  holders = {}                                     # disc: the agents holding it
+  for agent, disc in enumerate(held):
     if disc >= 0:
-      rows[agent, disc] = 0.0                                      # a held disc is not touched
-      holding[agent, types[disc]] = 1.0
-      bump = touch[disc].astype(float)
-      bump[n_discs + agent] = 0.0                                  # nor is its holder bumped
-      carry_bump[agent] = np.minimum(bump @ onehot, 1.0)
-  return np.minimum(rows @ onehot, 1.0), holding, carry_bump
+      holding[agent][types[disc]] = 1.0
+      holders.setdefault(disc, []).append(agent)
+  for pair in _as_list(contact_object):
+    first, second = pair
+    if first < 0 or second < 0:
+      continue
+    for one, other in (pair, (second, first)):
+      if one >= n_discs and other != held[one - n_discs]:   # a held disc is not touched
+        touching[one - n_discs][types[other]] = 1.0
+      for agent in holders.get(one, ()):
+        if other != n_discs + agent:                         # nor is its holder bumped
+          carry_bump[agent][types[other]] = 1.0
+  return np.array(touching), np.array(holding), np.array(carry_bump)

@@ -31,6 +31,7 @@ class Binding:
     objects = discs + agents
     n_discs = len(discs)
     self.body_ids = _ids(bind, [e.body for e in objects])
+    self.agent_body_ids = self.body_ids[n_discs:]
     geom_ids = _ids(bind, [e.collision_geom for e in objects])
     self.geom_object = np.full(physics.model.ngeom, -1)
     self.geom_object[geom_ids] = np.arange(len(objects))
@@ -55,6 +56,9 @@ class Binding:
     model = physics.model
     self.reach_geom = np.zeros(model.ngeom, dtype=bool)
     self.reach_geom[[model.name2id(n, 'geom') for n in names.REACH_WALLS]] = True
+    # The same two maps as lists, for the few contacts read in Python each step.
+    self.geom_object_list = self.geom_object.tolist()
+    self.reach_geom_list = self.reach_geom.tolist()
     self.floor_damping = np.zeros((n_discs, 3))
     self.floor_friction = np.zeros((n_discs, 3))
     movable = np.flatnonzero([not d.fixed for d in discs])
@@ -63,11 +67,15 @@ class Binding:
 
   def positions(self, physics):
     """(M, 2) positions of every object, discs then agents."""
-    return physics.data.xpos[self.body_ids, :2]
+    return physics.data.xpos[:, :2].take(self.body_ids, axis=0)
 
   def agent_axes(self, physics):
     """(A, 9) orientation matrices of the agents (row-major; heading = columns 0, 3)."""
-    return physics.data.xmat[self.body_ids[len(self.disc_qpos):]]
+    return physics.data.xmat.take(self.agent_body_ids, axis=0)
+
+  def heading_cos_sin(self, physics):
+    """(A, 2) the cosine and sine of each agent's heading (its axes' columns 0 and 3)."""
+    return physics.data.xmat[:, 0:4:3].take(self.agent_body_ids, axis=0)
 
   def headings(self, physics):
     """(A,) headings of the agents in radians."""

@@ -51,12 +51,10 @@ class Sensing:
     self._n_interactions = len(layout.vocabulary.interactions)
     self._n_types = len(layout.vocabulary.sense_types)
     self._sensor_noise = sensor_noise
-    self._eye = np.eye(self._n_types)
     na, nd = objects.n_agents, objects.n_discs
     self._gap_offset = objects.radius[None, nd:].T + objects.radius[None, :]
     self._not_self = np.ones((na, objects.n_objects), dtype=bool)
     self._not_self[np.arange(na), nd + np.arange(na)] = False
-    self._is_self = ~self._not_self
     self.invalidate()
 
   def invalidate(self):
@@ -77,9 +75,9 @@ class Sensing:
 
   def _compute(self, physics, noise):
     """Synthesises vision, touch, events and body signals from the MuJoCo state."""
-    s, nd = self._state, self._objects.n_discs
-    xy = self._binding.positions(physics)
-    heading = self._binding.agent_axes(physics)[:, 0:4:3]           # (A, 2) cos, sin
+    s, nd, b = self._state, self._objects.n_discs, self._binding
+    xy = b.positions(physics)
+    heading = b.heading_cos_sin(physics)                             # (A, 2) cos, sin
     distance, bearing = senses_lib.relative_geometry(xy[nd:], heading, xy)
     gap = distance - self._gap_offset
     seen, in_view = self._visibility(bearing, gap)
@@ -96,12 +94,15 @@ class Sensing:
       vision += self._sensor_noise * noise.standard_normal(vision.shape)
       np.clip(vision, 0.0, 1.0, out=vision)
     contact = physics.data.ptr.contact
-    contact_object = self._binding.geom_object[contact.geom]        # (ncon, 2)
+    geoms = contact.geom.tolist()                                     # (ncon, 2)
+    owner, felt = b.geom_object_list, self._wall_geoms(physics)
+    contact_object = [[owner[g] for g in pair] for pair in geoms]
+    contact_wall = [[felt[g] for g in pair] for pair in geoms]
     touch = senses_lib.contact_matrix(contact_object, self._objects.n_objects)
-    touching, holding, carry_bump = senses_lib.tactile(
-        touch, nd, s.held, s.types, self._eye[s.types])
-    wall = senses_lib.touching_wall(contact_object, self._wall_geoms(physics)[contact.geom],
-                                    contact.pos[:, :2], nd, xy[nd:], heading)
+    touching, holding, carry_bump = senses_lib.tactile(contact_object, nd, s.held, s.types,
+                                                       self._n_types)
+    wall = senses_lib.touching_wall(contact_object, contact_wall, contact.pos[:, :2], nd,
+                                    xy[nd:], heading)
     agents_in_view = in_view[:, nd:].astype(float)                   # (A, A)
     seen_agents = agents_in_view[:, :, None]
     return Senses(
@@ -114,11 +115,11 @@ class Sensing:
         performed=s.performed.copy(), touch=touch, gap=gap, bearing=bearing)
 
   def _wall_geoms(self, physics):
-    """(ngeom,) bool: what the body feels as a wall, the reach walls and (with
+    """(ngeom,) bool list: what the body feels as a wall, the reach walls and (with
     ``felt_walls='immovable'``) every disc it cannot push: fixed, or whose floor friction
     is above its drive."""
     if not self._feel_immovable:
-      return self._binding.reach_geom
+      return self._binding.reach_geom_list
     b = self._binding
     movable = self._objects.movable
     stuck = ~movable
@@ -126,7 +127,7 @@ class Sensing:
                       >= self._drive_force)
     walls = b.reach_geom.copy()
     walls[b.collision_geoms[stuck]] = True
-    return walls
+    return walls.tolist()
 
   def _visibility(self, bearing, gap):
     """(A, M) bool each: what each agent's vision sees, and what is in its view.
@@ -140,14 +141,18 @@ class Sensing:
     s, nd = self._state, self._objects.n_discs
     in_view = senses_lib.in_field_of_view(bearing)                  # (A, M)
     seen = in_view & self._not_self
-    if not s.active.all():
+    active = s.active.tolist()
+    if not all(active):
       seen[:, nd:] &= s.active[None, :]
       in_view[:, nd:] &= s.active[None, :]
     for holder, disc in enumerate(s.held.tolist()):
       if disc >= 0:
-        seen[:, disc] &= gap[:, disc] >= 0.0
+        for observer in range(len(active)):        # nor over an agent, seen from it
+          if not gap[observer, disc] >= 0.0:
+            seen[observer, disc] = False
         seen[holder, disc] = False
-    in_view |= self._is_self
+    for agent in range(len(active)):
+      in_view[agent, nd + agent] = True
     return seen, in_view
 
   def _events(self, in_view):

@@ -10,8 +10,12 @@ hooks, one read of every observable (of a batch of them at once, `Updater`). Oth
 each part runs as composer runs it.
 """
 
+import mujoco
 import numpy as np
+from absl import logging
 from dm_control import composer
+from dm_control.mujoco import engine
+from dm_control.rl import control
 
 SUBSTEP_HOOKS = ('before_substep', 'after_substep')
 
@@ -34,6 +38,30 @@ def acts_per_substep(task):
   return own or any(_overrides(entity, composer.Entity, name)
                     for entity in task.root_entity.iter_entities()
                     for name in SUBSTEP_HOOKS)
+
+
+def physics_step(physics, nstep):
+  """``physics.step(nstep)`` of a dm_control Physics: the same MuJoCo calls (``mj_step2``,
+  ``mj_step(nstep - 1)``, ``mj_step1`` in its legacy step) and the same invalid-state check
+  (a warning counter that grew raises `control.PhysicsError`, or only logs inside
+  ``suppress_physics_errors``), without its context manager and wrapper look-ups."""
+  model, data, warnings = physics.model.ptr, physics.data.ptr, physics._warnings
+  before = warnings.copy()
+  if not physics.legacy_step or model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
+    mujoco.mj_step(model, data, nstep)
+  else:
+    mujoco.mj_step2(model, data)
+    if nstep > 1:
+      mujoco.mj_step(model, data, nstep - 1)
+  if physics.legacy_step:
+    mujoco.mj_step1(model, data)
+  new = warnings > before
+  if new.any():
+    message = engine._INVALID_PHYSICS_STATE.format(warning_names=', '.join(
+        np.compress(new, list(mujoco.mjtWarning.__members__))))
+    if physics._warnings_cause_exception:
+      raise control.PhysicsError(message)
+    logging.warning(message)
 
 
 def _is_plain(obs):

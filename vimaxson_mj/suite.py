@@ -153,7 +153,7 @@ class Environment(composer.Environment):
         if i < n - 1:
           updater.substep_update()
     else:
-      self._physics.step(n)
+      stepping.physics_step(self._physics, n)
     self._hooks.after_step(physics, self._random_state)
     updater.read()
     reward = self._task.get_reward(physics)

@@ -43,14 +43,16 @@ def worked_types(agent):
 
 def exhausted(world, agents):
   """Whether nothing is left that the acting `agents` (None: taken out) would work."""
-  if (world.held >= 0).any():
+  if max(world.held.tolist()) >= 0:
     return False
-  acting = [a for a, active in zip(agents, world.active) if a is not None and active]
+  acting = [a for a, active in zip(agents, world.active.tolist())
+            if a is not None and active]
   if any(a.mode == 'observe' for a in acting):
     return False
   worked = set().union(*(worked_types(a) for a in acting))
   if not worked:
     return True
   names = world.vocabulary.sense_types
-  movable = np.flatnonzero(world.movable)
-  return not any(names[t] in worked for t in world.types[movable])
+  return not any(names[t] in worked
+                 for t, movable in zip(world.types.tolist(), world.movable.tolist())
+                 if movable)

@@ -30,6 +30,7 @@ class Grasps:
     self._n_discs = n_discs
     self._laid_friction = laid_friction
     self._swing = np.radians(GRASP_SWING_DEG)
+    self._weld_ids = binding.weld_ids.tolist()
 
   def reset(self, physics, movable):
     """All welds off; every disc resting on the floor with its compiled drag."""
@@ -67,8 +68,8 @@ class Grasps:
     for a, disc in enumerate(held.tolist()):
       if disc < 0:
         continue
-      eq = self._binding.weld_ids[a, disc]
-      x, y = physics.model.eq_data[eq, 3:5]
+      eq = self._weld_ids[a][disc]
+      x, y = physics.model.eq_data[eq, 3:5].tolist()
       angle = np.arctan2(y, x)
       if angle == 0.0:
         continue

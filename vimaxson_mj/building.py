@@ -19,6 +19,7 @@ from vimaxson_mj import chain as chain_lib
 from vimaxson_mj import drives
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import physics_params as physics_params_lib
+from vimaxson_mj import ufuncs
 from vimaxson_mj import vocabulary
 
 #: The wall scene holds no food or water, so the drives rest at 0 (section 5 is about
@@ -114,7 +115,7 @@ class WallBuilding(base_task.DiscoTechTask):
     for disc in self.world.held.tolist():
       if disc >= 0:
         ok[disc] = False
-    if not ok.any():
+    if not ufuncs.any_of(ok):
       return np.zeros(0, dtype=np.intp)
     # The corridor's frame: unit axis from brown to green, and its normal.
     local = (xy - self._origin) @ self._frame                  # (N, 2): along, across

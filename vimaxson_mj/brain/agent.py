@@ -41,6 +41,7 @@ import dataclasses
 
 import numpy as np
 
+from vimaxson_mj import ufuncs
 from vimaxson_mj.brain import adapter as adapter_lib
 from vimaxson_mj.brain import arbitration
 from vimaxson_mj.brain import exploration as exploration_lib
@@ -210,7 +211,7 @@ class Agent:
     np.subtract(drives, self._prev_drives, out=delta)
     self._prev_drives[:] = drives
     own = p.events[self.index]
-    own_event = own.any()
+    own_event = ufuncs.any_of(own)
     v = self.networks.value.weights
     thr = self.params.large_change
     if learning and own_event:
@@ -230,7 +231,7 @@ class Agent:
     state = n.detection_model.forward(p.others_touching[t], p.others_holding[t],
                                       p.others_carry_bump[t], p.others_visible[t] > 0.5)
     events = p.events[t]
-    if events.any():
+    if ufuncs.any_of(events):
       a = n.interaction_model.forward(events)
       mask = value_lib.sensor_mask((events > 0.5).any(axis=0))
       self.learner.on_event(self.rng, n.sequence, n.interaction, n.value, a, mask,
@@ -274,13 +275,13 @@ class Agent:
     inter = self.reflexes.apply(nothing, p.touching, p.holding, p.body, True)
     n = self.networks
     valued = n.value.weights[need] != 0
-    if not p.vision[valued].any():
+    if not ufuncs.any_of(p.vision[valued]):
       return self._wander(), inter
     alone = self._need_alone
     alone[:] = 0.0
     alone[need] = self.goals[need]
     out = n.policy.forward(p.vision, alone, self._gate())
-    if out.max() < self.params.idle_output:
+    if ufuncs.max_of(out) < self.params.idle_output:
       return self._wander(), inter
     motion = self._motion
     motion[:] = out
@@ -296,7 +297,7 @@ class Agent:
     np.copyto(g, n.sequence.forward(d))
     nd = len(nodes_lib.DRIVES)
     g[:nd] += arbitration.drive_goals(p.body, self.params.drive_urgent, self._drive_goals)
-    if n.value.weights[self._vic].any():
+    if ufuncs.any_of(n.value.weights[self._vic]):
       g[self._vic] += self.vicarious.level
     if self._mode == 'imitate' and self._credit is not None:
       goal, out = self._credit
@@ -315,18 +316,18 @@ class Agent:
       self.active_goal = None
       return self._wander(), self._interactions(p, d, urgent)
     self.active_goal = best
-    if urgent and p.holding.any():
+    if urgent and ufuncs.any_of(p.holding):
       # A need in control puts the held disc down first (`reflexes`), searching until
       # the drop is allowed: approaching food with a disc in front pushes the food away
       # and, at the reach walls, where no disc may be dropped, never ends.
       return self._wander(), self._interactions(p, d, urgent)
     valued = n.value.weights[best] != 0
-    if valued.any() and not p.vision[valued].any():
+    if ufuncs.any_of(valued) and not ufuncs.any_of(p.vision[valued]):
       # Nothing this goal cares about is in view: search instead of obeying the random
       # weights of sensors the goal does not value.
       return self._wander(), self._interactions(p, d, urgent)
     out = n.policy.forward(p.vision, g, self._gate())
-    if out.max() < self.params.idle_output:
+    if ufuncs.max_of(out) < self.params.idle_output:
       return self._wander(), self._interactions(p, d, urgent)
     motion = self._motion
     motion[:] = out

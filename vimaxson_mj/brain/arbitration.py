@@ -19,6 +19,8 @@ the same activation); among the other goals, to the later goal in the bank.
 
 import numpy as np
 
+from vimaxson_mj import ufuncs
+
 DRIVE_URGENT = 0.6
 DRIVE_FELT = 0.3
 
@@ -34,8 +36,8 @@ def drive_goals(levels, urgent=DRIVE_URGENT, out=None):
 
 def in_control(goals, n_drives):
   """Index of the goal in control: the most active; ties to a drive, then the later goal."""
-  top = goals.max()
-  if n_drives and goals[:n_drives].max() >= top > 0:
+  top = ufuncs.max_of(goals)
+  if n_drives and ufuncs.max_of(goals[:n_drives]) >= top > 0:
     return int(goals[:n_drives].argmax())
   return len(goals) - 1 - int(goals[::-1].argmax())
 

@@ -25,6 +25,7 @@ interacts with, so touching another agent leaves the detection state unchanged.
 
 import numpy as np
 
+from vimaxson_mj import ufuncs
 from vimaxson_mj.brain import nodes as nodes_lib
 
 THRESHOLD = 0.5
@@ -56,7 +57,7 @@ class Detection:
     """Index of the one active detection node for the given tactile vectors."""
     n, idx, buf = self._n, self._types, self._buf
     held = holding[idx] > THRESHOLD
-    if held.any():
+    if ufuncs.any_of(held):
       np.greater(carry_bump[idx], THRESHOLD, out=buf[:n])
       buf[:n] &= ~held
       buf[n:2 * n] = held

@@ -42,5 +42,8 @@ def explore(rng, motion, params):
     draw = rng.random(len(outputs))
     if params.noise_centred:
       draw -= 0.5
-    motion[list(outputs)] += params.noise * draw
+    if outputs == tuple(range(len(motion))):  # every output: the same sums, no gather
+      motion += params.noise * draw
+    else:
+      motion[list(outputs)] += params.noise * draw
   return motion

@@ -19,6 +19,7 @@
 
 import numpy as np
 
+from vimaxson_mj import ufuncs
 from vimaxson_mj.brain import value as value_lib
 
 VIC_REST = 0.5
@@ -56,8 +57,8 @@ class VicariousNode:
     Returns (change of level, mask over sense types of the objects the emoting agents
     interacted with on this or the previous step, or None when no emote was seen).
     """
-    if not events.any():
-      if not emotes_seen.any():
+    if not ufuncs.any_of(events):
+      if not ufuncs.any_of(emotes_seen):
         delta, self.level, self._last = self.rest - self.level, self.rest, self._none
         return delta, None
       now = self._none

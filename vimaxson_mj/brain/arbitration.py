@@ -28,18 +28,38 @@ DRIVE_FELT = 0.3
 def drive_goals(levels, urgent=DRIVE_URGENT, out=None):
   """Goal activations of the drives at `levels` in [0, 1]: min(1, level / urgent), 0
   below DRIVE_FELT."""
-  out = np.divide(levels, urgent, out=out)
-  np.minimum(out, 1.0, out=out)
-  out[levels < DRIVE_FELT] = 0.0
+  if not urgent:                               # numpy's division by zero (inf, nan)
+    out = np.divide(levels, urgent, out=out)
+    np.minimum(out, 1.0, out=out)
+    out[levels < DRIVE_FELT] = 0.0
+    return out
+  # A few levels: each min(level / urgent, 1) as np.divide and np.minimum compute it.
+  goals = [0.0 if level < DRIVE_FELT else _minimum(level / urgent, 1.0)
+           for level in levels.tolist()]
+  if out is None:
+    return np.array(goals)
+  out[:] = goals
   return out
+
+
+def _minimum(a, b):
+  """`np.minimum` of two Python floats: the smaller, NaN if either is NaN."""
+  if a != a or b != b:
+    return a + b
+  return b if b < a else a
 
 
 def in_control(goals, n_drives):
   """Index of the goal in control: the most active; ties to a drive, then the later goal."""
   top = ufuncs.max_of(goals)
-  if n_drives and ufuncs.max_of(goals[:n_drives]) >= top > 0:
-    return int(goals[:n_drives].argmax())
-  return len(goals) - 1 - int(goals[::-1].argmax())
+  if top != top:                          # a NaN (no drive wins): numpy's argmax finds it
+    return len(goals) - 1 - int(goals[::-1].argmax())
+  values = goals.tolist()                 # the same maxima and first indices, in Python
+  if n_drives:
+    drive_top = max(values[:n_drives])
+    if drive_top >= top > 0:
+      return values.index(drive_top)
+  return len(values) - 1 - values[::-1].index(top)
 
 
 def is_drive(goal, n_drives):

@@ -25,7 +25,6 @@ interacts with, so touching another agent leaves the detection state unchanged.
 
 import numpy as np
 
-from vimaxson_mj import ufuncs
 from vimaxson_mj.brain import nodes as nodes_lib
 
 THRESHOLD = 0.5
@@ -40,13 +39,11 @@ class Detection:
     types = nodes.vocabulary.sense_types
     index = [types.index(t) for t in nodes.tactile_types]
     n = len(index)
-    contiguous = index == list(range(index[0], index[0] + n))
-    self._types = slice(index[0], index[0] + n) if contiguous else np.array(index)
     self._n = n
     # candidate k (carry-bump block, holding block, touching block) -> detection index
     kinds = (2, 1, 0)  # positions of Carry_Bump, Holding, Touching in DETECTION_KINDS
     self._map = np.array([1 + kind * n + t for kind in kinds for t in range(n)])
-    self._buf = np.zeros(3 * n, dtype=bool)
+    self._index, self._nodes = index, self._map.tolist()
     self._conjunctive = nodes.conjunctive
     self._first_conjunction = 1 + 3 * n
     self.rows = tuple(f'{k}:{t}' for k in ('touching', 'holding', 'carry_bump')
@@ -54,22 +51,25 @@ class Detection:
     self.cols = nodes.detection
 
   def detect(self, touching, holding, carry_bump):
-    """Index of the one active detection node for the given tactile vectors."""
-    n, idx, buf = self._n, self._types, self._buf
-    held = holding[idx] > THRESHOLD
-    if ufuncs.any_of(held):
-      np.greater(carry_bump[idx], THRESHOLD, out=buf[:n])
-      buf[:n] &= ~held
-      buf[n:2 * n] = held
-    else:
-      buf[:2 * n] = False
-    np.greater(touching[idx], THRESHOLD, out=buf[2 * n:])
-    k = int(buf.argmax())
-    if not buf[k]:
-      return 0
-    if self._conjunctive and k < n:
-      return self._conjunction(k, int(held.argmax()))
-    return int(self._map[k])
+    """Index of the one active detection node for the given tactile vectors: the first
+    candidate above THRESHOLD of carry-bump (not of the held type), holding, touching."""
+    n, idx = self._n, self._index
+    holding = holding.tolist()
+    held = [holding[i] > THRESHOLD for i in idx]
+    if True in held:
+      first_held = held.index(True)
+      carry_bump = carry_bump.tolist()
+      for k, i in enumerate(idx):
+        if carry_bump[i] > THRESHOLD and not held[k]:
+          if self._conjunctive:
+            return self._conjunction(k, first_held)
+          return self._nodes[k]
+      return self._nodes[n + first_held]
+    touching = touching.tolist()
+    for k, i in enumerate(idx):
+      if touching[i] > THRESHOLD:
+        return self._nodes[2 * n + k]
+    return 0
 
   def _conjunction(self, bumped, held):
     """Index of ``Carry_Bump_<bumped>_Holding_<held>`` (tactile-type positions)."""

@@ -6,6 +6,7 @@ sees itself, the disc it holds or an agent taken out) and caches the result per 
 """
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -30,9 +31,15 @@ class Senses:
   others_carry_bump: np.ndarray  # (A, A, T)
   body: np.ndarray              # (A, 3) the drives: hunger, thirst, pain
   performed: np.ndarray         # (A, I + 2)
-  touch: np.ndarray             # (M, M) bool object contacts
   gap: np.ndarray               # (A, M) surface gaps
   bearing: np.ndarray           # (A, M) bearings, radians CCW from each heading
+  contact_object: list          # (ncon, 2) the objects of the contacts' geoms, -1 none
+  n_objects: int                # M
+
+  @functools.cached_property
+  def touch(self):
+    """(M, M) bool object contacts (made when first read: an interaction reads it)."""
+    return senses_lib.contact_matrix(self.contact_object, self.n_objects)
 
 
 class Sensing:
@@ -98,7 +105,6 @@ class Sensing:
     owner, felt = b.geom_object_list, self._wall_geoms(physics)
     contact_object = [[owner[g] for g in pair] for pair in geoms]
     contact_wall = [[felt[g] for g in pair] for pair in geoms]
-    touch = senses_lib.contact_matrix(contact_object, self._objects.n_objects)
     touching, holding, carry_bump = senses_lib.tactile(contact_object, nd, s.held, s.types,
                                                        self._n_types)
     wall = senses_lib.touching_wall(contact_object, contact_wall, contact.pos[:, :2], nd,
@@ -112,7 +118,8 @@ class Sensing:
         others_visible=agents_in_view, others_touching=seen_agents * touching[None],
         others_holding=seen_agents * holding[None],
         others_carry_bump=seen_agents * carry_bump[None], body=s.drives.copy(),
-        performed=s.performed.copy(), touch=touch, gap=gap, bearing=bearing)
+        performed=s.performed.copy(), gap=gap, bearing=bearing,
+        contact_object=contact_object, n_objects=self._objects.n_objects)
 
   def _wall_geoms(self, physics):
     """(ngeom,) bool list: what the body feels as a wall, the reach walls and (with

@@ -37,8 +37,17 @@ def worked_types(agent):
   # The Touching_X nodes are one block of the detection bank, in tactile-type order.
   first = n.detection_index(nodes_lib.detection_node('Touching', types[0]))
   rows = agent.networks.interaction.weights[first:first + len(types)]
-  works = (rows[:, _working_columns(n.interactions)] > 0).any(axis=1)
-  return {t for t, w in zip(types, works) if w}
+  # Checked every control step; the weights change at a few learning steps only.
+  return _worked(rows.tobytes(), rows.dtype.str, rows.shape, types, n.interactions)
+
+
+@functools.lru_cache(maxsize=256)
+def _worked(rows, dtype, shape, types, interactions):
+  """`worked_types` of the Touching_X rows (their bytes, dtype and shape) of an
+  Interaction Network whose outputs are `interactions`."""
+  rows = np.frombuffer(rows, dtype=dtype).reshape(shape)
+  works = (rows[:, _working_columns(interactions)] > 0).any(axis=1)
+  return frozenset(t for t, w in zip(types, works) if w)
 
 
 def exhausted(world, agents):

@@ -177,12 +177,18 @@ def touching_wall(contact_object, contact_wall, contact_xy, n_discs, agent_xy,
       agents.append(second - n_discs)
   if not contacts:
     return out
-  a = np.array(agents)
-  offset = contact_xy[contacts] - agent_xy[a]
-  c, s = heading_cos_sin[a].T
-  b = _bearing(offset[:, 0], offset[:, 1], c, s)
-  front = np.abs(b) <= WALL_FRONT
-  out[a[front], (b[front] <= 0).astype(int)] = 1.0
+  # `_bearing` of each contact's offset: the same products and sums in Python floats,
+  # one np.arctan2 over them all.
+  points, where, axes = contact_xy.tolist(), agent_xy.tolist(), heading_cos_sin.tolist()
+  ys, xs = [], []
+  for k, a in zip(contacts, agents):
+    dx, dy = points[k][0] - where[a][0], points[k][1] - where[a][1]
+    c, s = axes[a]
+    ys.append(dy * c - dx * s)
+    xs.append(dx * c + dy * s)
+  for a, b in zip(agents, np.arctan2(np.array(ys), np.array(xs)).tolist()):
+    if abs(b) <= WALL_FRONT:
+      out[a, int(b <= 0)] = 1.0
   return out
 
 

@@ -46,7 +46,7 @@ def physics_step(physics, nstep):
   (a warning counter that grew raises `control.PhysicsError`, or only logs inside
   ``suppress_physics_errors``), without its context manager and wrapper look-ups."""
   model, data, warnings = physics.model.ptr, physics.data.ptr, physics._warnings
-  before = warnings.copy()
+  before = warnings.tolist()
   if not physics.legacy_step or model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
     mujoco.mj_step(model, data, nstep)
   else:
@@ -55,8 +55,11 @@ def physics_step(physics, nstep):
       mujoco.mj_step(model, data, nstep - 1)
   if physics.legacy_step:
     mujoco.mj_step1(model, data)
-  new = warnings > before
-  if new.any():
+  after = warnings.tolist()
+  if after == before:                     # the common case: no counter moved
+    return
+  new = [now > then for now, then in zip(after, before)]
+  if any(new):
     message = engine._INVALID_PHYSICS_STATE.format(warning_names=', '.join(
         np.compress(new, list(mujoco.mjtWarning.__members__))))
     if physics._warnings_cause_exception:

@@ -21,16 +21,21 @@ class Batch:
 
   def __init__(self, world):
     n = world.n_agents
-    # observers[o, j], orders[o, j]: row j of observer o is agent orders[o, j].
-    self._orders = np.array([contract.agent_order(n, o) for o in range(n)])
-    self._observers = np.arange(n)[:, None]
+    # Row j of observer o is agent orders[o, j]: in an (A, A, ...) array flattened over
+    # its first two axes, row o * A + orders[o, j].
+    orders = np.array([contract.agent_order(n, o) for o in range(n)])
+    self._flat = (np.arange(n)[:, None] * n + orders).ravel()
+    self._pairs = n * n
     self._world = world
 
   def read(self, physics):
     """Per agent, a tuple of fresh float arrays in `contract.OBSERVATION_KEYS` order."""
     senses = self._world.senses(physics)
-    observers, orders = self._observers, self._orders
-    per_key = [getattr(senses, key)[observers, orders] if reordered
+    per_key = [self._reordered(getattr(senses, key)) if reordered
                else getattr(senses, key).copy()
                for key, reordered in zip(contract.OBSERVATION_KEYS, _IN_OBSERVER_ORDER)]
     return list(zip(*per_key))
+
+  def _reordered(self, value):
+    """A fresh copy of the (A, A, ...) `value` with each observer's rows in its order."""
+    return value.reshape(self._pairs, -1).take(self._flat, axis=0).reshape(value.shape)

@@ -19,7 +19,6 @@ from vimaxson_mj import chain as chain_lib
 from vimaxson_mj import drives
 from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import physics_params as physics_params_lib
-from vimaxson_mj import ufuncs
 from vimaxson_mj import vocabulary
 
 #: The wall scene holds no food or water, so the drives rest at 0 (section 5 is about
@@ -60,6 +59,7 @@ class WallBuilding(base_task.DiscoTechTask):
     v = layout.vocabulary
     self._wall_type = None if wall_colour is None else v.sense_type_index(wall_colour)
     self._material = self.world.objects.of_kind('material')
+    self._material_discs = np.flatnonzero(self._material).tolist()
     self._ends = [self._marker_index(c) for c in ends]
     self._radius = self.world.radius[:self.world.n_discs]
 
@@ -83,11 +83,16 @@ class WallBuilding(base_task.DiscoTechTask):
     self._ever_laid = np.zeros(self.world.n_discs, dtype=bool)
     self._new = 0
     self._walls = chain_lib.Walls()
+    self._found = None
     self.wall = np.zeros(0, dtype=int)
     self.complete = False
 
   def after_step(self, physics, random_state):
     found = self.find_wall(physics)
+    if found is self._found:                     # the wall of the last step: none new
+      self._new = 0
+      return
+    self._found = found
     self.wall, self.complete = found.discs, found.complete
     fresh = self.wall[~self._ever_laid[self.wall]]
     self._ever_laid[fresh] = True
@@ -109,19 +114,16 @@ class WallBuilding(base_task.DiscoTechTask):
   def _laid(self, xy):
     """Indices of the discs laid in the wall, the discs being at (N, 2) `xy`."""
     # Material of the wall's colour, not held, first: often none, and then no geometry.
-    ok = self._material.copy()
-    if self._wall_type is not None:
-      ok &= self.world.types[:self.world.n_discs] == self._wall_type
-    for disc in self.world.held.tolist():
-      if disc >= 0:
-        ok[disc] = False
-    if not ufuncs.any_of(ok):
+    types, held = self.world.types.tolist(), self.world.held.tolist()
+    ok = [d for d in self._material_discs
+          if (self._wall_type is None or types[d] == self._wall_type) and d not in held]
+    if not ok:
       return np.zeros(0, dtype=np.intp)
     # The corridor's frame: unit axis from brown to green, and its normal.
-    local = (xy - self._origin) @ self._frame                  # (N, 2): along, across
-    ok &= ((local[:, 0] > 0) & (local[:, 0] < self._length)
-           & (np.abs(local[:, 1]) <= self._half_width))
-    return ok.nonzero()[0]
+    local = ((xy - self._origin) @ self._frame).tolist()       # (N, 2): along, across
+    length, half_width = self._length, self._half_width
+    return np.array([d for d in ok if 0 < local[d][0] < length
+                     and abs(local[d][1]) <= half_width], dtype=np.intp)
 
   def agent_rewards(self, physics):
     return [np.float64(self._new) for _ in self.scene.agents]

@@ -6,7 +6,9 @@ Each case's runs are gathered from every file that has it; a seed found twice in
 is refused (the files overlap), as is a file that is not a wall record or whose settings
 differ from the first file's. It prints, per case, the seeds pooled, the runs finished,
 the mean time to build with its 95% interval and the mean straightness, then B/A and C/A
-with their bootstrap intervals (`stats.ratio_ci`), over finished runs.
+with their bootstrap intervals (`stats.ratio_ci`), over finished runs. Records made on
+different platforms (`provenance`: versions, CPU) are pooled as samples of one model, and
+the table says so: their runs are not each other's bit for bit.
 """
 
 import argparse
@@ -63,6 +65,18 @@ def steps(detail):
   return [r['steps'] for r in detail]
 
 
+def platforms(docs, paths):
+  """One line per distinct platform of `docs` with the files made on it, when there are two
+  or more (a record made before records named theirs counts as 'not recorded')."""
+  made_on = {}
+  for doc, path in zip(docs, paths):
+    key = json.dumps(doc.get('platform', 'not recorded'), sort_keys=True)
+    made_on.setdefault(key, []).append(path)
+  if len(made_on) < 2:
+    return []
+  return [f'platform {json.loads(k)}: {", ".join(v)}' for k, v in made_on.items()]
+
+
 def lines(runs):
   """The printed table: one line per case, then the ratios."""
   out = []
@@ -95,6 +109,10 @@ def main(argv=None):
   except ValueError as e:
     p.exit(2, f'error: {e}\n')
   print('\n'.join(lines(runs)))
+  mixed = platforms(docs, args.records)
+  if mixed:
+    print('pooled over more than one platform (samples of one model, not the same runs):')
+    print('\n'.join(mixed))
   return 0
 
 

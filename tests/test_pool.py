@@ -3,9 +3,11 @@
 import json
 import pathlib
 
+import numpy as np
 import pytest
 
 from tasks import pool
+from vimaxson_mj import provenance
 from vimaxson_mj import stats
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -51,3 +53,26 @@ def test_a_file_that_is_not_a_record_is_refused_by_the_command(tmp_path, capsys)
   with pytest.raises(SystemExit):
     pool.main([str(tmp_path / 'missing.json')])
   assert 'missing.json: cannot read' in capsys.readouterr().err
+
+
+def test_records_of_two_platforms_are_pooled_and_named(tmp_path, capsys):
+  here = pool.load(RECORDS[0])
+  here['platform'] = provenance.platform()
+  there = pool.load(RECORDS[1])
+  there['platform'] = dict(here['platform'], cpu='another CPU', simd=['SSE2'])
+  paths = []
+  for name, doc in (('here.json', here), ('there.json', there)):
+    paths.append(str(tmp_path / name))
+    (tmp_path / name).write_text(json.dumps(doc))
+  assert pool.main(paths) == 0
+  out = capsys.readouterr().out
+  assert 'pooled over more than one platform' in out
+  assert "'cpu': 'another CPU'" in out and 'there.json' in out and 'here.json' in out
+  assert pool.platforms([here, here], paths) == []
+
+
+def test_the_platform_names_the_versions_and_cpu_in_use():
+  import mujoco
+  info = provenance.platform()
+  assert info['numpy'] == np.__version__ and info['mujoco'] == mujoco.__version__
+  assert info['cpu'] and info['simd'] and all(isinstance(f, str) for f in info['simd'])

@@ -11,6 +11,7 @@ import pytest
 
 from tasks import wall
 from vimaxson_mj import experiment
+from vimaxson_mj import provenance
 from vimaxson_mj import video as video_lib
 from vimaxson_mj import wall_report
 
@@ -88,6 +89,7 @@ def test_short_run_per_case_and_json_schema(tmp_path, case, capsys):
   steps = entry['steps'][0]
   assert steps is None or 0 < steps <= 2500
   assert doc['settings']['wall_length'] == 2 and doc['settings']['max_steps'] == 2500
+  assert doc['platform'] == provenance.platform()     # the versions and CPU it was made with
   out = capsys.readouterr().out
   assert f'| {case} |' in out
   if steps is None:

@@ -14,6 +14,7 @@ import numpy as np
 
 from vimaxson_mj import experiment
 from vimaxson_mj import outputs
+from vimaxson_mj import provenance
 from vimaxson_mj import stats
 
 PAPER = {'A': 10152.5, 'B': 6672.0, 'C': 15969.6}
@@ -49,7 +50,7 @@ def summarize(results, seeds, settings):
       entry['figure7'] = [r['figure7'] for r in runs]
       entry['demonstrations'] = [r['demonstrations'] for r in runs]
     cases[case] = entry
-  doc = {'cases': cases, 'seeds': seeds,
+  doc = {'cases': cases, 'seeds': seeds, 'platform': provenance.platform(),
          'settings': dict(dataclasses.asdict(settings), cases=list(results))}
   if 'A' in results:
     doc['ratios'] = {}

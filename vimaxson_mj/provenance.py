@@ -1,0 +1,41 @@
+"""What a record was made with: the versions and the CPU that decide its last bits.
+
+A run's trajectory diverges with the last bit of a floating-point result, and numpy's and
+MuJoCo's results depend on the CPU's vector extensions (README "Reproducing the figures"),
+so a record names them; records of different platforms are samples of the same model, not
+the same runs.
+"""
+
+import importlib.metadata
+import platform as platform_lib
+
+PACKAGES = ('numpy', 'mujoco', 'dm_control')
+
+
+def cpu_model():
+  """The CPU's model name (Linux /proc/cpuinfo), or the platform's processor string."""
+  try:
+    with open('/proc/cpuinfo') as f:
+      for line in f:
+        if line.startswith('model name'):
+          return line.split(':', 1)[1].strip()
+  except OSError:
+    pass
+  return platform_lib.processor() or 'unknown'
+
+
+def simd_found():
+  """The CPU features numpy found and dispatches to (e.g. 'AVX2', 'AVX512_SKX')."""
+  try:
+    from numpy._core._multiarray_umath import __cpu_features__ as features
+  except ImportError:                       # numpy < 2
+    from numpy.core._multiarray_umath import __cpu_features__ as features
+  return sorted(k for k, v in features.items() if v)
+
+
+def platform():
+  """{python, numpy, mujoco, dm_control, cpu, simd}: what this process computes with."""
+  info = {'python': platform_lib.python_version()}
+  info.update({name: importlib.metadata.version(name) for name in PACKAGES})
+  info.update(cpu=cpu_model(), simd=simd_found())
+  return info

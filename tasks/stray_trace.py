@@ -1,0 +1,174 @@
+"""Why a wall is not completed: what the eyes read at each brown bump, when the brown end
+was shut in, and where each agent spent its steps.
+
+Run: python -m tasks.stray_trace [--case all] [--seed 0] [--runs 5]
+     [--scenario stray-green] [--conjunctive all] [--max-steps N] [--json PATH]
+     [the learning and vision flags of tasks.diagnostics]
+
+At each ``colour_brown`` (an agent's disc bumped brown: it now holds brown and its goal
+approaches green) it notes which green disc is closest in the agent's 180-degree field
+(what the whole-field eyes read): the green end, a disc of the wall (laid in the corridor
+between the ends), an earlier misplaced drop, a green disc that lay in the scene from
+the start (the stray of ``--scenario stray-green``), or none in view. Every
+`ENCLOSED_EVERY` steps it checks whether the brown end is shut in: no disc of the
+material's size could touch it without overlapping another (`free_degrees`); a red
+carrier can then never bump brown again. It prints one line a run (time to build,
+misplaced drops, wall discs, red discs left, the step brown was shut in, the eyes' counts,
+each agent's three commonest detection state and motion source) and the eyes' counts of
+each case. A diagnostic of the README's "Conjunctive detection" section.
+"""
+
+import collections
+import dataclasses
+import json
+
+import numpy as np
+
+from tasks import diagnostics
+from tasks import wall as wall_cli
+from vimaxson_mj import experiment
+
+#: How often (control steps) the brown end is checked for being shut in.
+ENCLOSED_EVERY = 100
+#: Directions round the end tried by `free_degrees`.
+DIRECTIONS = 120
+#: What the closest green in view can be (`GreenSeen.kind`).
+KINDS = ('end', 'wall', 'misplaced', 'from the start', 'none in view')
+
+
+def free_degrees(world, xy, disc, radius, ignore=()):
+  """Degrees of the directions round `disc` in which a disc of `radius` could touch it
+  without overlapping any other disc (those in `ignore`, e.g. held ones, aside)."""
+  n = world.n_discs
+  others = np.array([i for i in range(n) if i != disc and i not in set(ignore)], dtype=int)
+  angles = np.linspace(0.0, 2 * np.pi, DIRECTIONS, endpoint=False)
+  ring = xy[disc] + (world.radius[disc] + radius) * np.stack([np.cos(angles),
+                                                               np.sin(angles)], axis=1)
+  gaps = (np.linalg.norm(ring[:, None] - xy[others][None], axis=2)
+          - world.radius[others][None] - radius)
+  return float(np.sum((gaps >= -1e-3).all(axis=1)) * 360.0 / DIRECTIONS)
+
+
+def closest_in_view(xy, heading, agent_xy, candidates):
+  """The candidate disc closest to the agent in its 180-degree field, or None."""
+  ahead = np.array([np.cos(heading), np.sin(heading)])
+  seen = [i for i in candidates if (xy[i] - agent_xy) @ ahead > 0]
+  if not seen:
+    return None
+  return min(seen, key=lambda i: np.linalg.norm(xy[i] - agent_xy))
+
+
+class StrayTrace:
+  """Watches a run (`on_step`): the eyes at each brown bump, the end shut in, the states."""
+
+  def __init__(self, run):
+    """Empty records for `run`; the green discs lying in its scene now are 'from the start'."""
+    world = run.world
+    self._green = world.vocabulary.sense_type_index('green')
+    self._brown_end, self._green_end = run.task.ends
+    material = world.objects.of_kind('material')[:world.n_discs]
+    self._from_start = set(np.flatnonzero(material & (world.types[:world.n_discs]
+                                                      == self._green)).tolist())
+    self._radius = float(world.radius[np.flatnonzero(material)].max())
+    self._misplaced = set()
+    self.eyes = collections.Counter()
+    self.states = [collections.Counter() for _ in run.commands]
+    self.enclosed_at = None
+
+  def on_step(self, run):
+    """Records this step's states, brown bumps and drops, and checks the brown end."""
+    for k, agent in enumerate(run.agents):
+      if agent is not None:
+        self.states[k][(agent.nodes.detection[agent.own_detection],
+                        agent.motion_source)] += 1
+    world, names = run.world, run.world.vocabulary.interactions
+    for e in world.events:
+      name = names[e.interaction]
+      if name == 'colour_brown':
+        self.eyes[self.kind(run, e.actor)] += 1
+      elif name == 'drop' and e.disc not in run.task.wall:
+        self._misplaced.add(int(e.disc))
+    if self.enclosed_at is None and run.step_count % ENCLOSED_EVERY == 0:
+      xy = world.positions(run.env.physics)
+      if free_degrees(world, xy, self._brown_end, self._radius, world.held.tolist()) == 0:
+        self.enclosed_at = run.step_count
+
+  def kind(self, run, actor):
+    """What the closest green in `actor`'s field is (one of `KINDS`)."""
+    world, physics = run.world, run.env.physics
+    xy = world.positions(physics)
+    greens = [i for i in range(world.n_discs)
+              if world.types[i] == self._green and i not in world.held.tolist()]
+    i = closest_in_view(xy, world.headings(physics)[actor], xy[world.n_discs + actor],
+                        greens)
+    if i is None:
+      return 'none in view'
+    if i == self._green_end:
+      return 'end'
+    if i in run.task.wall:
+      return 'wall'
+    if i in self._misplaced:
+      return 'misplaced'
+    return 'from the start'
+
+  def top_states(self, k, n=3):
+    """Agent `k`'s `n` commonest (detection state, motion source) with their shares."""
+    total = sum(self.states[k].values())
+    return [(d, m, c / total) for (d, m), c in self.states[k].most_common(n)] if total else []
+
+
+def trace(case, seed, settings):
+  """One run of `case` and `seed` traced: a dict of its figures."""
+  run = experiment.Run(case, seed, settings)
+  t = StrayTrace(run)
+  result = run.run(on_step=t.on_step)
+  world = run.world
+  red = world.vocabulary.sense_type_index('red')
+  return dict(case=case, seed=seed, steps=result.steps, steps_run=result.steps_run,
+              misplaced=result.misplaced_drops, wall_discs=int(len(run.task.wall)),
+              red_left=int(np.sum(world.movable & (world.types[:world.n_discs] == red))),
+              enclosed_at=t.enclosed_at, eyes=dict(t.eyes),
+              states=[t.top_states(k) for k in range(len(run.commands))])
+
+
+def line(r):
+  """One printed line of a traced run."""
+  states = ' | '.join(', '.join(f'{d}/{m} {s:.0%}' for d, m, s in agent)
+                      for agent in r['states'])
+  return (f"{r['case']}{r['seed']}: steps {r['steps']} of {r['steps_run']}, misplaced "
+          f"{r['misplaced']}, wall {r['wall_discs']}, red left {r['red_left']}, brown shut "
+          f"in at {r['enclosed_at']}; eyes at colour_brown {r['eyes']}; {states}")
+
+
+def main(argv=None):
+  """Parses the flags, traces each case's seeds, prints a line a run and the totals."""
+  p = diagnostics.parser('python -m tasks.stray_trace', __doc__)
+  p.set_defaults(runs=5)
+  diagnostics.add_case_flag(p, 'all')
+  p.add_argument('--scenario', default='stray-green', choices=experiment.SCENARIOS,
+                 help='the scene (default %(default)s)')
+  p.add_argument('--conjunctive', default='all', choices=experiment.CONJUNCTIVE,
+                 help='conjunctive detection for none, the learner or all (default %(default)s)')
+  p.add_argument('--max-steps', type=wall_cli._positive('--max-steps'),
+                 default=experiment.Settings.max_steps, help='step budget of a run')
+  p.add_argument('--json', metavar='PATH', help='write every run traced here')
+  args, settings = diagnostics.parse(p, argv)
+  cases, seeds = diagnostics.cases_and_seeds(p, args)
+  settings = dataclasses.replace(settings, scenario=args.scenario,
+                                 conjunctive=args.conjunctive, max_steps=args.max_steps)
+  runs = []
+  for case in cases:
+    eyes = collections.Counter()
+    for seed in seeds:
+      r = trace(case, seed, settings)
+      runs.append(r)
+      eyes.update(r['eyes'])
+      print(line(r), flush=True)
+    print(f'{case}: eyes at colour_brown {dict(eyes)}', flush=True)
+  if args.json:
+    with open(args.json, 'w') as f:
+      json.dump(runs, f)
+
+
+if __name__ == '__main__':
+  main()

@@ -14,8 +14,9 @@ the start (the stray of ``--scenario stray-green``), or none in view. Every
 material's size could touch it without overlapping another (`free_degrees`); a red
 carrier can then never bump brown again. It prints one line a run (time to build,
 misplaced drops, wall discs, red discs left, the step brown was shut in, the eyes' counts,
-each agent's three commonest detection state and motion source) and the eyes' counts of
-each case. A diagnostic of the README's "Conjunctive detection" section.
+what each disc coloured green was before (held red: the red carrier's bump of section
+6.1; held brown: the wall's step), each agent's three commonest detection state and
+motion source) and the eyes' and colourings' counts of each case. A diagnostic of the README's "Conjunctive detection" section.
 """
 
 import collections
@@ -71,7 +72,9 @@ class StrayTrace:
                                                       == self._green)).tolist())
     self._radius = float(world.radius[np.flatnonzero(material)].max())
     self._misplaced = set()
+    self._held_colour = [None] * len(run.commands)
     self.eyes = collections.Counter()
+    self.greened = collections.Counter()
     self.states = [collections.Counter() for _ in run.commands]
     self.enclosed_at = None
 
@@ -86,8 +89,12 @@ class StrayTrace:
       name = names[e.interaction]
       if name == 'colour_brown':
         self.eyes[self.kind(run, e.actor)] += 1
+      elif name == 'colour_green':
+        self.greened[self._held_colour[e.actor]] += 1
       elif name == 'drop' and e.disc not in run.task.wall:
         self._misplaced.add(int(e.disc))
+    self._held_colour = [None if d < 0 else world.vocabulary.sense_types[world.types[d]]
+                         for d in world.held.tolist()]
     if self.enclosed_at is None and run.step_count % ENCLOSED_EVERY == 0:
       xy = world.positions(run.env.physics)
       if free_degrees(world, xy, self._brown_end, self._radius, world.held.tolist()) == 0:
@@ -127,7 +134,7 @@ def trace(case, seed, settings):
   return dict(case=case, seed=seed, steps=result.steps, steps_run=result.steps_run,
               misplaced=result.misplaced_drops, wall_discs=int(len(run.task.wall)),
               red_left=int(np.sum(world.movable & (world.types[:world.n_discs] == red))),
-              enclosed_at=t.enclosed_at, eyes=dict(t.eyes),
+              enclosed_at=t.enclosed_at, eyes=dict(t.eyes), greened=dict(t.greened),
               states=[t.top_states(k) for k in range(len(run.commands))])
 
 
@@ -137,7 +144,8 @@ def line(r):
                       for agent in r['states'])
   return (f"{r['case']}{r['seed']}: steps {r['steps']} of {r['steps_run']}, misplaced "
           f"{r['misplaced']}, wall {r['wall_discs']}, red left {r['red_left']}, brown shut "
-          f"in at {r['enclosed_at']}; eyes at colour_brown {r['eyes']}; {states}")
+          f"in at {r['enclosed_at']}; eyes at colour_brown {r['eyes']}; coloured green "
+          f"holding {r['greened']}; {states}")
 
 
 def main(argv=None):
@@ -158,13 +166,15 @@ def main(argv=None):
                                  conjunctive=args.conjunctive, max_steps=args.max_steps)
   runs = []
   for case in cases:
-    eyes = collections.Counter()
+    eyes, greened = collections.Counter(), collections.Counter()
     for seed in seeds:
       r = trace(case, seed, settings)
       runs.append(r)
       eyes.update(r['eyes'])
+      greened.update(r['greened'])
       print(line(r), flush=True)
-    print(f'{case}: eyes at colour_brown {dict(eyes)}', flush=True)
+    print(f'{case}: eyes at colour_brown {dict(eyes)}; coloured green holding '
+          f'{dict(greened)}', flush=True)
   if args.json:
     with open(args.json, 'w') as f:
       json.dump(runs, f)

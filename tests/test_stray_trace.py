@@ -28,6 +28,7 @@ def test_with_the_stray_a_brown_holder_reads_it_and_then_the_drop_it_misplaced()
   r = stray_trace.trace('A', 0, small('stray-green', 1000))
   assert r['eyes'].get('from the start', 0) >= 1 and r['eyes'].get('misplaced', 0) >= 1
   assert r['misplaced'] >= 2
+  assert set(r['greened']) == {'brown'}          # no red carrier coloured at the stray
 
 
 def test_a_disc_ringed_by_six_others_is_shut_in_and_by_five_is_not():

@@ -28,6 +28,7 @@ import numpy as np
 from tasks import diagnostics
 from tasks import wall as wall_cli
 from vimaxson_mj import experiment
+from vimaxson_mj import stats
 
 #: How often (control steps) the brown end is checked for being shut in.
 ENCLOSED_EVERY = 100
@@ -148,6 +149,23 @@ def line(r):
           f"holding {r['greened']}; {states}")
 
 
+def summary(runs):
+  """One case's line: complete walls, mean steps of those, misplaced drops (mean, 95% t
+  interval), brown shut in, and what the eyes read and each green disc was held as."""
+  eyes, greened = collections.Counter(), collections.Counter()
+  for r in runs:
+    eyes.update(r['eyes'])
+    greened.update(r['greened'])
+  steps = [r['steps'] for r in runs]
+  done = stats.finished(steps)
+  m, lo, hi = stats.mean_ci([r['misplaced'] for r in runs])
+  shut = sum(r['enclosed_at'] is not None for r in runs)
+  return (f"{runs[0]['case']}: complete {len(done)}/{len(runs)}, mean steps "
+          f"{stats.fmt(stats.mean(steps))}, misplaced drops {m:.1f} ({lo:.1f}-{hi:.1f}), "
+          f"brown shut in {shut}/{len(runs)}; eyes at colour_brown {dict(eyes)}; coloured "
+          f"green holding {dict(greened)}")
+
+
 def main(argv=None):
   """Parses the flags, traces each case's seeds, prints a line a run and the totals."""
   p = diagnostics.parser('python -m tasks.stray_trace', __doc__)
@@ -166,15 +184,12 @@ def main(argv=None):
                                  conjunctive=args.conjunctive, max_steps=args.max_steps)
   runs = []
   for case in cases:
-    eyes, greened = collections.Counter(), collections.Counter()
+    traced = []
     for seed in seeds:
-      r = trace(case, seed, settings)
-      runs.append(r)
-      eyes.update(r['eyes'])
-      greened.update(r['greened'])
-      print(line(r), flush=True)
-    print(f'{case}: eyes at colour_brown {dict(eyes)}; coloured green holding '
-          f'{dict(greened)}', flush=True)
+      traced.append(trace(case, seed, settings))
+      print(line(traced[-1]), flush=True)
+    print(summary(traced), flush=True)
+    runs += traced
   if args.json:
     with open(args.json, 'w') as f:
       json.dump(runs, f)

@@ -51,3 +51,12 @@ def test_a_bad_case_is_refused_before_running(capsys):
   with pytest.raises(SystemExit):
     stray_trace.main(['--case', 'D'])
   assert '--case must be one of' in capsys.readouterr().err
+
+
+def test_a_case_summary_gives_walls_steps_and_the_misplaced_drops_interval():
+  run = lambda steps, misplaced, shut: dict(case='B', steps=steps, misplaced=misplaced,
+                                            enclosed_at=shut, eyes={'wall': 2},
+                                            greened={'brown': 1})
+  text = stray_trace.summary([run(4000, 0, None), run(None, 2, 300), run(6000, 1, None)])
+  assert text.startswith('B: complete 2/3, mean steps 5000, misplaced drops 1.0 (-1.5-3.5)')
+  assert "brown shut in 1/3; eyes at colour_brown {'wall': 6}" in text

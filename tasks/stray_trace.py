@@ -2,7 +2,8 @@
 was shut in, and where each agent spent its steps.
 
 Run: python -m tasks.stray_trace [--case all] [--seed 0] [--runs 5]
-     [--scenario stray-green] [--conjunctive all] [--max-steps N] [--json PATH]
+     [--scenario stray-green] [--conjunctive all] [--untaught-conjunction nothing]
+     [--max-steps N] [--json PATH]
      [the learning and vision flags of tasks.diagnostics]
 
 At each ``colour_brown`` (an agent's disc bumped brown: it now holds brown and its goal
@@ -175,13 +176,15 @@ def main(argv=None):
                  help='the scene (default %(default)s)')
   p.add_argument('--conjunctive', default='all', choices=experiment.CONJUNCTIVE,
                  help='conjunctive detection for none, the learner or all (default %(default)s)')
+  wall_cli.add_untaught_flag(p)
   p.add_argument('--max-steps', type=wall_cli._positive('--max-steps'),
                  default=experiment.Settings.max_steps, help='step budget of a run')
   p.add_argument('--json', metavar='PATH', help='write every run traced here')
   args, settings = diagnostics.parse(p, argv)
   cases, seeds = diagnostics.cases_and_seeds(p, args)
   settings = dataclasses.replace(settings, scenario=args.scenario,
-                                 conjunctive=args.conjunctive, max_steps=args.max_steps)
+                                 conjunctive=args.conjunctive, max_steps=args.max_steps,
+                                 untaught_conjunction=args.untaught_conjunction)
   runs = []
   for case in cases:
     traced = []

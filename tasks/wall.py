@@ -25,6 +25,7 @@ from vimaxson_mj import layout as layout_lib
 from vimaxson_mj import outputs
 from vimaxson_mj import wall_report
 from vimaxson_mj.brain import adapter as brain_adapter
+from vimaxson_mj.brain import untaught as brain_untaught
 
 
 # ---- command line -------------------------------------------------------------------
@@ -73,6 +74,15 @@ def learning_and_vision(args):
   return dict(turn_saturation=args.turn_saturation, bilateral=args.bilateral,
               value_gated=args.value_gated, occlusion=args.occlusion,
               distance_sense=args.distance_sense, closest=args.closest)
+
+
+def add_untaught_flag(p):
+  """Adds --untaught-conjunction (experiment.Settings.untaught_conjunction) to `p`."""
+  p.add_argument('--untaught-conjunction', default=experiment.Settings.untaught_conjunction,
+                 choices=brain_untaught.UNTAUGHT,
+                 help='in a conjunction nothing was taught to, an agent does nothing (it '
+                      'wanders) or acts on the Holding_Y state the conjunction replaced '
+                      '(default %(default)s)')
 
 
 def _positive(name, minimum=1):
@@ -133,6 +143,7 @@ def build_parser():
   p.add_argument('--conjunctive', default='none', choices=experiment.CONJUNCTIVE,
                  help='conjunctive detection (section 6.2): for no agent, the learner '
                       'only, or all agents (default %(default)s)')
+  add_untaught_flag(p)
   add_run_flags(p, JSON_HELP)
   p.add_argument('--out', metavar='DIR',
                  help="write the table, Figure 7, 8, 9 and 10 images and CSV into DIR")
@@ -190,7 +201,8 @@ def parse_args(argv=None):
         teacher_forward=args.teacher_forward,
         wall_reflex=args.wall_reflex, felt_walls=args.felt_walls,
         **learning_and_vision(args), arena=args.arena,
-        repeat_demonstration=args.repeat_demonstration, conjunctive=args.conjunctive)
+        repeat_demonstration=args.repeat_demonstration, conjunctive=args.conjunctive,
+        untaught_conjunction=args.untaught_conjunction)
   except ValueError as e:
     parser.error(str(e))
   return args

@@ -38,6 +38,7 @@ def _error(capsys, argv):
     (['--scenario', 'chaos'], "invalid choice: 'chaos'"),
     (['--distance-sense', 'sonar'], "invalid choice: 'sonar'"),
     (['--closest', 'nearest'], "invalid choice: 'nearest'"),
+    (['--untaught-conjunction', 'ignore'], "invalid choice: 'ignore'"),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
   assert message in _error(capsys, argv)
@@ -73,6 +74,11 @@ def test_defaults_are_case_b_seed_0():
   assert {k: getattr(before, k) for k in experiment.PREVIOUS_VISION_AND_NOISE} == \
       experiment.PREVIOUS_VISION_AND_NOISE
   assert experiment.scene_layout(before, 2).closest == 'each-half'
+  # An untaught conjunction does nothing; acting as its Holding_Y state on request.
+  assert args.settings.untaught_conjunction == 'nothing'
+  holding = wall.parse_args(['--conjunctive', 'all', '--untaught-conjunction', 'holding'])
+  assert holding.settings.untaught_conjunction == 'holding'
+  assert experiment.agent_params(holding.settings, 0.0).untaught_conjunction == 'holding'
 
 
 @pytest.mark.parametrize('case', ['A', 'B', 'C'])

@@ -152,6 +152,9 @@ class Settings:
   closest: str = 'whole-field'
   #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
   conjunctive: str = 'none'
+  #: What an agent acts on in a conjunction nothing was taught to (brain.untaught), both
+  #: agents: 'nothing' (it wanders) or 'holding' (the Holding_Y state it replaced).
+  untaught_conjunction: str = 'nothing'
   physics_params: PhysicsParams = PhysicsParams()
   #: None: the wall scene, drives off (section 5). A drives.DriveParams: the survival
   #: wall (food and water scattered as in `layout.wall_survival_layout`, the drives on
@@ -182,6 +185,7 @@ class Settings:
     if self.conjunctive not in CONJUNCTIVE:
       raise ValueError(f'unknown conjunctive {self.conjunctive!r}: valid are '
                        f'{list(CONJUNCTIVE)}')
+    brain.untaught.check_untaught(self.untaught_conjunction)
     if self.drives is not None and not isinstance(self.drives, drives_lib.DriveParams):
       raise ValueError(f'drives must be None or a drives.DriveParams, got '
                        f'{type(self.drives).__name__}')
@@ -225,7 +229,8 @@ def agent_params(settings, noise, **kwargs):
   return brain.agent.Params(noise=noise, exploration=settings.exploration,
                             noise_centred=settings.noise_centred,
                             wall_reflex=settings.wall_reflex,
-                            turn_saturation=settings.turn_saturation, **kwargs)
+                            turn_saturation=settings.turn_saturation,
+                            untaught_conjunction=settings.untaught_conjunction, **kwargs)
 
 
 #: What one run measured (its fields are filled by the Run and its observers).

@@ -19,7 +19,8 @@ Modes (paper section 5):
 Value learning from drives and vicarious learning run in ``observe`` and ``imitate``.
 
 One step (``act``): detect own state -> drive/vicarious Value learning and emotes ->
-(observe) teacher state and Algorithm 1 | (imitate/perform) goals G = S[d] + drive goals (+
+(observe) teacher state and Algorithm 1 | (imitate/perform) the state d acted on
+(``untaught``: an untaught conjunction may act as its Holding_Y), goals G = S[d] + drive goals (+
 Vicarious), Policy learning on the last step's reinforcement, the goal in control
 (``arbitration``), Policy forward pass, wander when idle, interactions plus the innate
 ``reflexes`` -> the innate turn from a wall felt in front (``wall_reflex``, every mode)
@@ -51,6 +52,7 @@ from vimaxson_mj.brain import policy as policy_lib
 from vimaxson_mj.brain import reflexes as reflexes_lib
 from vimaxson_mj.brain import seen_enough as seen_enough_lib
 from vimaxson_mj.brain import sequence as sequence_lib
+from vimaxson_mj.brain import untaught as untaught_lib
 from vimaxson_mj.brain import value as value_lib
 from vimaxson_mj.brain import vicarious as vicarious_lib
 from vimaxson_mj.brain import wall_reflex as wall_reflex_lib
@@ -104,11 +106,15 @@ class Params:
   #: 'in-control', the row of the goal in control (the credited goal); 'all-goals', the
   #: Value Network's first-order output over every goal, R = sum_g G_g V[g].
   reinforcement: str = 'in-control'
+  #: What the agent acts on in a conjunction nothing was taught to (`untaught`):
+  #: 'nothing' (it wanders) or 'holding' (the Holding_Y state the conjunction replaced).
+  untaught_conjunction: str = 'nothing'
 
   def __post_init__(self):
     explored_outputs(self.exploration)
     adapter_lib.check_saturation(self.turn_saturation)
     value_lib.check_reinforcement(self.reinforcement)
+    untaught_lib.check_untaught(self.untaught_conjunction)
 
 
 class Agent:
@@ -144,6 +150,7 @@ class Agent:
     self._motion = np.zeros(3)
     self._no_interaction = np.zeros(len(nodes.interactions))
     self.reflexes = reflexes_lib.Reflexes(self.vocabulary, nodes.interactions)
+    self._acting = untaught_lib.ActingState(nodes, self.params.untaught_conjunction)
     self._drive_goals = np.zeros(len(nodes_lib.DRIVES))
     self._leaves_for = [nodes_lib.DRIVES.index(d) for d in LEAVES_FOR]
     self._need_alone = np.zeros(n_goals)
@@ -290,7 +297,8 @@ class Agent:
 
   def _pursue(self, p):
     """Imitate/perform: goals from the Sequence Network, Policy (learning), interactions."""
-    n, d = self.networks, self.own_detection
+    n = self.networks
+    d = self._acting.of(self.own_detection, n.sequence.weights, n.interaction.weights)
     self.detection = d
     g = self.goals
     np.copyto(g, n.sequence.forward(d))

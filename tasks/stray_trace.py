@@ -9,8 +9,8 @@ Run: python -m tasks.stray_trace [--case all] [--seed 0] [--runs 5]
 At each ``colour_brown`` (an agent's disc bumped brown: it now holds brown and its goal
 approaches green) it notes which green disc is closest in the agent's 180-degree field
 (what the whole-field eyes read): the green end, a disc of the wall (laid in the corridor
-between the ends), an earlier misplaced drop, a green disc that lay in the scene from
-the start (the stray of ``--scenario stray-green``), or none in view. Every
+between the ends), an earlier misplaced drop, another green disc (the stray of
+``--scenario stray-green``, or a wall disc pushed out of the corridor), or none in view. Every
 `ENCLOSED_EVERY` steps it checks whether the brown end is shut in: no disc of the
 material's size could touch it without overlapping another (`free_degrees`); a red
 carrier can then never bump brown again. It prints one line a run (time to build,
@@ -36,7 +36,7 @@ ENCLOSED_EVERY = 100
 #: Directions round the end tried by `free_degrees`.
 DIRECTIONS = 120
 #: What the closest green in view can be (`GreenSeen.kind`).
-KINDS = ('end', 'wall', 'misplaced', 'from the start', 'none in view')
+KINDS = ('end', 'wall', 'misplaced', 'other', 'none in view')
 
 
 def free_degrees(world, xy, disc, radius, ignore=()):
@@ -65,13 +65,11 @@ class StrayTrace:
   """Watches a run (`on_step`): the eyes at each brown bump, the end shut in, the states."""
 
   def __init__(self, run):
-    """Empty records for `run`; the green discs lying in its scene now are 'from the start'."""
+    """Empty records for `run`."""
     world = run.world
     self._green = world.vocabulary.sense_type_index('green')
     self._brown_end, self._green_end = run.task.ends
     material = world.objects.of_kind('material')[:world.n_discs]
-    self._from_start = set(np.flatnonzero(material & (world.types[:world.n_discs]
-                                                      == self._green)).tolist())
     self._radius = float(world.radius[np.flatnonzero(material)].max())
     self._misplaced = set()
     self._held_colour = [None] * len(run.commands)
@@ -118,7 +116,7 @@ class StrayTrace:
       return 'wall'
     if i in self._misplaced:
       return 'misplaced'
-    return 'from the start'
+    return 'other'
 
   def top_states(self, k, n=3):
     """Agent `k`'s `n` commonest (detection state, motion source) with their shares."""

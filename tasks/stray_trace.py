@@ -159,8 +159,9 @@ def summary(runs):
   done = stats.finished(steps)
   m, lo, hi = stats.mean_ci([r['misplaced'] for r in runs])
   shut = sum(r['enclosed_at'] is not None for r in runs)
+  interval = '' if np.isnan(lo) else f' ({lo:.1f}-{hi:.1f})'
   return (f"{runs[0]['case']}: complete {len(done)}/{len(runs)}, mean steps "
-          f"{stats.fmt(stats.mean(steps))}, misplaced drops {m:.1f} ({lo:.1f}-{hi:.1f}), "
+          f"{stats.fmt(stats.mean(steps))}, misplaced drops {m:.1f}{interval}, "
           f"brown shut in {shut}/{len(runs)}; eyes at colour_brown {dict(eyes)}; coloured "
           f"green holding {dict(greened)}")
 

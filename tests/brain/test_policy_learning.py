@@ -10,11 +10,12 @@ paper's claims (section 5) and what holds under 'all' in this world:
   but both are above 0.5 in only 9 and they are the two largest in only 7 (one side's
   angle and distance weights are often learned before the other side's angle weight).
 * Figure 9, "the distance weights also rise to 1, but more slowly" (by 1800): holds in
-  most seeds: both BDL->TL and BDR->TR above 0.9 in 16 of 20 (medians 1.0, lowest 0.50),
+  most seeds: both BDL->TL and BDR->TR above 0.9 in 16 of 20 (medians 1.0, lowest 0.50;
+  14 of 20 on a CPU without AVX-512, README "Reproducing the figures"),
   and at 250 a distance weight is below the same side's angle weight in 35 of 40 sides.
 * Figure 9, "the weights to Move_Forward did not rise": does NOT hold. A Move_Forward
-  weight (mostly BDL->MF or BDR->MF) exceeds 0.5 by 1800 in 11 of 20 seeds (largest rise
-  0.99). With turn-only noise ('turns') it holds, but only because Move_Forward then never
+  weight (mostly BDL->MF or BDR->MF) exceeds 0.5 by 1800 in 11 of 20 seeds (10 there;
+  largest rise 0.99). With turn-only noise ('turns') it holds, but only because Move_Forward then never
   wins the credit (test_turn_only_exploration_keeps_move_forward_flat).
 """
 

@@ -85,9 +85,10 @@ def lines(runs):
       continue
     detail = runs[case]
     seeds = sorted(r['seed'] for r in detail)
-    mean, low, high = stats.mean_ci(stats.finished(steps(detail)))
+    finished = stats.finished(steps(detail))
+    mean, low, high = stats.mean_ci(finished)
     straight = stats.mean(r.get('straightness') for r in detail)
-    done = len(stats.finished(steps(detail)))
+    done = len(finished)
     out.append(f'{case}: seeds {seeds[0]}-{seeds[-1]} ({len(seeds)} runs), finished '
                f'{done}/{len(seeds)}, mean {stats.fmt(mean)} ({stats.fmt(low)}-'
                f'{stats.fmt(high)}) steps, straightness {stats.fmt(straight, 2)}')

@@ -23,8 +23,6 @@ network should be. The ``agent`` sense type takes no part: agents are not discs 
 interacts with, so touching another agent leaves the detection state unchanged.
 """
 
-import numpy as np
-
 from vimaxson_mj.brain import nodes as nodes_lib
 
 THRESHOLD = 0.5
@@ -42,8 +40,8 @@ class Detection:
     self._n = n
     # candidate k (carry-bump block, holding block, touching block) -> detection index
     kinds = (2, 1, 0)  # positions of Carry_Bump, Holding, Touching in DETECTION_KINDS
-    self._map = np.array([1 + kind * n + t for kind in kinds for t in range(n)])
-    self._index, self._nodes = index, self._map.tolist()
+    self._index = index
+    self._nodes = [1 + kind * n + t for kind in kinds for t in range(n)]
     self._conjunctive = nodes.conjunctive
     self._first_conjunction = 1 + 3 * n
     self.rows = tuple(f'{k}:{t}' for k in ('touching', 'holding', 'carry_bump')

@@ -139,7 +139,9 @@ def build_parser():
   p.add_argument('--arena', default=experiment.Settings.arena,
                  choices=tuple(experiment.ARENAS), help='the arena (default %(default)s)')
   p.add_argument('--scenario', default='default', choices=experiment.SCENARIOS,
-                 help="'stray-green' puts a green disc on the way to brown (section 6.1)")
+                 help="'stray-green' puts a green disc 0.45 m south of brown (section 6.1); "
+                      "'stray-green-band' puts it on the wall's axis in the middle of the "
+                      "red band, on the red carriers' way (default %(default)s)")
   p.add_argument('--conjunctive', default='none', choices=experiment.CONJUNCTIVE,
                  help='conjunctive detection (section 6.2): for no agent, the learner '
                       'only, or all agents (default %(default)s)')

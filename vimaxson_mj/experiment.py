@@ -70,7 +70,13 @@ PREVIOUS_VISION_AND_NOISE = dict(closest='each-half', exploration='turns',
 LEARNING_FIELDS = (*PREVIOUS_LEARNING, *PREVIOUS_VISION_AND_NOISE)
 #: Which agents detect conjunctively (Settings.conjunctive).
 CONJUNCTIVE = ('none', 'learner', 'all')
-SCENARIOS = ('default', 'stray-green')
+#: The scenes (`scene_layout`): 'stray-green' puts one loose green disc `STRAY_GAP` south
+#: of brown (section 6.1's stray, where a holder of brown at brown faces it);
+#: 'stray-green-band' puts it on the wall's axis deep in the red band (`stray_position`),
+#: on the red carriers' way to brown but behind a holder of brown that came from the band.
+SCENARIOS = ('default', 'stray-green', 'stray-green-band')
+#: How far (m) south of brown 'stray-green' lays its stray disc.
+STRAY_GAP = 0.45
 #: Arenas (wall_layout arguments). 'north-south' (default): the ends on a north-south
 #: line, red discs in a band behind the brown end, agents anywhere in the south. 'east-west': the ends
 #: near the north wall, red discs and agents anywhere outside the corridor (the arena of
@@ -206,17 +212,74 @@ def layout_settings(settings):
               distance_sense=settings.distance_sense, closest=settings.closest)
 
 
+def band_stray_xy(lay):
+  """Where 'stray-green-band' lays its stray: on the wall's axis (green end to brown, past
+  brown) at the middle of the stretch of it inside the red band.
+
+  Chosen from geometry (README "Conjunctive detection"): a holder of brown bumps brown
+  with its agent's centre about d = 0.36 m from it (the carried disc between), facing it,
+  so a disc D behind brown on the axis is in its 180-degree field only when it came from
+  more than acos(d / D) off the axis. From the default band the widest bearing is 63
+  degrees (its corners nearest brown), which needs D > 0.81 m; the band's middle on the
+  axis is 1.05 m from brown (acos 70 degrees), with half the band's depth behind it, whose
+  carriers pass it on their way to brown.
+  """
+  brown, green, band = _wall_ends_and_band(lay)
+  axis = (brown - green) / np.linalg.norm(brown - green)
+  near, far = _axis_span(brown, axis, band)
+  return tuple(float(v) for v in brown + 0.5 * (near + far) * axis)
+
+
+def _wall_ends_and_band(lay):
+  """The brown and green ends' positions and the red discs' region of wall layout `lay`."""
+  markers = {g.colour: g for g in lay.groups if g.kind == 'marker'}
+  band = next(g for g in lay.groups if g.kind == 'material' and g.colour == 'red').region
+  if band is None:
+    raise ValueError("scenario 'stray-green-band' needs an arena whose red discs lie in a "
+                     "region (not scattered over the whole arena)")
+  return (np.asarray(markers['brown'].positions[0], dtype=float),
+          np.asarray(markers['green'].positions[0], dtype=float), band)
+
+
+def _axis_span(origin, axis, box):
+  """The (near, far) distances from `origin` along `axis` (t > 0) inside the (x0, y0,
+  x1, y1) `box`; ValueError when the ray past `origin` misses it."""
+  near, far = 0.0, np.inf
+  for k in range(2):
+    lo, hi = box[k] - origin[k], box[k + 2] - origin[k]
+    if abs(axis[k]) < 1e-12:
+      if not lo <= 0 <= hi:
+        far = -1.0
+      continue
+    t0, t1 = sorted((lo / axis[k], hi / axis[k]))
+    near, far = max(near, t0), min(far, t1)
+  if not near < far:
+    raise ValueError(f"scenario 'stray-green-band': the wall's axis past brown does not "
+                     f"cross the red discs' region {tuple(box)}")
+  return near, far
+
+
+def stray_xy(lay, scenario):
+  """The stray green disc's (x, y) of `scenario` in wall layout `lay`, None for 'default'."""
+  if scenario == 'stray-green':
+    brown = next(g for g in lay.groups if g.kind == 'marker' and g.colour == 'brown'
+                 ).positions[0]
+    return (brown[0], brown[1] - STRAY_GAP)
+  if scenario == 'stray-green-band':
+    return band_stray_xy(lay)
+  return None
+
+
 def scene_layout(settings, n_agents):
-  """The wall layout of `settings`; 'stray-green' adds a green disc before brown."""
+  """The wall layout of `settings`, with the stray green disc of its scenario (`stray_xy`)."""
   follow = LEARNER_START_BEHIND if n_agents > 1 else None
   lay = layout_lib.wall_layout(n_red=settings.n_red, n_agents=n_agents,
                                **ARENAS[settings.arena], follow_distance=follow,
                                **layout_settings(settings))
-  if settings.scenario == 'stray-green':
-    brown = next(g for g in lay.groups if g.colour == 'brown').positions[0]
-    stray = layout_lib.DiscGroup('material', colour='green',
-                                 positions=((brown[0], brown[1] - 0.45),))
-    lay = dataclasses.replace(lay, groups=lay.groups + (stray,))
+  stray = stray_xy(lay, settings.scenario)
+  if stray is not None:
+    group = layout_lib.DiscGroup('material', colour='green', positions=(stray,))
+    lay = dataclasses.replace(lay, groups=lay.groups + (group,))
   if settings.drives is not None:
     survival = layout_lib.survival_groups(layout_lib.SURVIVAL_FOOD,
                                           layout_lib.SURVIVAL_WATER)

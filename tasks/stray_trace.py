@@ -9,8 +9,8 @@ Run: python -m tasks.stray_trace [--case all] [--seed 0] [--runs 5]
 At each ``colour_brown`` (an agent's disc bumped brown: it now holds brown and its goal
 approaches green) it notes which green disc is closest in the agent's 180-degree field
 (what the whole-field eyes read): the green end, a disc of the wall (laid in the corridor
-between the ends), an earlier misplaced drop, another green disc (the stray of
-``--scenario stray-green``, or a wall disc pushed out of the corridor), or none in view. Every
+between the ends), an earlier misplaced drop, the stray green disc of a stray scenario,
+another green disc (a wall disc pushed out of the corridor), or none in view. Every
 `ENCLOSED_EVERY` steps it checks whether the brown end is shut in: no disc of the
 material's size could touch it without overlapping another (`free_degrees`); a red
 carrier can then never bump brown again. It prints one line a run (time to build,
@@ -36,7 +36,7 @@ ENCLOSED_EVERY = 100
 #: Directions round the end tried by `free_degrees`.
 DIRECTIONS = 120
 #: What the closest green in view can be (`GreenSeen.kind`).
-KINDS = ('end', 'wall', 'misplaced', 'other', 'none in view')
+KINDS = ('end', 'wall', 'misplaced', 'stray', 'other', 'none in view')
 
 
 def free_degrees(world, xy, disc, radius, ignore=()):
@@ -72,6 +72,9 @@ class StrayTrace:
     material = world.objects.of_kind('material')[:world.n_discs]
     self._radius = float(world.radius[np.flatnonzero(material)].max())
     self._misplaced = set()
+    self._stray = set(np.flatnonzero(world.movable & (world.types[:world.n_discs]
+                                                      == self._green)).tolist())
+    self.misplaced_xy = []
     self._held_colour = [None] * len(run.commands)
     self.eyes = collections.Counter()
     self.greened = collections.Counter()
@@ -93,6 +96,8 @@ class StrayTrace:
         self.greened[self._held_colour[e.actor]] += 1
       elif name == 'drop' and e.disc not in run.task.wall:
         self._misplaced.add(int(e.disc))
+        xy = world.positions(run.env.physics)[e.disc]
+        self.misplaced_xy.append((round(float(xy[0]), 3), round(float(xy[1]), 3)))
     self._held_colour = [None if d < 0 else world.vocabulary.sense_types[world.types[d]]
                          for d in world.held.tolist()]
     if self.enclosed_at is None and run.step_count % ENCLOSED_EVERY == 0:
@@ -116,6 +121,8 @@ class StrayTrace:
       return 'wall'
     if i in self._misplaced:
       return 'misplaced'
+    if i in self._stray:
+      return 'stray'
     return 'other'
 
   def top_states(self, k, n=3):
@@ -135,6 +142,7 @@ def trace(case, seed, settings):
               misplaced=result.misplaced_drops, wall_discs=int(len(run.task.wall)),
               red_left=int(np.sum(world.movable & (world.types[:world.n_discs] == red))),
               enclosed_at=t.enclosed_at, eyes=dict(t.eyes), greened=dict(t.greened),
+              misplaced_xy=t.misplaced_xy,
               states=[t.top_states(k) for k in range(len(run.commands))])
 
 

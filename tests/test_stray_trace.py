@@ -26,7 +26,7 @@ def test_with_the_stray_a_brown_holder_reads_it_and_then_the_drop_it_misplaced()
   agent holding brown reads the stray as the closest green, drops there, and the next
   one reads that misplaced disc (section 6.1's failure, one step later)."""
   r = stray_trace.trace('A', 0, small('stray-green', 1000))
-  assert r['eyes'].get('other', 0) >= 1 and r['eyes'].get('misplaced', 0) >= 1
+  assert r['eyes'].get('stray', 0) >= 1 and r['eyes'].get('misplaced', 0) >= 1
   assert r['misplaced'] >= 2
   assert set(r['greened']) == {'brown'}          # no red carrier coloured at the stray
 

@@ -2,8 +2,8 @@
 was shut in, and where each agent spent its steps.
 
 Run: python -m tasks.stray_trace [--case all] [--seed 0] [--runs 5]
-     [--scenario stray-green] [--conjunctive all] [--untaught-conjunction nothing]
-     [--max-steps N] [--json PATH]
+     [--scenario stray-green|stray-green-band|default] [--conjunctive all]
+     [--untaught-conjunction nothing] [--max-steps N] [--json PATH]
      [the learning and vision flags of tasks.diagnostics]
 
 At each ``colour_brown`` (an agent's disc bumped brown: it now holds brown and its goal
@@ -180,7 +180,9 @@ def main(argv=None):
   p.set_defaults(runs=5)
   diagnostics.add_case_flag(p, 'all')
   p.add_argument('--scenario', default='stray-green', choices=experiment.SCENARIOS,
-                 help='the scene (default %(default)s)')
+                 help="the scene: 'stray-green' (a green disc 0.45 m south of brown), "
+                      "'stray-green-band' (one on the axis in the middle of the red band) or "
+                      "'default' (default %(default)s)")
   p.add_argument('--conjunctive', default='all', choices=experiment.CONJUNCTIVE,
                  help='conjunctive detection for none, the learner or all (default %(default)s)')
   wall_cli.add_untaught_flag(p)

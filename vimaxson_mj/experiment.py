@@ -72,7 +72,7 @@ LEARNING_FIELDS = (*PREVIOUS_LEARNING, *PREVIOUS_VISION_AND_NOISE)
 CONJUNCTIVE = ('none', 'learner', 'all')
 #: The scenes (`scene_layout`): 'stray-green' puts one loose green disc `STRAY_GAP` south
 #: of brown (section 6.1's stray, where a holder of brown at brown faces it);
-#: 'stray-green-band' puts it on the wall's axis deep in the red band (`stray_position`),
+#: 'stray-green-band' puts it on the wall's axis deep in the red band (`band_stray_xy`),
 #: on the red carriers' way to brown but behind a holder of brown that came from the band.
 SCENARIOS = ('default', 'stray-green', 'stray-green-band')
 #: How far (m) south of brown 'stray-green' lays its stray disc.
@@ -222,7 +222,8 @@ def band_stray_xy(lay):
   more than acos(d / D) off the axis. From the default band the widest bearing is 63
   degrees (its corners nearest brown), which needs D > 0.81 m; the band's middle on the
   axis is 1.05 m from brown (acos 70 degrees), with half the band's depth behind it, whose
-  carriers pass it on their way to brown.
+  carriers pass it on their way to brown. (Measured, that holds at the first brown bump,
+  not for later carriers that reach brown from the side: results/stray-band.)
   """
   brown, green, band = _wall_ends_and_band(lay)
   axis = (brown - green) / np.linalg.norm(brown - green)

@@ -75,6 +75,7 @@ class StrayTrace:
     self._stray = set(np.flatnonzero(world.movable & (world.types[:world.n_discs]
                                                       == self._green)).tolist())
     self.misplaced_xy = []
+    self.brown_bearings = []
     self._held_colour = [None] * len(run.commands)
     self.eyes = collections.Counter()
     self.greened = collections.Counter()
@@ -92,6 +93,7 @@ class StrayTrace:
       name = names[e.interaction]
       if name == 'colour_brown':
         self.eyes[self.kind(run, e.actor)] += 1
+        self.brown_bearings.append(self.bearing(run, e.actor))
       elif name == 'colour_green':
         self.greened[self._held_colour[e.actor]] += 1
       elif name == 'drop' and e.disc not in run.task.wall:
@@ -125,6 +127,15 @@ class StrayTrace:
       return 'stray'
     return 'other'
 
+  def bearing(self, run, actor):
+    """Degrees off the wall's axis past brown (green end to brown, on) at which `actor`
+    stands from brown: 0 straight behind brown, 180 on the green end's side."""
+    xy = run.world.positions(run.env.physics)
+    brown = xy[self._brown_end]
+    axis, to_agent = brown - xy[self._green_end], xy[run.world.n_discs + actor] - brown
+    cos = axis @ to_agent / (np.linalg.norm(axis) * np.linalg.norm(to_agent))
+    return round(float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))), 1)
+
   def top_states(self, k, n=3):
     """Agent `k`'s `n` commonest (detection state, motion source) with their shares."""
     total = sum(self.states[k].values())
@@ -142,7 +153,7 @@ def trace(case, seed, settings):
               misplaced=result.misplaced_drops, wall_discs=int(len(run.task.wall)),
               red_left=int(np.sum(world.movable & (world.types[:world.n_discs] == red))),
               enclosed_at=t.enclosed_at, eyes=dict(t.eyes), greened=dict(t.greened),
-              misplaced_xy=t.misplaced_xy,
+              misplaced_xy=t.misplaced_xy, brown_bearings=t.brown_bearings,
               states=[t.top_states(k) for k in range(len(run.commands))])
 
 

@@ -67,6 +67,9 @@ def test_at_the_band_stray_the_simple_rule_colours_red_green_and_conjunctions_do
                                                  conjunctive='all'))
   assert simple['greened'].get('red', 0) >= 1
   assert 'red' not in conjoined['greened']
+  for r in (simple, conjoined):              # a bearing from brown at every brown bump
+    assert len(r['brown_bearings']) == sum(r['eyes'].values()) >= 1
+    assert all(0 <= b <= 180 for b in r['brown_bearings'])
 
 
 def test_an_arena_without_a_red_band_is_refused_for_the_band_stray():

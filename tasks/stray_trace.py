@@ -76,6 +76,7 @@ class StrayTrace:
                                                       == self._green)).tolist())
     self.misplaced_xy = []
     self.brown_bearings = []
+    self.eyes_order = []
     self._held_colour = [None] * len(run.commands)
     self.eyes = collections.Counter()
     self.greened = collections.Counter()
@@ -92,7 +93,8 @@ class StrayTrace:
     for e in world.events:
       name = names[e.interaction]
       if name == 'colour_brown':
-        self.eyes[self.kind(run, e.actor)] += 1
+        self.eyes_order.append(self.kind(run, e.actor))
+        self.eyes[self.eyes_order[-1]] += 1
         self.brown_bearings.append(self.bearing(run, e.actor))
       elif name == 'colour_green':
         self.greened[self._held_colour[e.actor]] += 1
@@ -154,6 +156,7 @@ def trace(case, seed, settings):
               red_left=int(np.sum(world.movable & (world.types[:world.n_discs] == red))),
               enclosed_at=t.enclosed_at, eyes=dict(t.eyes), greened=dict(t.greened),
               misplaced_xy=t.misplaced_xy, brown_bearings=t.brown_bearings,
+              eyes_order=t.eyes_order,
               states=[t.top_states(k) for k in range(len(run.commands))])
 
 

@@ -68,7 +68,7 @@ def test_at_the_band_stray_the_simple_rule_colours_red_green_and_conjunctions_do
   assert simple['greened'].get('red', 0) >= 1
   assert 'red' not in conjoined['greened']
   for r in (simple, conjoined):              # a bearing from brown at every brown bump
-    assert len(r['brown_bearings']) == sum(r['eyes'].values()) >= 1
+    assert len(r['brown_bearings']) == len(r['eyes_order']) == sum(r['eyes'].values()) >= 1
     assert all(0 <= b <= 180 for b in r['brown_bearings'])
 
 

@@ -17,7 +17,10 @@ carrier can then never bump brown again. It prints one line a run (time to build
 misplaced drops, wall discs, red discs left, the step brown was shut in, the eyes' counts,
 what each disc coloured green was before (held red: the red carrier's bump of section
 6.1; held brown: the wall's step), each agent's three commonest detection state and
-motion source) and the eyes' and colourings' counts of each case. A diagnostic of the README's "Conjunctive detection" section.
+motion source) and the eyes' and colourings' counts of each case; ``--json`` also keeps
+the eyes' readings in order, the agent's bearing from brown at each brown bump (degrees
+off the wall's axis past brown) and where each misplaced drop lay. A diagnostic of the
+README's "Conjunctive detection" section.
 """
 
 import collections

@@ -2,22 +2,25 @@
 was shut in, and where each agent spent its steps.
 
 Run: python -m tasks.stray_trace [--case all] [--seed 0] [--runs 5]
-     [--scenario stray-green] [--conjunctive all] [--untaught-conjunction nothing]
-     [--max-steps N] [--json PATH]
+     [--scenario stray-green|stray-green-band|default] [--conjunctive all]
+     [--untaught-conjunction nothing] [--max-steps N] [--json PATH]
      [the learning and vision flags of tasks.diagnostics]
 
 At each ``colour_brown`` (an agent's disc bumped brown: it now holds brown and its goal
 approaches green) it notes which green disc is closest in the agent's 180-degree field
 (what the whole-field eyes read): the green end, a disc of the wall (laid in the corridor
-between the ends), an earlier misplaced drop, another green disc (the stray of
-``--scenario stray-green``, or a wall disc pushed out of the corridor), or none in view. Every
+between the ends), an earlier misplaced drop, the stray green disc of a stray scenario,
+another green disc (a wall disc pushed out of the corridor), or none in view. Every
 `ENCLOSED_EVERY` steps it checks whether the brown end is shut in: no disc of the
 material's size could touch it without overlapping another (`free_degrees`); a red
 carrier can then never bump brown again. It prints one line a run (time to build,
 misplaced drops, wall discs, red discs left, the step brown was shut in, the eyes' counts,
 what each disc coloured green was before (held red: the red carrier's bump of section
 6.1; held brown: the wall's step), each agent's three commonest detection state and
-motion source) and the eyes' and colourings' counts of each case. A diagnostic of the README's "Conjunctive detection" section.
+motion source) and the eyes' and colourings' counts of each case; ``--json`` also keeps
+the eyes' readings in order, the agent's bearing from brown at each brown bump (degrees
+off the wall's axis past brown) and where each misplaced drop lay. A diagnostic of the
+README's "Conjunctive detection" section.
 """
 
 import collections
@@ -36,7 +39,7 @@ ENCLOSED_EVERY = 100
 #: Directions round the end tried by `free_degrees`.
 DIRECTIONS = 120
 #: What the closest green in view can be (`GreenSeen.kind`).
-KINDS = ('end', 'wall', 'misplaced', 'other', 'none in view')
+KINDS = ('end', 'wall', 'misplaced', 'stray', 'other', 'none in view')
 
 
 def free_degrees(world, xy, disc, radius, ignore=()):
@@ -72,6 +75,11 @@ class StrayTrace:
     material = world.objects.of_kind('material')[:world.n_discs]
     self._radius = float(world.radius[np.flatnonzero(material)].max())
     self._misplaced = set()
+    self._stray = set(np.flatnonzero(world.movable & (world.types[:world.n_discs]
+                                                      == self._green)).tolist())
+    self.misplaced_xy = []
+    self.brown_bearings = []
+    self.eyes_order = []
     self._held_colour = [None] * len(run.commands)
     self.eyes = collections.Counter()
     self.greened = collections.Counter()
@@ -88,11 +96,15 @@ class StrayTrace:
     for e in world.events:
       name = names[e.interaction]
       if name == 'colour_brown':
-        self.eyes[self.kind(run, e.actor)] += 1
+        self.eyes_order.append(self.kind(run, e.actor))
+        self.eyes[self.eyes_order[-1]] += 1
+        self.brown_bearings.append(self.bearing(run, e.actor))
       elif name == 'colour_green':
         self.greened[self._held_colour[e.actor]] += 1
       elif name == 'drop' and e.disc not in run.task.wall:
         self._misplaced.add(int(e.disc))
+        xy = world.positions(run.env.physics)[e.disc]
+        self.misplaced_xy.append((round(float(xy[0]), 3), round(float(xy[1]), 3)))
     self._held_colour = [None if d < 0 else world.vocabulary.sense_types[world.types[d]]
                          for d in world.held.tolist()]
     if self.enclosed_at is None and run.step_count % ENCLOSED_EVERY == 0:
@@ -116,7 +128,18 @@ class StrayTrace:
       return 'wall'
     if i in self._misplaced:
       return 'misplaced'
+    if i in self._stray:
+      return 'stray'
     return 'other'
+
+  def bearing(self, run, actor):
+    """Degrees off the wall's axis past brown (green end to brown, on) at which `actor`
+    stands from brown: 0 straight behind brown, 180 on the green end's side."""
+    xy = run.world.positions(run.env.physics)
+    brown = xy[self._brown_end]
+    axis, to_agent = brown - xy[self._green_end], xy[run.world.n_discs + actor] - brown
+    cos = axis @ to_agent / (np.linalg.norm(axis) * np.linalg.norm(to_agent))
+    return round(float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))), 1)
 
   def top_states(self, k, n=3):
     """Agent `k`'s `n` commonest (detection state, motion source) with their shares."""
@@ -135,6 +158,8 @@ def trace(case, seed, settings):
               misplaced=result.misplaced_drops, wall_discs=int(len(run.task.wall)),
               red_left=int(np.sum(world.movable & (world.types[:world.n_discs] == red))),
               enclosed_at=t.enclosed_at, eyes=dict(t.eyes), greened=dict(t.greened),
+              misplaced_xy=t.misplaced_xy, brown_bearings=t.brown_bearings,
+              eyes_order=t.eyes_order,
               states=[t.top_states(k) for k in range(len(run.commands))])
 
 
@@ -172,7 +197,9 @@ def main(argv=None):
   p.set_defaults(runs=5)
   diagnostics.add_case_flag(p, 'all')
   p.add_argument('--scenario', default='stray-green', choices=experiment.SCENARIOS,
-                 help='the scene (default %(default)s)')
+                 help="the scene: 'stray-green' (a green disc 0.45 m south of brown), "
+                      "'stray-green-band' (one on the axis in the middle of the red band) or "
+                      "'default' (default %(default)s)")
   p.add_argument('--conjunctive', default='all', choices=experiment.CONJUNCTIVE,
                  help='conjunctive detection for none, the learner or all (default %(default)s)')
   wall_cli.add_untaught_flag(p)

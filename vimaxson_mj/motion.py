@@ -37,6 +37,14 @@ def net_motion(motion):
   return tl - tr, mf + FORWARD_PER_DEGREE * (tl + tr)
 
 
+def net_motion_rows(rows):
+  """`net_motion` of a list of [TL, TR, MF] rows, in Python floats: (turns, forwards),
+  each a list (the same sums and products, in the same order, as the array version)."""
+  turns = [tl - tr for tl, tr, _ in rows]
+  forwards = [mf + FORWARD_PER_DEGREE * (tl + tr) for tl, tr, mf in rows]
+  return turns, forwards
+
+
 def max_speeds(agent_radius, control_timestep):
   """Largest forward speed (m/s) and yaw rate (rad/s) the model can command."""
   forward = (MAX_FORWARD_UNITS + 2 * FORWARD_PER_DEGREE * MAX_TURN_DEG)

@@ -30,6 +30,8 @@ not feel it in front). What counts as a wall is the caller's mask of geoms
 (`Layout.felt_walls`: the reach walls, or also the discs an agent cannot push).
 """
 
+import functools
+
 import numpy as np
 
 HALF_FIELD = np.pi / 2
@@ -42,14 +44,18 @@ def relative_geometry(agent_xy, heading_cos_sin, object_xy):
 
   `heading_cos_sin` is (A, 2): the cosine and sine of each agent's heading.
   """
-  dx = object_xy[None, :, 0] - agent_xy[:, None, 0]
-  dy = object_xy[None, :, 1] - agent_xy[:, None, 1]
-  return np.hypot(dx, dy), _bearing(dx, dy, heading_cos_sin[:, 0:1], heading_cos_sin[:, 1:2])
+  # (2, A, M): the offsets' x and y, each a contiguous (A, M) block, in one subtraction.
+  offset = object_xy.T[:, None, :] - agent_xy.T[:, :, None]
+  dx, dy = offset
+  return np.hypot(dx, dy), _bearing(offset, heading_cos_sin)
 
 
-def _bearing(dx, dy, c, s):
-  """Bearing (radians CCW from the heading cos `c`, sin `s`) of the offset (dx, dy)."""
-  return np.arctan2(dy * c - dx * s, dx * c + dy * s)
+def _bearing(offset, heading_cos_sin):
+  """Bearing (radians CCW from each heading) of the (2, A, M) offsets (dx, dy):
+  ``arctan2(dy * c - dx * s, dx * c + dy * s)``, its four products in two."""
+  axes = heading_cos_sin.T[:, :, None]                 # (2, A, 1): cos, sin
+  times_cos, times_sin = offset * axes[0], offset * axes[1]   # (dx, dy) * c, * s
+  return np.arctan2(times_cos[1] - times_sin[0], times_cos[0] + times_sin[1])
 
 
 def in_field_of_view(bearing):
@@ -119,10 +125,9 @@ def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=Tru
     (A, 4 * T) activations, type-major in DL, AL, DR, AR order.
   """
   n_bins = gap.shape[0] * n_types * 2
-  agent, obj = np.nonzero(seen)
-  b, g = bearing[seen], gap[seen]                 # in the order of `agent`, `obj`
+  b, g = bearing[seen], gap[seen]                 # row-major over (agent, object)
   # One bin per (agent, type, side); side 0 = left (bearing > 0), 1 = right.
-  bins = (agent * n_types + types[obj]) * 2 + (b <= 0)
+  bins = _left_bins(gap.shape[0], types, n_types)[seen] + (b <= 0)
   closest = np.empty(n_bins)
   closest.fill(np.inf)
   np.minimum.at(closest, bins, g)
@@ -138,6 +143,21 @@ def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=Tru
   out[at, 0] = distance_activation[seen][winner]
   out[at, 1] = np.maximum(1.0 - np.abs(b[winner]) / HALF_FIELD, 0.0)
   return out.reshape(gap.shape[0], 4 * n_types)
+
+
+def _left_bins(n_agents, types, n_types):
+  """(A, M) int: the left-side bin ``(agent * T + type) * 2`` of each agent and object
+  (made once per distinct `types`; read only)."""
+  return _bins_of(n_agents, types.tobytes(), types.dtype.str, n_types)
+
+
+@functools.lru_cache(maxsize=64)
+def _bins_of(n_agents, types, dtype, n_types):
+  """`_left_bins` of the sense types given by their bytes and dtype."""
+  types = np.frombuffer(types, dtype=dtype)
+  bins = (np.arange(n_agents)[:, None] * n_types + types[None, :]) * 2
+  bins.flags.writeable = False
+  return bins
 
 
 def contact_matrix(contact_object, n_objects):

@@ -25,6 +25,8 @@ from vimaxson_mj import contract
 from vimaxson_mj import vocabulary as vocab
 
 Percept = collections.namedtuple('Percept', contract.PERCEPT_KEYS)
+#: Mappings known without asking `collections.abc` (an observation is one of these).
+_DICTS = (dict, collections.OrderedDict)
 #: How turn activations above 1 meet the cap (module docstring).
 SATURATIONS = ('clip', 'scale')
 
@@ -62,7 +64,8 @@ class Adapter:
 
   def check(self, observation):
     """Raises ValueError naming the first missing key or wrongly shaped array."""
-    if not isinstance(observation, collections.abc.Mapping):
+    if (type(observation) not in _DICTS
+        and not isinstance(observation, collections.abc.Mapping)):
       raise ValueError(f'agent {self.index}: the observation must be a dict, got '
                        f'{type(observation).__name__}')
     try:

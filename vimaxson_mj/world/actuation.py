@@ -17,6 +17,8 @@ from vimaxson_mj import motion
 from vimaxson_mj import vocabulary as vocabulary_lib
 
 N_MOTION = len(vocabulary_lib.MOTION_ACTIONS)
+#: Radians in a degree: ``np.radians(x)`` is ``x * (pi / 180)`` (numpy's ``deg2rad``).
+DEGREE = math.pi / 180.0
 
 
 class Actuation:
@@ -81,10 +83,13 @@ class Actuation:
 
     `noise`: a numpy Generator for the actuator noise (drawn only when it is on).
     """
-    turn, forward = motion.net_motion(motion.clip_command(actions[:, :N_MOTION]))
-    speed = forward * self._unit / self._control_timestep
-    yaw_rate = np.radians(turn) / self._control_timestep
+    turn, forward = motion.net_motion_rows(
+        motion.clip_command(actions[:, :N_MOTION]).tolist())
+    unit, dt = self._unit, self._control_timestep
+    speed = [f * unit / dt for f in forward]
+    yaw_rate = [t * DEGREE / dt for t in turn]          # np.radians(turn) / dt
     if self._actuator_noise:
+      speed, yaw_rate = np.array(speed), np.array(yaw_rate)
       speed = speed * (1 + self._actuator_noise * noise.standard_normal(self._n_agents))
       yaw_rate = yaw_rate * (1 + self._actuator_noise
                              * noise.standard_normal(self._n_agents))

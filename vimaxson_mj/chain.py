@@ -10,6 +10,8 @@ are pure numpy over positions and radii, so constructed scenes test them exactly
 
 import numpy as np
 
+from vimaxson_mj import ufuncs
+
 #: Largest surface-to-surface gap (m) between two linked discs: a quarter of the default
 #: disc's diameter (0.16 m).
 JOIN_TOLERANCE = 0.04
@@ -26,11 +28,21 @@ def links(xy, radius, tolerance=JOIN_TOLERANCE):
 
 def _links(xy, radius, tolerance):
   """`links` of (K, 2) float `xy` and (K,) float `radius`, unchecked."""
+  return _linked(_gaps(xy, radius), tolerance)
+
+
+def _gaps(xy, radius):
+  """(K, K) surface-to-surface gaps of (K, 2) float `xy` and (K,) float `radius`."""
   offset = xy[:, None] - xy[None]
   # np.linalg.norm(offset, axis=-1), as it computes it, without its checks.
   distance = np.sqrt(np.add.reduce(offset * offset, axis=-1))
-  linked = distance - radius[:, None] - radius[None] <= tolerance
-  linked.reshape(-1)[::len(xy) + 1] = False         # no self-links
+  return distance - radius[:, None] - radius[None]
+
+
+def _linked(gaps, tolerance):
+  """(K, K) bool: the `gaps` at most `tolerance`, no self-links."""
+  linked = gaps <= tolerance
+  linked.reshape(-1)[::len(gaps) + 1] = False       # no self-links
   return linked
 
 
@@ -132,28 +144,62 @@ def node_links(nodes, xy, radius, tolerance=JOIN_TOLERANCE):
                 tolerance)
 
 
+#: A bound (m) on the rounding of a gap `_gaps` computes among discs within
+#: `SETTLED_EXTENT` of the origin: a few ulps of a distance of metres are below 1e-14.
+GAP_ROUNDING = 1e-9
+#: How far from the origin (m) the nodes lie for `GAP_ROUNDING` to bound the rounding.
+SETTLED_EXTENT = 1e3
+
+
 class Walls:
-  """The `Wall` of each state in turn, the last one kept while its links do not change."""
+  """The `Wall` of each state in turn, the last one kept while its links do not change.
+
+  Links are computed again only when they may have changed: when the wall's nodes or
+  radii changed, or a node moved by a third of the slack, the smallest distance from a
+  computed gap to the tolerance, or more (less rounding: a gap changes by at most the
+  sum of its two discs' moves, each at most sqrt(2) times the largest coordinate change;
+  `GAP_ROUNDING`).
+  """
 
   def __init__(self, tolerance=JOIN_TOLERANCE):
     self._tolerance = tolerance
-    self._last = self._where = None
+    self._last = None
+    self._xy = self._radius = None     # the nodes' positions and radii at the last links
+    self._slack = -np.inf
 
   def find(self, candidates, xy, radius, ends):
     """The `Wall` of `candidates` (as `Wall`), the last one if its nodes and links hold:
-    its nodes where they were (no links to compute), or linked as they were."""
+    its nodes near where they were (no links to compute), or linked as they were."""
     nodes = wall_nodes(candidates, ends)
     node_xy = np.asarray(xy, dtype=float)[nodes]
     node_radius = np.asarray(radius, dtype=float)[nodes]
-    where = node_xy.tobytes() + node_radius.tobytes()
     last = self._last
-    if last is not None and where == self._where and _same(last._nodes, nodes):
+    same_nodes = last is not None and _same(last._nodes, nodes)
+    if same_nodes and self._settled(node_xy, node_radius):
       return last
-    linked = _links(node_xy, node_radius, self._tolerance)
-    if last is None or not (_same(last._nodes, nodes) and _same(last._linked, linked)):
+    gaps = _gaps(node_xy, node_radius)
+    linked = _linked(gaps, self._tolerance)
+    if not (same_nodes and _same(last._linked, linked)):
       self._last = Wall.of_links(nodes, linked)
-    self._where = where
+    self._xy, self._radius = node_xy, node_radius.tobytes()
+    self._slack = _slack(gaps, self._tolerance, node_xy)
     return self._last
+
+  def _settled(self, node_xy, node_radius):
+    """Whether the nodes (the last links' nodes) are linked as they were: their radii
+    as they were and no move of a third of the slack (NaN: not settled)."""
+    if node_radius.tobytes() != self._radius:
+      return False
+    moved = ufuncs.max_of(np.abs(node_xy - self._xy))
+    return 3.0 * moved + 2.0 * GAP_ROUNDING < self._slack
+
+
+def _slack(gaps, tolerance, xy):
+  """The smallest distance of the computed `gaps` from `tolerance` (-inf when the nodes
+  `xy` lie beyond `SETTLED_EXTENT`, where `GAP_ROUNDING` is no bound; NaN with a NaN)."""
+  if not ufuncs.max_of(np.abs(xy)) < SETTLED_EXTENT:
+    return -np.inf
+  return ufuncs.min_of(np.abs(gaps - tolerance))
 
 
 def _same(a, b):

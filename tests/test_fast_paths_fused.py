@@ -11,6 +11,7 @@ import pytest
 from vimaxson_mj import chain
 from vimaxson_mj import motion
 from vimaxson_mj import senses
+from vimaxson_mj import suite
 from vimaxson_mj import ufuncs
 from vimaxson_mj import vocabulary as vocabulary_lib
 from vimaxson_mj.brain import adapter as adapter_lib
@@ -190,3 +191,31 @@ def test_walls_kept_while_settled_as_before():
       assert _same(got._linked, want._linked) and got.chain == want.chain
       assert (got is last_ours) == (want is last_theirs)
       last_ours, last_theirs = got, want
+
+
+def test_others_tactile_as_each_product():
+  rng = np.random.default_rng(5)
+  for _ in range(500):
+    n_agents, n_types = rng.integers(1, 4), rng.integers(1, 9)
+    in_view = (rng.random((n_agents, n_agents)) < 0.5).astype(float)
+    tactile = rng.choice([0.0, 1.0], (3, n_agents, n_types))
+    got = senses.others_tactile(in_view, tactile)
+    for k in range(3):
+      assert _same(got[k], in_view[:, :, None] * tactile[k][None])
+
+
+def test_free_material_follows_colours_and_grasps():
+  """`WallBuilding._free_material` as the list it keeps, found from the state each time."""
+  env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
+  env.reset()
+  task, world = env.task, env.task.world
+  rng = np.random.default_rng(6)
+  for _ in range(300):
+    if rng.random() < 0.3:
+      world.types[rng.integers(world.n_discs)] = rng.integers(3)
+    if rng.random() < 0.3:
+      world.held[rng.integers(world.n_agents)] = rng.integers(-1, world.n_discs)
+    types, held = world.types.tolist(), world.held.tolist()
+    want = [d for d in task._material_discs
+            if types[d] == task._wall_type and d not in held]
+    assert task._free_material() == want

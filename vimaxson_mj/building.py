@@ -61,6 +61,7 @@ class WallBuilding(base_task.DiscoTechTask):
     self._material = self.world.objects.of_kind('material')
     self._material_discs = np.flatnonzero(self._material).tolist()
     self._ends = [self._marker_index(c) for c in ends]
+    self._free_key = self._free = None       # `_free_material` and what it was found of
     self._radius = self.world.radius[:self.world.n_discs]
 
   def _marker_index(self, colour):
@@ -114,9 +115,7 @@ class WallBuilding(base_task.DiscoTechTask):
   def _laid(self, xy):
     """Indices of the discs laid in the wall, the discs being at (N, 2) `xy`."""
     # Material of the wall's colour, not held, first: often none, and then no geometry.
-    types, held = self.world.types.tolist(), self.world.held.tolist()
-    ok = [d for d in self._material_discs
-          if (self._wall_type is None or types[d] == self._wall_type) and d not in held]
+    ok = self._free_material()
     if not ok:
       return np.zeros(0, dtype=np.intp)
     # The corridor's frame: unit axis from brown to green, and its normal.
@@ -124,6 +123,19 @@ class WallBuilding(base_task.DiscoTechTask):
     length, half_width = self._length, self._half_width
     return np.array([d for d in ok if 0 < local[d][0] < length
                      and abs(local[d][1]) <= half_width], dtype=np.intp)
+
+  def _free_material(self):
+    """The material discs of the wall's colour that no agent holds (a list), found again
+    only when a disc's colour or a grasp has changed."""
+    world = self.world
+    key = world.types.tobytes() + world.held.tobytes()
+    if key != self._free_key:
+      types, held = world.types.tolist(), world.held.tolist()
+      self._free = [d for d in self._material_discs
+                    if (self._wall_type is None or types[d] == self._wall_type)
+                    and d not in held]
+      self._free_key = key
+    return self._free
 
   def agent_rewards(self, physics):
     return [np.float64(self._new) for _ in self.scene.agents]

@@ -218,7 +218,8 @@ def _as_list(pairs):
 
 
 def tactile(contact_object, n_discs, held, types, n_types):
-  """Touching, holding and carry-bump signals per agent, each (A, T).
+  """Touching, holding and carry-bump signals per agent: one (3, A, T) array (unpacked,
+  three contiguous (A, T) blocks).
 
   Args:
     contact_object: the (ncon, 2) objects of the contacts' geoms (-1 for a geom of no
@@ -252,4 +253,10 @@ def tactile(contact_object, n_discs, held, types, n_types):
       for agent in holders.get(one, ()):
         if other != n_discs + agent:                         # nor is its holder bumped
           carry_bump[agent][types[other]] = 1.0
-  return np.array(touching), np.array(holding), np.array(carry_bump)
+  return np.array([touching, holding, carry_bump])
+
+
+def others_tactile(in_view, tactile_senses):
+  """(3, A, A, T): `tactile`'s (3, A, T) senses of each agent (actor) as each observer
+  sees them, 0 where out of view; `in_view` (A, A) float, observer by actor."""
+  return in_view[None, :, :, None] * tactile_senses[:, None]

@@ -105,19 +105,20 @@ class Sensing:
     owner, felt = b.geom_object_list, self._wall_geoms(physics)
     contact_object = [[owner[g] for g in pair] for pair in geoms]
     contact_wall = [[felt[g] for g in pair] for pair in geoms]
-    touching, holding, carry_bump = senses_lib.tactile(contact_object, nd, s.held, s.types,
-                                                       self._n_types)
+    tactile = senses_lib.tactile(contact_object, nd, s.held, s.types, self._n_types)
+    touching, holding, carry_bump = tactile
     wall = senses_lib.touching_wall(contact_object, contact_wall, contact.pos[:, :2], nd,
                                     xy[nd:], heading)
     agents_in_view = in_view[:, nd:].astype(float)                   # (A, A)
-    seen_agents = agents_in_view[:, :, None]
+    others_touching, others_holding, others_carry_bump = senses_lib.others_tactile(
+        agents_in_view, tactile)
     return Senses(
         vision=vision, touching=touching, holding=holding, carry_bump=carry_bump,
         touching_wall=wall,
         events=self._events(in_view), emotes=self._emotes(in_view),
-        others_visible=agents_in_view, others_touching=seen_agents * touching[None],
-        others_holding=seen_agents * holding[None],
-        others_carry_bump=seen_agents * carry_bump[None], body=s.drives.copy(),
+        others_visible=agents_in_view, others_touching=others_touching,
+        others_holding=others_holding, others_carry_bump=others_carry_bump,
+        body=s.drives.copy(),
         performed=s.performed.copy(), gap=gap, bearing=bearing,
         contact_object=contact_object, n_objects=self._objects.n_objects)
 

@@ -18,6 +18,7 @@ exceeds the vocabulary's ``TRIGGER_THRESHOLD``, else 0.
 """
 
 import collections
+import operator
 
 import numpy as np
 
@@ -25,6 +26,7 @@ from vimaxson_mj import contract
 from vimaxson_mj import vocabulary as vocab
 
 Percept = collections.namedtuple('Percept', contract.PERCEPT_KEYS)
+_SHAPE = operator.attrgetter('shape')
 #: Mappings known without asking `collections.abc` (an observation is one of these).
 _DICTS = (dict, collections.OrderedDict)
 #: How turn activations above 1 meet the cap (module docstring).
@@ -69,7 +71,7 @@ class Adapter:
       raise ValueError(f'agent {self.index}: the observation must be a dict, got '
                        f'{type(observation).__name__}')
     try:
-      if tuple(v.shape for v in map(observation.__getitem__, self._keys)) == self._shapes:
+      if tuple(map(_SHAPE, map(observation.__getitem__, self._keys))) == self._shapes:
         return                                  # every key there, every shape as expected
     except (KeyError, AttributeError):
       pass                                      # the loop below says which

@@ -154,16 +154,17 @@ SETTLED_EXTENT = 1e3
 class Walls:
   """The `Wall` of each state in turn, the last one kept while its links do not change.
 
-  Links are computed again only when they may have changed: when the wall's nodes or
-  radii changed, or a node moved by a third of the slack, the smallest distance from a
-  computed gap to the tolerance, or more (less rounding: a gap changes by at most the
-  sum of its two discs' moves, each at most sqrt(2) times the largest coordinate change;
-  `GAP_ROUNDING`).
+  Links are computed again only when they may have changed: not while the nodes are
+  where they were at the last call (the same bytes), nor while no node has moved by a
+  third of the slack since the links were last computed (the slack: the smallest
+  distance from a computed gap to the tolerance, less rounding; a gap changes by at most
+  the sum of its two discs' moves, each at most sqrt(2) times the largest coordinate
+  change; `GAP_ROUNDING`), the nodes and radii being the same.
   """
 
   def __init__(self, tolerance=JOIN_TOLERANCE):
     self._tolerance = tolerance
-    self._last = None
+    self._last = self._where = None    # the last wall, its nodes' bytes at the last call
     self._xy = self._radius = None     # the nodes' positions and radii at the last links
     self._slack = -np.inf
 
@@ -173,8 +174,11 @@ class Walls:
     nodes = wall_nodes(candidates, ends)
     node_xy = np.asarray(xy, dtype=float)[nodes]
     node_radius = np.asarray(radius, dtype=float)[nodes]
-    last = self._last
+    last, where = self._last, node_xy.tobytes() + node_radius.tobytes()
     same_nodes = last is not None and _same(last._nodes, nodes)
+    if same_nodes and where == self._where:
+      return last
+    self._where = where
     if same_nodes and self._settled(node_xy, node_radius):
       return last
     gaps = _gaps(node_xy, node_radius)

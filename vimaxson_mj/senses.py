@@ -148,7 +148,7 @@ def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=Tru
 def _left_bins(n_agents, types, n_types):
   """(A, M) int: the left-side bin ``(agent * T + type) * 2`` of each agent and object
   (made once per distinct `types`; read only)."""
-  return _bins_of(n_agents, types.tobytes(), types.dtype.str, n_types)
+  return _bins_of(n_agents, types.tobytes(), types.dtype, n_types)
 
 
 @functools.lru_cache(maxsize=64)

@@ -8,9 +8,7 @@ import collections
 import numpy as np
 import pytest
 
-from vimaxson_mj import agent_observations
 from vimaxson_mj import chain
-from vimaxson_mj import contract
 from vimaxson_mj import motion
 from vimaxson_mj import senses
 from vimaxson_mj import suite
@@ -222,19 +220,3 @@ def test_free_material_follows_colours_and_grasps():
             if types[d] == task._wall_type and d not in held]
     assert task._free_material() == want
 
-
-def test_observer_order_by_entries_as_by_rows():
-  """`Batch._reordered` (one take of every entry) as the take of whole rows it replaces."""
-  rng = np.random.default_rng(7)
-  for n in (1, 2, 3, 4):
-    orders = np.array([contract.agent_order(n, o) for o in range(n)])
-    flat = (np.arange(n)[:, None] * n + orders).ravel()
-    batch = agent_observations.Batch.__new__(agent_observations.Batch)
-    batch._flat, batch._elements = flat, {}
-    for tail in ((), (3,), (2, 5), (4, 1, 2)):
-      value = rng.standard_normal((n, n) + tail)
-      want = value.reshape(n * n, -1).take(flat, axis=0).reshape(value.shape)
-      for _ in range(2):                                 # the index made, then kept
-        got = batch._reordered(value)
-        assert _same(got, want) and got.flags.c_contiguous
-        assert not np.shares_memory(got, value)

@@ -25,7 +25,7 @@ class Batch:
     # its first two axes, row o * A + orders[o, j].
     orders = np.array([contract.agent_order(n, o) for o in range(n)])
     self._flat = (np.arange(n)[:, None] * n + orders).ravel()
-    self._elements = {}                  # shape: its entries' flat index (`_reordered`)
+    self._pairs = n * n
     self._world = world
 
   def read(self, physics):
@@ -38,15 +38,4 @@ class Batch:
 
   def _reordered(self, value):
     """A fresh copy of the (A, A, ...) `value` with each observer's rows in its order."""
-    shape = value.shape
-    elements = self._elements.get(shape)
-    if elements is None:
-      elements = self._elements[shape] = _entries(self._flat, shape)
-    return value.take(elements).reshape(shape)
-
-
-def _entries(rows, shape):
-  """The flat index of every entry of an array of `shape` (A, A, ...) flattened over its
-  first two axes, taken in the order of the flat `rows` (each row's entries in order)."""
-  per_row = int(np.prod(shape[2:], dtype=int))
-  return (rows[:, None] * per_row + np.arange(per_row)).ravel()
+    return value.reshape(self._pairs, -1).take(self._flat, axis=0).reshape(value.shape)

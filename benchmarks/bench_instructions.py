@@ -75,9 +75,10 @@ def _measure(side, first, more, folder, tree):
     f.write(PROGRAM)
   out = os.path.join(folder, f'{side}-{more}.out')
   subprocess.run(['valgrind', '--tool=cachegrind', '--cache-sim=no',
-          f'--cachegrind-out-file={out}', sys.executable, script, side, str(first),
-          str(more)], cwd=tree, env=dict(os.environ, PYTHONHASHSEED='0', PYTHONPATH=tree),
-         check=True, capture_output=True)
+                  f'--cachegrind-out-file={out}', sys.executable, script, side,
+                  str(first), str(more)],
+                 cwd=tree, env=dict(os.environ, PYTHONHASHSEED='0', PYTHONPATH=tree),
+                 check=True, capture_output=True)
   return _costs(out)
 
 
@@ -96,16 +97,19 @@ def main():
   parser.add_argument('--first', type=int, default=20)
   parser.add_argument('--last', type=int, default=620)
   parser.add_argument('--split', action='store_true',
-            help='also count by part: MuJoCo, the interpreter, the rest')
+                      help='also count by part: MuJoCo, the interpreter, the rest')
+  parser.add_argument('--tree', default=ROOT,
+                      help='the source tree to measure (default: this one)')
   args = parser.parse_args()
+  tree = os.path.abspath(args.tree)
   with tempfile.TemporaryDirectory() as folder:
     sides = {side: per_step(side, args.first, args.last, folder, tree)
-        for side in ('loop', 'bare')}
+             for side in ('loop', 'bare')}
   for side, parts in sides.items():
     line = f'{side:5s} {sum(parts.values()) / 1e6:6.3f} M instructions per control step'
     if args.split:
       line += '  (' + ', '.join(f'{p} {parts.get(p, 0) / 1e6:.3f} M'
-                   for p in ('mujoco', 'python', 'other')) + ')'
+                                for p in ('mujoco', 'python', 'other')) + ')'
     print(line)
   loop, bare = (sum(sides[s].values()) for s in ('loop', 'bare'))
   print(f'ratio {loop / bare:.2f}x (steps {args.first}-{args.last}, case B seed 0)')

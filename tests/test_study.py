@@ -179,6 +179,20 @@ def reference(reference_run):
   return study.comparable(reference_run[1])
 
 
+@pytest.fixture
+def finished_tiny(tmp_path, reference_run):
+  """The tiny study (1 seed) in `tmp_path`, its table holding the reference run's rows of
+  its runs (seed 0's: the rows a run of it writes, without running them again)."""
+  s = _tiny(tmp_path, count=1)
+  ids = {j.run_id for j in s.jobs}
+  table = study.Table(s.output)
+  for row in reference_run[1]:
+    if row['run_id'] in ids:
+      table.append(row)
+  assert table.done_ids == ids
+  return s
+
+
 @SHARED_CLUSTER
 def test_rows_are_identical_with_two_local_workers(tmp_path, reference):
   _, rows = study.run(_tiny(tmp_path, count=2), workers=2)
@@ -187,8 +201,9 @@ def test_rows_are_identical_with_two_local_workers(tmp_path, reference):
   assert study.comparable(table.rows) == reference
 
 
-def test_a_row_cut_short_and_duplicates_are_repaired(tmp_path):
-  s = _tiny(tmp_path, count=1)
+@SHARED_CLUSTER
+def test_a_row_cut_short_and_duplicates_are_repaired(tmp_path, finished_tiny):
+  s = finished_tiny
   _, first = study.run(s, workers=1)
   path = tmp_path / 'out' / study.RESULTS_CSV
   lines = path.read_text().splitlines(keepends=True)
@@ -247,8 +262,9 @@ def test_report_plots_and_parquet(reference_run):
   assert study.comparable(table) == study.comparable(rows)
 
 
-def test_prune_drops_runs_no_longer_in_the_study(tmp_path):
-  s = _tiny(tmp_path, count=1)
+@SHARED_CLUSTER
+def test_prune_drops_runs_no_longer_in_the_study(tmp_path, finished_tiny):
+  s = finished_tiny
   table, _ = study.run(s, workers=1)
   table.append(dict(table.rows[0], run_id='0123456789abcdef'))   # a run of another grid
   table, rows = study.run(s, workers=1)
@@ -257,8 +273,9 @@ def test_prune_drops_runs_no_longer_in_the_study(tmp_path):
   assert len(rows) == 4 and len(study.Table(s.output).rows) == 4
 
 
-def test_rows_of_other_code_are_seen_and_rerun(tmp_path):
-  s = _tiny(tmp_path, count=1)
+@SHARED_CLUSTER
+def test_rows_of_other_code_are_seen_and_rerun(tmp_path, finished_tiny):
+  s = finished_tiny
   table, _ = study.run(s, workers=1)
   assert {r['code_version'] for r in table.rows} == {study.code_version()}
   table.rows[0]['code_version'] = 'old'

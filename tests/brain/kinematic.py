@@ -33,6 +33,7 @@ class KinematicWorld:
     self.touches = 0
     self._hidden = np.zeros(len(self.types), dtype=bool)
     self._empty = adapter_lib.empty_observation(vocabulary, index)   # copied each step
+    self._geometry_key = None
     for k in range(len(self.types)):
       self.respawn(k)
 
@@ -44,7 +45,15 @@ class KinematicWorld:
     self._hidden[k] = True
 
   def geometry(self):
-    """Gaps (surface to surface) and bearings (degrees, wrapped) of every disc."""
+    """Gaps (surface to surface) and bearings (degrees, wrapped) of every disc, worked out
+    again only when the agent or a disc has moved since the last call."""
+    key = (self.pos.tobytes(), self.heading, self.discs.tobytes())
+    if key != self._geometry_key:
+      self._geometry_key, self._geometry = key, self._measure()
+    return self._geometry
+
+  def _measure(self):
+    """Gaps and bearings of every disc from where the agent and the discs are now."""
     rel = self.discs - self.pos
     gap = np.hypot(rel[:, 0], rel[:, 1]) - AGENT_RADIUS - DISC_RADIUS
     bearing = np.degrees(np.arctan2(rel[:, 1], rel[:, 0])) - self.heading

@@ -54,10 +54,12 @@ def _flat(task, observation):
 
 
 @pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
-def test_observations_finite_and_match_spec(domain, task):
+def test_observations_finite_and_match_spec_and_seeds_lay_out_differently(domain, task):
+  """Also (the same reset environment of seed 1): seeds 1 and 2 lay out differently."""
   env = suite.load(domain, task, task_kwargs={'random': 1})
   specs = env.observation_spec()
   ts = env.reset()
+  _assert_seed_2_lays_out_differently(env, domain, task)
   rng = np.random.default_rng(1)
   for _ in range(30):
     for obs, spec in zip(env.task.per_agent(ts.observation), env.task.per_agent(specs)):
@@ -98,17 +100,19 @@ def _rollout(domain, task, seed, steps):
 
 
 @pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
-def test_same_seed_bit_identical_over_hundreds_of_steps(domain, task):
+def test_same_seed_bit_identical_over_hundreds_of_steps_and_after_a_restore(domain, task):
+  """Also: restoring the state of the rolled-out environment replays bit for bit."""
   a, _ = _rollout(domain, task, 7, 300)
-  b, _ = _rollout(domain, task, 7, 300)
+  b, env = _rollout(domain, task, 7, 300)
   np.testing.assert_array_equal(a, b)
+  _assert_restore_state_with_warmstart_is_bit_identical(env, np.random.default_rng(5))
 
 
-@pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
-def test_different_seeds_give_different_layouts(domain, task):
-  env_a = suite.load(domain, task, task_kwargs={'random': 1})
+def _assert_seed_2_lays_out_differently(env_a, domain, task):
+  """Every movable body of the reset `env_a` (seed 1) is elsewhere with seed 2; the fixed
+  end markers are where the layout puts them."""
   env_b = suite.load(domain, task, task_kwargs={'random': 2})
-  env_a.reset(), env_b.reset()
+  env_b.reset()
   xa = env_a.task.world.positions(env_a.physics)
   xb = env_b.task.world.positions(env_b.physics)
   movable = np.r_[env_a.task.world.movable, np.ones(env_a.task.world.n_agents, bool)]
@@ -117,13 +121,9 @@ def test_different_seeds_give_different_layouts(domain, task):
   np.testing.assert_array_equal(xa[~movable], xb[~movable])
 
 
-@pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
-def test_restore_state_with_warmstart_is_bit_identical(domain, task):
-  env = suite.load(domain, task, task_kwargs={'random': 4})
-  env.reset()
-  rng = np.random.default_rng(5)
-  for _ in range(20):
-    env.step(_random_actions(env, rng))
+def _assert_restore_state_with_warmstart_is_bit_identical(env, rng):
+  """The same 30 controls from `env`'s integration state (warmstart included), restored
+  twice, give bit-identical positions."""
   physics = env.physics
   spec = mujoco.mjtState.mjSTATE_INTEGRATION
   size = mujoco.mj_stateSize(physics.model.ptr, spec)

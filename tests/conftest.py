@@ -81,14 +81,11 @@ def idle_scheduler(tmp_path):
     _stop([proc])
 
 
-@pytest.fixture(scope='session')
-def dask_cluster(tmp_path_factory):
-  """The address of a real `dask scheduler` with one `dask worker` of 2 processes
-  (one cluster for the session: starting and stopping one takes about 10 s)."""
-  pytest.importorskip('dask.distributed')
+def _start_cluster(tmp_path):
+  """A real `dask scheduler` and one `dask worker` of 2 processes on loopback, logging to
+  `tmp_path`: (address, processes, log file), once the workers have joined."""
   port = _free_port()
   address = f'tcp://127.0.0.1:{port}'
-  tmp_path = tmp_path_factory.mktemp('dask')
   logs = open(tmp_path / 'dask.log', 'w')
   procs = [subprocess.Popen(
       [os.path.join(BIN, 'dask'), 'scheduler', '--host', '127.0.0.1', '--port', str(port),
@@ -100,7 +97,57 @@ def dask_cluster(tmp_path_factory):
          '1', '--no-dashboard'], stdout=logs, stderr=logs, cwd=ROOT,
         start_new_session=True))
     _wait_for_workers(address, 2)
-    yield address
-  finally:
+  except BaseException:
     _stop(procs)
     logs.close()
+    raise
+  return address, procs, logs
+
+
+class _Cluster:
+  """The session's cluster, started on first use and stopped after the last test of this
+  process that uses it (an idle cluster still takes CPU from the tests that follow)."""
+
+  def __init__(self, tmp_path_factory, users):
+    """`users`: how many collected tests of this process use the cluster."""
+    self.tmp_path_factory, self.users, self.started = tmp_path_factory, users, None
+
+  def address(self):
+    """The cluster's address, starting it if it is not running."""
+    if self.started is None:
+      self.started = _start_cluster(self.tmp_path_factory.mktemp('dask'))
+    return self.started[0]
+
+  def done_with(self):
+    """Counts one user finished; stops the cluster once every user has."""
+    self.users -= 1
+    if self.users <= 0:
+      self.stop()
+
+  def stop(self):
+    """Kills the cluster's processes, if it is running."""
+    if self.started is not None:
+      _, procs, logs = self.started
+      self.started = None
+      _stop(procs)
+      logs.close()
+
+
+@pytest.fixture(scope='session')
+def _cluster(request, tmp_path_factory):
+  """The session's `_Cluster`, stopped at the end of the session at the latest."""
+  pytest.importorskip('dask.distributed')
+  users = sum('dask_cluster' in item.fixturenames for item in request.session.items)
+  cluster = _Cluster(tmp_path_factory, users)
+  yield cluster
+  cluster.stop()
+
+
+@pytest.fixture
+def dask_cluster(_cluster):
+  """The address of a real `dask scheduler` with one `dask worker` of 2 processes (one
+  cluster for the tests that use it: starting and stopping one takes about 10 s)."""
+  try:
+    yield _cluster.address()
+  finally:
+    _cluster.done_with()

@@ -2,6 +2,8 @@
 
 import vimaxson_mj  # noqa: F401
 
+import copy
+
 import mujoco
 import numpy as np
 import pytest
@@ -14,6 +16,7 @@ from dm_env import test_utils
 
 from vimaxson_mj import building
 from vimaxson_mj import contract
+from vimaxson_mj import names
 from vimaxson_mj import physics_params
 from vimaxson_mj import suite
 
@@ -106,6 +109,57 @@ def test_same_seed_bit_identical_over_hundreds_of_steps_and_after_a_restore(doma
   b, env = _rollout(domain, task, 7, 300)
   np.testing.assert_array_equal(a, b)
   _assert_restore_state_with_warmstart_is_bit_identical(env, np.random.default_rng(5))
+
+
+def _episode(env, rng, steps):
+  """Observations and rewards of a reset and `steps` random control steps."""
+  ts = env.reset()
+  trace = [_flat(env.task, ts.observation)]
+  for _ in range(steps):
+    ts = env.step(_random_actions(env, rng))
+    trace.append(np.r_[_flat(env.task, ts.observation), np.ravel(ts.reward)])
+  return trace
+
+
+@pytest.mark.parametrize('task', ['wall', 'forage'])
+def test_later_resets_reuse_the_compiled_model_and_replay_composers_recompiling_ones(task):
+  """Without recompiling (the default: no task here changes its MJCF between episodes),
+  a second episode is bit-identical to composer's recompiled one, after a first episode
+  that changed the model (colours, welds, floor drag or collision bits)."""
+  envs = [suite.load('discotech', task, task_kwargs={'random': 4},
+                     environment_kwargs=kwargs)
+          for kwargs in ({'recompile_mjcf_every_episode': True}, {})]
+  traces, physics = [], []
+  for env in envs:
+    rng = np.random.default_rng(8)
+    env.reset()
+    model = env.physics.model.ptr
+    start = copy.copy(model)
+    for _ in range(150):
+      env.step(_random_actions(env, rng))
+    changed = [f for f in ('geom_rgba', 'dof_damping', 'dof_frictionloss', 'geom_contype')
+               if not np.array_equal(getattr(model, f), getattr(start, f))]
+    assert changed or env.physics.data.eq_active.any(), 'the first episode changed nothing'
+    physics.append(model)
+    traces.append((_episode(env, rng, 150), env.physics.data.qpos.copy()))
+    physics.append(env.physics.model.ptr)
+  assert physics[0] is not physics[1] and physics[2] is physics[3]
+  for a, b in zip(traces[0][0], traces[1][0]):
+    np.testing.assert_array_equal(a, b)
+  np.testing.assert_array_equal(traces[0][1], traces[1][1])
+
+
+def test_a_task_that_changes_its_mjcf_each_episode_is_recompiled_by_default():
+  class Recoloured(building.WallBuilding):
+    def initialize_episode_mjcf(self, random_state):
+      self.scene.arena.mjcf_model.find('geom', names.FLOOR).rgba = random_state.uniform(size=4)
+
+  env = suite.Environment(Recoloured(), random_state=0)
+  env.reset()
+  before = env.physics.model.ptr
+  env.reset()
+  assert suite.changes_mjcf_per_episode(env.task) and env.physics.model.ptr is not before
+  assert not suite.changes_mjcf_per_episode(suite.load('discotech', 'wall').task)
 
 
 def _assert_seed_2_lays_out_differently(env_a, domain, task):

@@ -89,6 +89,14 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
   return Environment(task, random_state=random_state, **environment_kwargs)
 
 
+def changes_mjcf_per_episode(task):
+  """Whether `task` or one of its entities overrides ``initialize_episode_mjcf``."""
+  if type(task).initialize_episode_mjcf is not composer.Task.initialize_episode_mjcf:
+    return True
+  return any(type(e).initialize_episode_mjcf is not composer.Entity.initialize_episode_mjcf
+             for e in task.root_entity.iter_entities())
+
+
 class Environment(composer.Environment):
   """A composer Environment with episodes of exactly ``time_limit / control_timestep``
   steps, and physics errors that say where the episode diverged and end it until reset.
@@ -97,11 +105,22 @@ class Environment(composer.Environment):
   acts between substeps (`stepping`).
   """
 
-  def __init__(self, task, time_limit=float('inf'), **kwargs):
-    """As `composer.Environment`, observations unbuffered (`contract`'s shapes)."""
+  def __init__(self, task, time_limit=float('inf'), recompile_mjcf_every_episode=None,
+               **kwargs):
+    """As `composer.Environment`, observations unbuffered (`contract`'s shapes).
+
+    `recompile_mjcf_every_episode` (composer's option) defaults to whether the task or
+    one of its entities changes the MJCF between episodes (overrides
+    ``initialize_episode_mjcf``); none here does, and each episode's
+    ``initialize_episode`` restores every model entry the world changes (colours, welds,
+    floor drag, collision bits, fixed discs' places), so later resets reuse the compiled
+    model (the first reset compiles, as composer's does).
+    """
+    if recompile_mjcf_every_episode is None:
+      recompile_mjcf_every_episode = changes_mjcf_per_episode(task)
     self._extra_substep_hooks = False
     super().__init__(task, time_limit=time_limit, strip_singleton_obs_buffer_dim=True,
-                     **kwargs)
+                     recompile_mjcf_every_episode=recompile_mjcf_every_episode, **kwargs)
     self._step_limit = step_limit(time_limit, task.control_timestep)
     self._step_count = 0
     self._diverged = None

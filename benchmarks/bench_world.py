@@ -9,6 +9,15 @@ median of each ratio for both.
 The step benchmark drives both agents with random motion and fires each interaction
 trigger with probability 0.05 per step. Both sides of each ratio run on the same compiled model, interleaved in one process,
 so machine noise hits them alike; the figure reported is the median over repetitions.
+
+Each ratio has two bare sides. *Frozen*: `mj_step` over the substeps with the controls
+and welds left as they were (on the environment's data, or a copy of the run's), which
+rarely carries or pushes anything. *Replay*: `mj_step` over the same substeps as the
+environment's, on copies of its model and data taken before the repetition, each control
+step's controls, welds and the model entries the world switches (`REPLAYED_MODEL`) set
+as they were after that step of the environment (`Replay`): the same physics, contacts,
+carried discs and constraint solving, checked by the final `qpos` (printed). Recording
+them costs the environment side a few array copies a step (about 3 us).
 """
 
 import argparse
@@ -57,6 +66,60 @@ def _actions(spec, steps, rng, trigger_rate=0.05):
   return out
 
 
+#: The model entries the world changes while it runs (`world.grasp`: welds, a carried
+#: disc's floor and collision bits; `world.placement`: a fixed disc moved).
+REPLAYED_MODEL = ('eq_data', 'dof_damping', 'dof_frictionloss', 'geom_contype',
+                  'geom_conaffinity', 'body_pos')
+#: The data entries the environment sets each control step besides the physics state.
+REPLAYED_DATA = ('ctrl', 'eq_active')
+
+
+class Replay:
+  """One repetition's physics inputs, recorded step by step, for bare `mj_step` to redo."""
+
+  def __init__(self, physics):
+    """Copies `physics`' model and data as they are before the repetition."""
+    self._model, self._data = physics.model.ptr, physics.data.ptr
+    self.model = copy.copy(self._model)
+    self.data = mujoco.MjData(self.model)
+    mujoco.mj_copyData(self.data, self.model, self._data)
+    self._last = self._inputs(self.model, self.data)
+    self.changes = []
+
+  @staticmethod
+  def _inputs(model, data):
+    """The replayed entries of `model` and `data`, as (array, name) pairs."""
+    return ([(getattr(model, f), f) for f in REPLAYED_MODEL]
+            + [(getattr(data, f), f) for f in REPLAYED_DATA])
+
+  def record(self):
+    """Notes the entries of this control step that differ from the last one's."""
+    now = [a.copy() for a, _ in self._inputs(self._model, self._data)]
+    targets = self._inputs(self.model, self.data)
+    self.changes.append([(t, v) for (t, _), v, last in zip(targets, now, self._last)
+                         if not np.array_equal(v, last)])
+    self._last = now
+
+  def stepper(self, substeps):
+    """A function that redoes the next recorded control step on the copies, by the
+    MuJoCo calls of dm_control's legacy `Physics.step` (``mj_step2``, ``mj_step`` over
+    the rest, ``mj_step1``): the same work as `mj_step` over the substeps."""
+    it = iter(self.changes)
+    model, data = self.model, self.data
+
+    def step():
+      for target, value in next(it):
+        np.copyto(target, value)
+      mujoco.mj_step2(model, data)
+      mujoco.mj_step(model, data, substeps - 1)
+      mujoco.mj_step1(model, data)
+    return step
+
+  def matches(self):
+    """Whether the replayed qpos equals the environment's, bit for bit."""
+    return bool(np.array_equal(self.data.qpos, self._data.qpos))
+
+
 def bench_step(reps, steps, n_discs):
   """Median (env step, bare physics) seconds per control step, 2 agents, all observables."""
   task_kwargs = {'random': 0, 'layout': layout.wall_layout(n_red=n_discs - 2)}
@@ -68,35 +131,53 @@ def bench_step(reps, steps, n_discs):
   model, data = env.physics.model.ptr, env.physics.data.ptr
   it = iter(range(10 ** 9))
 
+  replay = [None]
+
   def env_step():
     env.step(actions[next(it) % steps])
+    replay[0].record()
 
   def bare_step():
     mujoco.mj_step(model, data, nstep=substeps)
 
-  results = []
+  results, matches = [], []
   for _ in range(reps):
-    results.append((_time(env_step, steps), _time(bare_step, steps)))
-  env_s, bare_s = np.median(np.array(results), axis=0)
+    replay[0] = Replay(env.physics)
+    env_s = _time(env_step, steps)
+    replay_s = _time(replay[0].stepper(substeps), steps)
+    matches.append(replay[0].matches())
+    results.append((env_s, _time(bare_step, steps), replay_s))
+  env_s, bare_s, replay_s = np.median(np.array(results), axis=0)
   n_obs = sum(len(o) for o in env.observation_spec())
-  return env_s, bare_s, substeps, n_obs, env.task.world.n_discs
+  return env_s, bare_s, replay_s, all(matches), substeps, n_obs, env.task.world.n_discs
 
 
 def bench_loop(reps, steps):
-  """Median (experiment step, bare physics) seconds per control step: case B, both brains.
+  """Median (experiment step, frozen bare, replayed bare) seconds per control step, and
+  whether every replay matched: case B, both brains.
 
-  The bare side steps a copy of the run's data, taken before each repetition.
+  The frozen bare side steps a copy of the run's data, taken before each repetition.
   """
   from vimaxson_mj import experiment
   run = experiment.Run('B', 0)
-  model = run.env.physics.model.ptr
+  physics = run.env.physics
+  model = physics.model.ptr
   substeps = run.task.physics_steps_per_control_step
-  results = []
+  results, matches = [], []
   for _ in range(reps):
-    data = copy.copy(run.env.physics.data.ptr)
-    results.append((_time(run.step, steps),
-                    _time(lambda: mujoco.mj_step(model, data, nstep=substeps), steps)))
-  return tuple(np.median(np.array(results), axis=0))
+    data = copy.copy(physics.data.ptr)
+    replay = Replay(physics)
+
+    def loop_step():
+      run.step()
+      replay.record()
+    loop_s = _time(loop_step, steps)
+    replay_s = _time(replay.stepper(substeps), steps)
+    matches.append(replay.matches())
+    results.append((loop_s, _time(lambda: mujoco.mj_step(model, data, nstep=substeps),
+                                  steps), replay_s))
+  loop_s, bare_s, replay_s = np.median(np.array(results), axis=0)
+  return loop_s, bare_s, replay_s, all(matches)
 
 
 def bench_render(reps, frames, width, height):
@@ -129,12 +210,13 @@ def _ratios(tree, argv):
   out = subprocess.run([sys.executable, os.path.abspath(__file__)] + argv,
                        env=dict(os.environ, PYTHONPATH=tree), cwd=tree, check=True,
                        capture_output=True, text=True).stdout
-  return [float(x) for x in re.findall(r'ratio\s+([0-9.]+)x', out)]
+  return [float(x) for x in re.findall(r'ratio(?: to replay)?\s+([0-9.]+)x', out)]
 
 
 def against_baseline(revision, rounds, argv):
   """Prints the median ratios of this tree and of `revision`, run alternately."""
-  labels = ('control step / bare', 'full loop / bare', 'renderer fps / bare')
+  labels = ('control step / bare', 'control step / replay', 'full loop / bare',
+            'full loop / replay', 'renderer fps / bare')
   with tempfile.TemporaryDirectory() as folder:
     base = os.path.join(folder, 'baseline')
     subprocess.run(['git', 'worktree', 'add', '--detach', '-q', base, revision], cwd=ROOT,
@@ -149,6 +231,15 @@ def against_baseline(revision, rounds, argv):
   for name, ratios in runs.items():
     medians = [statistics.median(r[i] for r in ratios) for i in range(len(ratios[0]))]
     print(f'{name}: ' + ', '.join(f'{label} {m:.2f}x' for label, m in zip(labels, medians)))
+
+
+def _print_bare(substeps, ours, frozen, replayed, same, goal):
+  """Prints both bare sides of a ratio and whether the replay redid the same physics."""
+  print(f'  bare mj_step x{substeps:<3d}  {frozen * 1e6:8.1f} us   (controls and welds frozen)')
+  print(f'  ratio              {ours / frozen:8.2f}x   (goal <= {goal}x)')
+  print(f'  bare mj_step x{substeps:<3d}  {replayed * 1e6:8.1f} us   (replaying the same '
+        f'substeps; same final qpos: {"yes" if same else "NO"})')
+  print(f'  ratio to replay    {ours / replayed:8.2f}x')
 
 
 def main():
@@ -170,16 +261,15 @@ def main():
     return
   if args.cpu:
     CLOCK[0] = time.process_time
-  env_s, bare_s, substeps, n_obs, n_discs = bench_step(args.reps, args.steps, args.discs)
+  env_s, bare_s, replay_s, same, substeps, n_obs, n_discs = bench_step(
+      args.reps, args.steps, args.discs)
   print(f'control step (2 agents, {n_discs} discs, {n_obs} observables, {substeps} substeps):')
   print(f'  environment step   {env_s * 1e6:8.1f} us')
-  print(f'  bare mj_step x{substeps:<3d}  {bare_s * 1e6:8.1f} us')
-  print(f'  ratio              {env_s / bare_s:8.2f}x   (goal <= 1.5x)')
-  loop_s, bare_l = bench_loop(args.reps, args.steps)
+  _print_bare(substeps, env_s, bare_s, replay_s, same, 1.5)
+  loop_s, bare_l, replay_l, same = bench_loop(args.reps, args.steps)
   print('full loop, case B (teacher and learner brains, the experiment\'s Run.step):')
   print(f'  experiment step    {loop_s * 1e6:8.1f} us')
-  print(f'  bare mj_step x{substeps:<3d}  {bare_l * 1e6:8.1f} us')
-  print(f'  ratio              {loop_s / bare_l:8.2f}x   (goal <= 2.0x)')
+  _print_bare(substeps, loop_s, bare_l, replay_l, same, 2.0)
   ours_s, bare_r = bench_render(args.reps, args.frames, 480, 480)
   print('rendering 480x480, top-down camera, same settings:')
   print(f'  project renderer   {1 / ours_s:8.1f} fps')

@@ -6,7 +6,10 @@ Run: python benchmarks/bench_instructions.py [--first 20] [--last 620] [--split]
 Each side runs twice under ``valgrind --tool=cachegrind --cache-sim=no`` (to step
 `--first`, then to step `--last`); its instructions per control step are the difference
 over the steps between. The bare side steps a copy of the run's data after `--first`
-steps (README "Benchmarks"). With `--split`, each side's instructions are also counted
+steps (README "Benchmarks"); the replay side steps copies of the run's model and data
+after `--first` steps through the same substeps as the run (its controls, welds and the
+model entries the world switches, recorded beforehand by a run outside valgrind and
+checked by the final `qpos`: `bench_world.Replay`). With `--split`, each side's instructions are also counted
 by where they run: MuJoCo's functions, the Python interpreter, and the rest (numpy,
 libc). Needs valgrind on PATH; a run takes minutes (valgrind is about 50 times slower).
 """
@@ -23,21 +26,42 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 #: The program run under valgrind: argv is (side, first step, steps after it).
 PROGRAM = '''
-import copy, sys
+import copy, pickle, sys
 import mujoco
+import numpy as np
+sys.path.insert(0, sys.argv[5])
+import bench_world
 from vimaxson_mj import experiment
-side, first, more = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+side, first, more, recording = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 run = experiment.Run('B', 0)
+substeps = run.task.physics_steps_per_control_step
 for _ in range(first):
   run.step()
 if side == 'loop':
   for _ in range(more):
     run.step()
+elif side == 'record':
+  replay = bench_world.Replay(run.env.physics)
+  for _ in range(more):
+    run.step()
+    replay.record()
+  with open(recording, 'wb') as f:
+    pickle.dump((replay.changes, run.env.physics.data.qpos.copy()), f)
+elif side == 'replay':
+  replay = bench_world.Replay(run.env.physics)
+  with open(recording, 'rb') as f:
+    replay.changes, qpos = pickle.load(f)
+  step = replay.stepper(substeps)
+  for _ in range(more):
+    step()
+  if more == len(replay.changes):
+    print('replay matches the run:', replay.matches(qpos))
 else:
   model, data = run.env.physics.model.ptr, copy.copy(run.env.physics.data.ptr)
   for _ in range(more):
-    mujoco.mj_step(model, data, nstep=run.task.physics_steps_per_control_step)
+    mujoco.mj_step(model, data, nstep=substeps)
 '''
+HERE = os.path.dirname(os.path.abspath(__file__))
 #: MuJoCo's function names (its library has no debugging information to name the file).
 _MUJOCO = re.compile(r'^(mj|mju_|mjd_|mjc_|collide|filter|initOBB|stackalloc)')
 
@@ -67,23 +91,35 @@ def _part(file, function):
   return 'other'
 
 
-def _measure(side, first, more, folder, tree):
-  """Cachegrind's instructions by (file, function) of `side` run to `first` + `more` on
-  the source `tree` (PYTHONPATH)."""
+def _program(side, first, more, folder, tree, prefix=()):
+  """Runs `PROGRAM` for `side` to `first` + `more` steps on the source `tree`
+  (PYTHONPATH), after the command `prefix`; returns its standard output."""
   script = os.path.join(folder, 'program.py')
   with open(script, 'w') as f:
     f.write(PROGRAM)
+  recording = os.path.join(folder, 'recording.pickle')
+  return subprocess.run(list(prefix) + [sys.executable, script, side, str(first),
+                                        str(more), recording, HERE],
+                        cwd=tree, env=dict(os.environ, PYTHONHASHSEED='0', PYTHONPATH=tree),
+                        check=True, capture_output=True, text=True).stdout
+
+
+def _measure(side, first, more, folder, tree):
+  """Cachegrind's instructions by (file, function) of `side` run to `first` + `more` on
+  the source `tree`."""
   out = os.path.join(folder, f'{side}-{more}.out')
-  subprocess.run(['valgrind', '--tool=cachegrind', '--cache-sim=no',
-                  f'--cachegrind-out-file={out}', sys.executable, script, side,
-                  str(first), str(more)],
-                 cwd=tree, env=dict(os.environ, PYTHONHASHSEED='0', PYTHONPATH=tree),
-                 check=True, capture_output=True)
+  stdout = _program(side, first, more, folder, tree,
+                    ('valgrind', '--tool=cachegrind', '--cache-sim=no',
+                     f'--cachegrind-out-file={out}'))
+  if 'matches the run: False' in stdout:
+    raise RuntimeError('the replay did not redo the run\'s physics (its final qpos differs)')
   return _costs(out)
 
 
 def per_step(side, first, last, folder, tree=ROOT):
-  """Instructions per control step of `side` ('loop' or 'bare') by part."""
+  """Instructions per control step of `side` ('loop', 'bare' or 'replay') by part."""
+  if side == 'replay':
+    _program('record', first, last - first, folder, tree)
   start = _measure(side, first, 0, folder, tree)
   end = _measure(side, first, last - first, folder, tree)
   parts = collections.Counter()
@@ -104,15 +140,17 @@ def main():
   tree = os.path.abspath(args.tree)
   with tempfile.TemporaryDirectory() as folder:
     sides = {side: per_step(side, args.first, args.last, folder, tree)
-             for side in ('loop', 'bare')}
+             for side in ('loop', 'bare', 'replay')}
   for side, parts in sides.items():
     line = f'{side:5s} {sum(parts.values()) / 1e6:6.3f} M instructions per control step'
     if args.split:
       line += '  (' + ', '.join(f'{p} {parts.get(p, 0) / 1e6:.3f} M'
                                 for p in ('mujoco', 'python', 'other')) + ')'
     print(line)
-  loop, bare = (sum(sides[s].values()) for s in ('loop', 'bare'))
-  print(f'ratio {loop / bare:.2f}x (steps {args.first}-{args.last}, case B seed 0)')
+  loop, bare, replay = (sum(sides[s].values()) for s in ('loop', 'bare', 'replay'))
+  print(f'ratio {loop / bare:.2f}x to bare with its controls frozen, {loop / replay:.2f}x '
+        f'to bare replaying the run\'s substeps (steps {args.first}-{args.last}, case B '
+        'seed 0)')
 
 
 if __name__ == '__main__':

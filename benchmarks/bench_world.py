@@ -84,27 +84,27 @@ class Replay:
     self.data = mujoco.MjData(self.model)
     mujoco.mj_copyData(self.data, self.model, self._data)
     self._last = self._inputs(self.model, self.data)
-    self.changes = []
+    self.changes = []    # per control step, the (name, value) of each entry that changed
 
   @staticmethod
   def _inputs(model, data):
-    """The replayed entries of `model` and `data`, as (array, name) pairs."""
-    return ([(getattr(model, f), f) for f in REPLAYED_MODEL]
-            + [(getattr(data, f), f) for f in REPLAYED_DATA])
+    """The replayed entries of `model` and `data` by name."""
+    return {**{f: getattr(model, f) for f in REPLAYED_MODEL},
+            **{f: getattr(data, f) for f in REPLAYED_DATA}}
 
   def record(self):
     """Notes the entries of this control step that differ from the last one's."""
-    now = [a.copy() for a, _ in self._inputs(self._model, self._data)]
-    targets = self._inputs(self.model, self.data)
-    self.changes.append([(t, v) for (t, _), v, last in zip(targets, now, self._last)
-                         if not np.array_equal(v, last)])
+    now = {f: a.copy() for f, a in self._inputs(self._model, self._data).items()}
+    self.changes.append([(f, v) for f, v in now.items()
+                         if not np.array_equal(v, self._last[f])])
     self._last = now
 
   def stepper(self, substeps):
     """A function that redoes the next recorded control step on the copies, by the
     MuJoCo calls of dm_control's legacy `Physics.step` (``mj_step2``, ``mj_step`` over
     the rest, ``mj_step1``): the same work as `mj_step` over the substeps."""
-    it = iter(self.changes)
+    targets = self._inputs(self.model, self.data)
+    it = iter([[(targets[f], v) for f, v in step] for step in self.changes])
     model, data = self.model, self.data
 
     def step():
@@ -115,9 +115,9 @@ class Replay:
       mujoco.mj_step1(model, data)
     return step
 
-  def matches(self):
-    """Whether the replayed qpos equals the environment's, bit for bit."""
-    return bool(np.array_equal(self.data.qpos, self._data.qpos))
+  def matches(self, qpos=None):
+    """Whether the replayed qpos equals the environment's (or `qpos`), bit for bit."""
+    return bool(np.array_equal(self.data.qpos, self._data.qpos if qpos is None else qpos))
 
 
 def bench_step(reps, steps, n_discs):

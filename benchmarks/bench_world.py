@@ -1,4 +1,4 @@
-"""World benchmark: environment control step vs bare physics, renderer vs bare renderer.
+"""World benchmark: control step vs bare physics, a later reset, renderer vs bare renderer.
 
 Run: python benchmarks/bench_world.py [--reps 5] [--cpu]
      python benchmarks/bench_world.py --baseline REV [--rounds 3] [--reps 5] [--cpu]
@@ -180,6 +180,18 @@ def bench_loop(reps, steps):
   return loop_s, bare_s, replay_s, all(matches)
 
 
+def bench_reset(reps, resets):
+  """Median seconds per later reset of the wall task: composer's recompiling reset, and
+  this environment's default (the compiled model reused), alternating."""
+  envs = [suite.load('discotech', 'wall', task_kwargs={'random': 0},
+                     environment_kwargs=kwargs)
+          for kwargs in ({'recompile_mjcf_every_episode': True}, {})]
+  for env in envs:
+    env.reset()
+  results = [[_time(env.reset, resets) for env in envs] for _ in range(reps)]
+  return tuple(np.median(np.array(results), axis=0))
+
+
 def bench_render(reps, frames, width, height):
   """Median (project renderer, bare mujoco.Renderer) seconds per frame."""
   env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
@@ -270,6 +282,11 @@ def main():
   print('full loop, case B (teacher and learner brains, the experiment\'s Run.step):')
   print(f'  experiment step    {loop_s * 1e6:8.1f} us')
   _print_bare(substeps, loop_s, bare_l, replay_l, same, 2.0)
+  recompiled, reused = bench_reset(args.reps, 3)
+  print('a later reset of the wall task:')
+  print(f'  recompiling (composer) {recompiled * 1e3:6.1f} ms')
+  print(f'  reusing the model      {reused * 1e3:6.1f} ms')
+  print(f'  speed-up             {recompiled / reused:8.2f}x')
   ours_s, bare_r = bench_render(args.reps, args.frames, 480, 480)
   print('rendering 480x480, top-down camera, same settings:')
   print(f'  project renderer   {1 / ours_s:8.1f} fps')

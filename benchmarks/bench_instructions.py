@@ -28,7 +28,6 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PROGRAM = '''
 import copy, pickle, sys
 import mujoco
-import numpy as np
 sys.path.insert(0, sys.argv[5])
 import bench_world
 from vimaxson_mj import experiment
@@ -46,15 +45,15 @@ elif side == 'record':
     run.step()
     replay.record()
   with open(recording, 'wb') as f:
-    pickle.dump((replay.changes, run.env.physics.data.qpos.copy()), f)
+    pickle.dump((replay.changes(), run.env.physics.data.qpos.copy()), f)
 elif side == 'replay':
   replay = bench_world.Replay(run.env.physics)
   with open(recording, 'rb') as f:
-    replay.changes, qpos = pickle.load(f)
-  step = replay.stepper(substeps)
+    changes, qpos = pickle.load(f)
+  step = replay.stepper(substeps, changes)
   for _ in range(more):
     step()
-  if more == len(replay.changes):
+  if more == len(changes):
     print('replay matches the run:', replay.matches(qpos))
 else:
   model, data = run.env.physics.model.ptr, copy.copy(run.env.physics.data.ptr)

@@ -17,7 +17,8 @@ environment's, on copies of its model and data taken before the repetition, each
 step's controls, welds and the model entries the world switches (`REPLAYED_MODEL`) set
 as they were after that step of the environment (`Replay`): the same physics, contacts,
 carried discs and constraint solving, checked by the final `qpos` (printed). Recording
-them costs the environment side a few array copies a step (about 3 us).
+them costs the environment side eight array copies a step (`Replay.record`; what
+changed is worked out after the timing).
 """
 
 import argparse
@@ -83,28 +84,38 @@ class Replay:
     self.model = copy.copy(self._model)
     self.data = mujoco.MjData(self.model)
     mujoco.mj_copyData(self.data, self.model, self._data)
-    self._last = self._inputs(self.model, self.data)
-    self.changes = []    # per control step, the (name, value) of each entry that changed
+    self._sources = self._inputs(self._model, self._data)
+    self._steps = []     # per control step, a copy of each replayed entry
 
   @staticmethod
   def _inputs(model, data):
-    """The replayed entries of `model` and `data` by name."""
-    return {**{f: getattr(model, f) for f in REPLAYED_MODEL},
-            **{f: getattr(data, f) for f in REPLAYED_DATA}}
+    """The replayed entries of `model` and `data`, in `REPLAYED_MODEL + REPLAYED_DATA`
+    order."""
+    return ([getattr(model, f) for f in REPLAYED_MODEL]
+            + [getattr(data, f) for f in REPLAYED_DATA])
 
   def record(self):
-    """Notes the entries of this control step that differ from the last one's."""
-    now = {f: a.copy() for f, a in self._inputs(self._model, self._data).items()}
-    self.changes.append([(f, v) for f, v in now.items()
-                         if not np.array_equal(v, self._last[f])])
-    self._last = now
+    """Copies this control step's replayed entries (the only work on the timed side)."""
+    self._steps.append([a.copy() for a in self._sources])
 
-  def stepper(self, substeps):
-    """A function that redoes the next recorded control step on the copies, by the
-    MuJoCo calls of dm_control's legacy `Physics.step` (``mj_step2``, ``mj_step`` over
-    the rest, ``mj_step1``): the same work as `mj_step` over the substeps."""
-    targets = self._inputs(self.model, self.data)
-    it = iter([[(targets[f], v) for f, v in step] for step in self.changes])
+  def changes(self):
+    """Per recorded control step, the (name, value) of each entry that changed."""
+    names = REPLAYED_MODEL + REPLAYED_DATA
+    last, out = self._inputs(self.model, self.data), []
+    for now in self._steps:
+      out.append([(f, v) for f, v, was in zip(names, now, last)
+                  if not np.array_equal(v, was)])
+      last = now
+    return out
+
+  def stepper(self, substeps, changes=None):
+    """A function that redoes the next control step of `changes` (default: the recorded
+    ones) on the copies, by the MuJoCo calls of dm_control's legacy `Physics.step`
+    (``mj_step2``, ``mj_step`` over the rest, ``mj_step1``): the same work as `mj_step`
+    over the substeps."""
+    targets = dict(zip(REPLAYED_MODEL + REPLAYED_DATA, self._inputs(self.model, self.data)))
+    it = iter([[(targets[f], v) for f, v in step]
+               for step in (self.changes() if changes is None else changes)])
     model, data = self.model, self.data
 
     def step():
@@ -131,21 +142,19 @@ def bench_step(reps, steps, n_discs):
   model, data = env.physics.model.ptr, env.physics.data.ptr
   it = iter(range(10 ** 9))
 
-  replay = [None]
-
-  def env_step():
-    env.step(actions[next(it) % steps])
-    replay[0].record()
-
   def bare_step():
     mujoco.mj_step(model, data, nstep=substeps)
 
   results, matches = [], []
   for _ in range(reps):
-    replay[0] = Replay(env.physics)
+    replay = Replay(env.physics)
+
+    def env_step():
+      env.step(actions[next(it) % steps])
+      replay.record()
     env_s = _time(env_step, steps)
-    replay_s = _time(replay[0].stepper(substeps), steps)
-    matches.append(replay[0].matches())
+    replay_s = _time(replay.stepper(substeps), steps)
+    matches.append(replay.matches())
     results.append((env_s, _time(bare_step, steps), replay_s))
   env_s, bare_s, replay_s = np.median(np.array(results), axis=0)
   n_obs = sum(len(o) for o in env.observation_spec())

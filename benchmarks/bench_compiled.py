@@ -10,7 +10,8 @@ positions and the agents' headings read from MuJoCo's arrays, centre distances, 
 surface gaps, who sees what (field of view, not itself, not what it holds, not an
 inactive agent, not a disc held over it) and the vision sensors. It is run on the states
 of a real run (case B, seed 0) beside the project's numpy code, which it must match bit
-for bit on every state (gaps, bearings, what is seen and in view, the sensors). Printed:
+for bit on every state (gaps, bearings, what is seen and in view, the sensors; the
+sensors, gaps and bearings also against the run's own `World.senses`). Printed:
 whether it matches; the median time of one call of each side (the same states,
 alternating which runs first); numba's import time and the kernel's first compile, which
 every new process would pay (the import) or pay once per machine (the compile, when
@@ -274,7 +275,11 @@ def main():
     run.step()
     states.append(run.env.physics.get_state().copy())
     ours, theirs = compiled(physics), numpy_path(world, physics)
-    mismatches += not all(_same(x, y) for x, y in zip(ours, theirs))
+    # The project's own senses of this state too (its vision, gaps and bearings).
+    senses = world.senses(physics)
+    mismatches += not (all(_same(x, y) for x, y in zip(ours, theirs))
+                       and all(_same(x, y) for x, y in
+                               zip(ours, (senses.vision, senses.gap, senses.bearing))))
   print(f'states compared: {len(states)} (case B seed 0, closest='
         f'{world.layout.closest}); bit-identical on all: {"yes" if not mismatches else "no"}'
         f' ({mismatches} differ)')

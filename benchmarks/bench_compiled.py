@@ -1,4 +1,4 @@
-"""Compiled-kernel probe: what compiling the senses with numba would give (issue 13).
+"""Compiled-kernel probe: what compiling the senses with numba would give.
 
 Run: pip install numba; python benchmarks/bench_compiled.py [--steps 1500] [--reps 5]
      python benchmarks/bench_compiled.py --profile [--steps 1000]   (numba not needed)

@@ -30,7 +30,7 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-#: main when the issue "One home per concept" was taken up.
+#: main before the release that gave each concept one home.
 DEFAULT_BASELINE = '657c745'
 
 

@@ -70,7 +70,7 @@ def main():
           f'the runs took {busy[workers]:.1f} s in all, {busy[workers] / workers / seconds:.0%} '
           f'of the workers\' time')
   if 1 in best and 2 in best:
-    print(f'  speed-up 1 -> 2 workers: {best[1] / best[2]:.2f}x (goal >= 1.9x, issue 13); '
+    print(f'  speed-up 1 -> 2 workers: {best[1] / best[2]:.2f}x (goal >= 1.9x); '
           f'each run {busy[2] / busy[1]:.2f}x as long beside another, so at most '
           f'{2 * best[1] / busy[2]:.2f}x with perfect scheduling')
 

@@ -1,5 +1,6 @@
-"""The control step's Python fast paths against the numpy formulas they replace (issue 13's
-fifth round): the same values, bit for bit, on random cases with ties, zeros and NaNs."""
+"""The control step's Python fast paths (the speed work's fifth round) against the numpy
+formulas they replace: the same values, bit for bit, on random cases with ties, zeros and
+NaNs."""
 
 import vimaxson_mj  # noqa: F401
 

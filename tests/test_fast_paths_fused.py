@@ -1,5 +1,5 @@
-"""The control step's fused and Python paths of issue 13's sixth round against the numpy
-code they replace: the same values, bit for bit, on random cases with ties and zeros."""
+"""The control step's fused and Python paths (the speed work's sixth round) against the
+numpy code they replace: the same values, bit for bit, on random cases with ties and zeros."""
 
 import vimaxson_mj  # noqa: F401
 

@@ -1,6 +1,6 @@
 """Faults, interrupts and outputs of the command lines, with real processes and signals.
 
-Each test reproduces one fault of issue 14 on tiny runs (one-disc walls, few runs) and
+Each test reproduces one fault once seen, on tiny runs (one-disc walls, few runs), and
 checks what the command does now: a killed worker's runs are retried, workers (and the
 video's drawing process) die with a killed parent, Ctrl-C keeps finished runs,
 unwritable outputs are refused before any run, and a second study on one folder is

@@ -1,4 +1,4 @@
-"""Emotes, vicarious learning and survival while building, in real physics (issue 10).
+"""Emotes, vicarious learning and survival while building, in real physics.
 
 Small forage scenes staged as in test_forage: a real brain eats or picks up a sharp disc
 by its own networks and reflexes, and grins or grimaces on the next step; another real

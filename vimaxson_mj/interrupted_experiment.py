@@ -1,4 +1,4 @@
-"""The interrupted-demonstration experiment (paper section 6, any-order learning; issue 10).
+"""The interrupted-demonstration experiment (paper section 6, any-order learning).
 
 The paper's claim: "If the learner misses some part of a sequence, it can pick it up later
 by observing that part out of order", for instance when "it becomes hungry or thirsty and

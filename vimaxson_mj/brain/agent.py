@@ -7,7 +7,7 @@ Modes (paper section 5):
   Algorithm 1 (through the Interaction-Model) on the selected un-used goal; no own
   interactions are emitted (the Interaction-Model's activation of the interaction output
   nodes serves learning only); Policy off. An urgent need interrupts observation
-  (``_leave_for_need``, issue 10): the agent stops following and goes for food or water
+  (``_leave_for_need``): the agent stops following and goes for food or water
   as in building, then follows again. ``seen_enough`` tracks, from what the agent saw,
   whether the teacher's whole pass has been seen (in any order); with
   ``Params.judges_observation`` the agent then switches itself to ``imitate``.
@@ -265,7 +265,7 @@ class Agent:
   def _leave_for_need(self, p, need):
     """Observe mode with urgent need `need` in control: (motion, interactions).
 
-    Model choice (issue 10, section 6's interrupted learner): the agent stops following.
+    Model choice (section 6's interrupted learner): the agent stops following.
     Where the need values something in view (its Value row, from its own meals or
     innate), the Policy Network steers to it with the need as its only active goal (the
     un-used goal being learned has no place in the Policy yet; no Policy learning: it is

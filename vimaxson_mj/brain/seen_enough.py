@@ -1,7 +1,7 @@
 """The learner's own judgement that it has seen the whole sequence (model choice).
 
 The paper's experimenter ends observation after one pass; a learner that was interrupted
-(issue 10: it left to eat) must decide by itself when it has seen enough, from its own
+(it left to eat) must decide by itself when it has seen enough, from its own
 senses and state, without knowing the sequence. The rule here:
 
 * the learner remembers, for every step it has seen (`sequence.SequenceLearner.steps`:

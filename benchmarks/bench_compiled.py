@@ -23,6 +23,7 @@ compiling each part could save, each part's time including what it calls.
 """
 
 import argparse
+import collections
 import os
 import statistics
 import subprocess
@@ -184,24 +185,23 @@ def _same(a, b):
   return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
 
 
-def _import_seconds():
-  """Wall seconds of `import numba` in a new process (median of 3)."""
+def _process_seconds(code):
+  """Median wall seconds of 3 new processes running `code`."""
   times = []
   for _ in range(3):
     t = time.perf_counter()
-    subprocess.run([sys.executable, '-c', 'import numba'], check=True)
+    subprocess.run([sys.executable, '-c', code], check=True)
     times.append(time.perf_counter() - t)
-  base = []
-  for _ in range(3):
-    t = time.perf_counter()
-    subprocess.run([sys.executable, '-c', 'import numpy'], check=True)
-    base.append(time.perf_counter() - t)
-  return statistics.median(times) - statistics.median(base)
+  return statistics.median(times)
+
+
+def _import_seconds():
+  """Wall seconds of `import numba` in a new process, over `import numpy`."""
+  return _process_seconds('import numba') - _process_seconds('import numpy')
 
 
 def profile(steps):
   """CPU microseconds per control step of the full loop's parts (case B, seed 0)."""
-  import collections
   from vimaxson_mj import experiment, stepping, suite
   from vimaxson_mj import building
   from vimaxson_mj.brain import agent as agent_lib
@@ -263,8 +263,7 @@ def main():
     return
   from vimaxson_mj import experiment
   settings = {} if args.closest is None else {'closest': args.closest}
-  run = experiment.Run('B', 0, experiment.Settings(**settings)) if settings else \
-      experiment.Run('B', 0)
+  run = experiment.Run('B', 0, experiment.Settings(**settings))
   world, physics = run.world, run.env.physics
   compiled = Compiled(world)
   t = time.perf_counter()

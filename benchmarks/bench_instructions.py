@@ -9,9 +9,10 @@ over the steps between. The bare side steps a copy of the run's data after `--fi
 steps (README "Benchmarks"); the replay side steps copies of the run's model and data
 after `--first` steps through the same substeps as the run (its controls, welds and the
 model entries the world switches, recorded beforehand by a run outside valgrind and
-checked by the final `qpos`: `bench_world.Replay`). With `--split`, each side's instructions are also counted
-by where they run: MuJoCo's functions, the Python interpreter, and the rest (numpy,
-libc). Needs valgrind on PATH; a run takes minutes (valgrind is about 50 times slower).
+checked by the final `qpos`: `bench_world.Replay`). With `--split`, each side's
+instructions are also counted by where they run: MuJoCo's functions, the Python
+interpreter, and the rest (numpy, libc). Needs valgrind on PATH; a run takes minutes
+(valgrind is about 50 times slower).
 """
 
 import argparse

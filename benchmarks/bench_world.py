@@ -132,7 +132,9 @@ class Replay:
 
 
 def bench_step(reps, steps, n_discs):
-  """Median (env step, bare physics) seconds per control step, 2 agents, all observables."""
+  """Median (env step, frozen bare, replayed bare) seconds per control step, whether every
+  replay matched, and the scene's substeps, observables and discs: 2 agents, all
+  observables."""
   task_kwargs = {'random': 0, 'layout': layout.wall_layout(n_red=n_discs - 2)}
   env = suite.load('discotech', 'wall', task_kwargs=task_kwargs,
                    environment_kwargs={'time_limit': float('inf')})
@@ -141,24 +143,11 @@ def bench_step(reps, steps, n_discs):
   substeps = env.task.physics_steps_per_control_step
   model, data = env.physics.model.ptr, env.physics.data.ptr
   it = iter(range(10 ** 9))
-
-  def bare_step():
-    mujoco.mj_step(model, data, nstep=substeps)
-
-  results, matches = [], []
-  for _ in range(reps):
-    replay = Replay(env.physics)
-
-    def env_step():
-      env.step(actions[next(it) % steps])
-      replay.record()
-    env_s = _time(env_step, steps)
-    replay_s = _time(replay.stepper(substeps), steps)
-    matches.append(replay.matches())
-    results.append((env_s, _time(bare_step, steps), replay_s))
-  env_s, bare_s, replay_s = np.median(np.array(results), axis=0)
+  env_s, bare_s, replay_s, same = _side_by_side(
+      env.physics, lambda: env.step(actions[next(it) % steps]),
+      lambda: (model, data), substeps, reps, steps)
   n_obs = sum(len(o) for o in env.observation_spec())
-  return env_s, bare_s, replay_s, all(matches), substeps, n_obs, env.task.world.n_discs
+  return env_s, bare_s, replay_s, same, substeps, n_obs, env.task.world.n_discs
 
 
 def bench_loop(reps, steps):
@@ -170,23 +159,33 @@ def bench_loop(reps, steps):
   from vimaxson_mj import experiment
   run = experiment.Run('B', 0)
   physics = run.env.physics
-  model = physics.model.ptr
-  substeps = run.task.physics_steps_per_control_step
+  return _side_by_side(physics, run.step,
+                       lambda: (physics.model.ptr, copy.copy(physics.data.ptr)),
+                       run.task.physics_steps_per_control_step, reps, steps)
+
+
+def _side_by_side(physics, step, bare_pair, substeps, reps, steps):
+  """Median (`step`, frozen bare, replayed bare) seconds per control step over `reps`
+  repetitions, and whether every replay matched.
+
+  `bare_pair()`, called before each repetition, gives the (model, data) the frozen bare
+  side steps; the replay records what `step` did to `physics` and redoes it.
+  """
   results, matches = [], []
   for _ in range(reps):
-    data = copy.copy(physics.data.ptr)
+    model, data = bare_pair()
     replay = Replay(physics)
 
-    def loop_step():
-      run.step()
+    def recorded_step():
+      step()
       replay.record()
-    loop_s = _time(loop_step, steps)
+    step_s = _time(recorded_step, steps)
     replay_s = _time(replay.stepper(substeps), steps)
     matches.append(replay.matches())
-    results.append((loop_s, _time(lambda: mujoco.mj_step(model, data, nstep=substeps),
+    results.append((step_s, _time(lambda: mujoco.mj_step(model, data, nstep=substeps),
                                   steps), replay_s))
-  loop_s, bare_s, replay_s = np.median(np.array(results), axis=0)
-  return loop_s, bare_s, replay_s, all(matches)
+  step_s, bare_s, replay_s = np.median(np.array(results), axis=0)
+  return step_s, bare_s, replay_s, all(matches)
 
 
 def bench_reset(reps, resets):

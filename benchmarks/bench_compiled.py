@@ -143,7 +143,7 @@ class Compiled:
 
 def numpy_path(world, physics):
   """The project's own code for the same values (`Sensing._compute`'s first half)."""
-  from vimaxson_mj import senses as senses_lib
+  from vimaxson_mj.world.senses import synthesis as senses_lib
   sensing, b, s = world._sensing, world.binding, world.state
   nd = world.n_discs
   xy = b.positions(physics)
@@ -202,10 +202,13 @@ def _import_seconds():
 
 def profile(steps):
   """CPU microseconds per control step of the full loop's parts (case B, seed 0)."""
-  from vimaxson_mj import experiment, stepping, suite
-  from vimaxson_mj import building
+  from vimaxson_mj.experiments import wall as experiment
+  from vimaxson_mj.environments import stepping
+  from vimaxson_mj.environments import suite
+  from vimaxson_mj.environments import building
   from vimaxson_mj.brain import agent as agent_lib
-  from vimaxson_mj.world import discotech, sensing
+  from vimaxson_mj.world import discotech
+  from vimaxson_mj.world.senses import sensing
   parts = [  # (owner, function, label), outermost first
       (experiment.Run, 'step', 'Run.step (the full loop)'),
       (suite.Environment, '_control_step', '  environment control step'),
@@ -261,7 +264,7 @@ def main():
     for label, us in profile(args.steps).items():
       print(f'  {label:44s} {us:7.1f} us')
     return
-  from vimaxson_mj import experiment
+  from vimaxson_mj.experiments import wall as experiment
   settings = {} if args.closest is None else {'closest': args.closest}
   run = experiment.Run('B', 0, experiment.Settings(**settings))
   world, physics = run.world, run.env.physics

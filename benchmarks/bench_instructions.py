@@ -31,7 +31,7 @@ import copy, pickle, sys
 import mujoco
 sys.path.insert(0, sys.argv[5])
 import bench_world
-from vimaxson_mj import experiment
+from vimaxson_mj.experiments import wall as experiment
 side, first, more, recording = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 run = experiment.Run('B', 0)
 substeps = run.task.physics_steps_per_control_step

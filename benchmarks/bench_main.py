@@ -60,9 +60,9 @@ def _floor_seconds(steps, video, folder):
   import imageio
   import mujoco
   import numpy as np
-  from vimaxson_mj import experiment
-  from vimaxson_mj import render
-  from vimaxson_mj import video as video_lib
+  from vimaxson_mj.experiments import wall as experiment
+  from vimaxson_mj.reporting import render
+  from vimaxson_mj.reporting import video as video_lib
   run = experiment.Run('B', 0)
   reader = imageio.get_reader(video)
   frames, panel = reader.count_frames(), reader.get_data(0)[:, video_lib.VIDEO_SIZE:]

@@ -29,7 +29,7 @@ max_steps = 30
 [grid]
 floor_damping = [600.0]
 """
-ONE_RUN = "from vimaxson_mj import experiment; experiment.Run('B', 0).run()"
+ONE_RUN = "from vimaxson_mj.experiments import wall as experiment; experiment.Run('B', 0).run()"
 
 
 def rss_mb():

@@ -27,7 +27,7 @@ def _child(kind, steps):
   import copy
   import mujoco
   import vimaxson_mj  # noqa: F401  (GL backend before dm_control)
-  from vimaxson_mj import experiment
+  from vimaxson_mj.experiments import wall as experiment
   run = experiment.Run('B', 0)
   for _ in range(50):
     run.step()

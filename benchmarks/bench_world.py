@@ -35,9 +35,9 @@ import vimaxson_mj  # noqa: F401  (GL backend before dm_control)
 import mujoco
 import numpy as np
 
-from vimaxson_mj import layout
-from vimaxson_mj import render
-from vimaxson_mj import suite
+from vimaxson_mj.world import layout
+from vimaxson_mj.reporting import render
+from vimaxson_mj.environments import suite
 
 
 #: The clock of `_time`: wall-clock, or with ``--cpu`` this process's CPU time (which a
@@ -156,7 +156,7 @@ def bench_loop(reps, steps):
 
   The frozen bare side steps a copy of the run's data, taken before each repetition.
   """
-  from vimaxson_mj import experiment
+  from vimaxson_mj.experiments import wall as experiment
   run = experiment.Run('B', 0)
   physics = run.env.physics
   return _side_by_side(physics, run.step,

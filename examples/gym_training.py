@@ -17,7 +17,7 @@ import gymnasium
 import numpy as np
 from gymnasium.wrappers import FlattenObservation
 
-from vimaxson_mj import gym_env
+from vimaxson_mj.environments.adapters import gym_env
 
 
 def make_env():

@@ -7,7 +7,7 @@ import argparse
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
-from vimaxson_mj import pettingzoo_env
+from vimaxson_mj.environments.adapters import pettingzoo_env
 
 
 def main(argv=None):

@@ -9,7 +9,7 @@ import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control load
 
 import numpy as np
 
-from vimaxson_mj import suite
+from vimaxson_mj.environments import suite
 
 
 def main(argv=None):

@@ -4,7 +4,7 @@ their seed flags, the wall's learning and vision flags, and the Settings those g
 import argparse
 
 from tasks import wall as wall_cli
-from vimaxson_mj import experiment
+from vimaxson_mj.experiments import wall as experiment
 
 
 def parser(prog, description):

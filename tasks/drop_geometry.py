@@ -21,7 +21,7 @@ import collections
 import numpy as np
 
 from tasks import diagnostics
-from vimaxson_mj import experiment
+from vimaxson_mj.experiments import wall as experiment
 
 #: Control steps before a drop whose commands are looked at.
 LOOK_BACK = 20

@@ -20,7 +20,7 @@ import json
 import numpy as np
 
 from tasks import diagnostics
-from vimaxson_mj import experiment
+from vimaxson_mj.experiments import wall as experiment
 
 #: Control steps before a drop that are kept.
 LOOK_BACK = 40

@@ -19,8 +19,8 @@ import time
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
-from vimaxson_mj import executor
-from vimaxson_mj import outputs
+from vimaxson_mj.infra import executor
+from vimaxson_mj.infra import outputs
 from vimaxson_mj import study as study_lib
 
 #: Parquet, plots and report.md of a study (vimaxson_mj/study/report.py).

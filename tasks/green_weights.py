@@ -13,7 +13,7 @@ diameters). A diagnostic of the README's "Straight walls" section.
 import numpy as np
 
 from tasks import diagnostics
-from vimaxson_mj import experiment
+from vimaxson_mj.experiments import wall as experiment
 
 #: Figure 8's order of the 12 weights (sensor -> output).
 NAMES = [f'G{s}->{o}' for o in ('TL', 'MF', 'TR') for s in ('AL', 'DL', 'AR', 'DR')]

@@ -6,14 +6,14 @@ from one pass, cases A, B and C of section 5.
     python -m tasks.imitate tasks/sequences/fetch.toml --generations 5 --runs 10
 
 The file gives the layout, the teacher's goal sequence and the completion rule
-(`vimaxson_mj.sequence_spec`). Before any simulation the command checks it whole and
+(`vimaxson_mj.experiments.sequence_file`). Before any simulation the command checks it whole and
 prints the teacher's pass and the networks Algorithm 1 should give the learner from one
 pass of it; after each pass it checks the learner's networks against them. Time to
 complete counts control steps from the episode's start until the rule holds. Runs go to
 worker processes, the rendered ones (the first seed of each case) run here. Ctrl-C stops
 at once and writes the runs finished so far to --json, marked incomplete (exit 130).
 
-With --generations N each seed runs a chain of learners (`vimaxson_mj.generations`):
+With --generations N each seed runs a chain of learners (`vimaxson_mj.experiments.generations`):
 generation 1 is case C, and each generation's learner then teaches the next, in case C
 again; the table says per generation how often the sequence survived intact (the
 learner's networks equal the predicted ones) and the time to complete. --render shows
@@ -29,13 +29,13 @@ import time
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
 from tasks import wall as wall_cli
-from vimaxson_mj import executor
-from vimaxson_mj import experiment
-from vimaxson_mj import generations
-from vimaxson_mj import imitation
-from vimaxson_mj import outputs
-from vimaxson_mj import sequence_spec
-from vimaxson_mj import stats
+from vimaxson_mj.infra import executor
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.experiments import generations
+from vimaxson_mj.experiments import imitation
+from vimaxson_mj.infra import outputs
+from vimaxson_mj.experiments import sequence_file as sequence_spec
+from vimaxson_mj.reporting import stats
 
 
 def build_parser():
@@ -132,7 +132,7 @@ def run_chains(args, progress):
 
 def render_chain(args, seed):
   """The chain of `seed`, here, into the video at --render (the generation overlaid)."""
-  from vimaxson_mj import video
+  from vimaxson_mj.reporting import video
   generation = [0]
   lines = overlay_lines(args.loaded)
   recorder = video.Recorder(args.render, args.frame_every,
@@ -181,7 +181,7 @@ def run_all(args, progress):
 
 def render_runs(args, rendered, record):
   """The `rendered` (case, seed) runs, here, into the video at --render."""
-  from vimaxson_mj import video
+  from vimaxson_mj.reporting import video
   recorder = video.Recorder(args.render, args.frame_every, lines=overlay_lines(args.loaded))
   try:
     for case, seed in rendered:
@@ -196,7 +196,7 @@ def render_runs(args, rendered, record):
 
 def overlay_lines(spec):
   """The video's status lines for runs of `spec`: case, step, the rule, the agents."""
-  from vimaxson_mj import video
+  from vimaxson_mj.reporting import video
 
   def lines(run):
     counted = len(imitation.counted_discs(run.task))

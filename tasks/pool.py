@@ -15,8 +15,8 @@ import argparse
 import json
 import sys
 
-from vimaxson_mj import experiment
-from vimaxson_mj import stats
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.reporting import stats
 
 
 def load(path):

@@ -31,8 +31,8 @@ import numpy as np
 
 from tasks import diagnostics
 from tasks import wall as wall_cli
-from vimaxson_mj import experiment
-from vimaxson_mj import stats
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.reporting import stats
 
 #: How often (control steps) the brown end is checked for being shut in.
 ENCLOSED_EVERY = 100

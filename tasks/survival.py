@@ -4,12 +4,12 @@
     python -m tasks.survival --experiment build --runs 10          # cases A, B, C, drives on
     python -m tasks.survival --experiment interrupted --runs 20    # a hungry learner
 
-*vicarious* (`vimaxson_mj.vicarious_experiment`): a learner that watched a demonstrator
+*vicarious* (`vimaxson_mj.experiments.vicarious`): a learner that watched a demonstrator
 eat and be hurt, against a naive one, alone in a fresh forage arena: steps until its
-first meal, pain taken, sharp contacts. *build* (`vimaxson_mj.survival`): cases A, B
+first meal, pain taken, sharp contacts. *build* (`vimaxson_mj.experiments.survival`): cases A, B
 and C of section 5 in the survival wall (food and water in the arena, the drives on):
 time to build, meals, steps with a drive above 0.8, starvations. *interrupted*
-(`vimaxson_mj.interrupted_experiment`): a learner that gets hungry while it watches the
+(`vimaxson_mj.experiments.interrupted`): a learner that gets hungry while it watches the
 teacher's pass, leaves to eat and decides by itself when it has seen enough: Figure 7
 networks, passes watched, out-of-order observation (a learner that knows where food is,
 ``forager``, and one with only the innate search, ``searcher``). Runs go to worker
@@ -27,15 +27,15 @@ import time
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
-from vimaxson_mj import drives
-from vimaxson_mj import executor
-from vimaxson_mj import experiment
-from vimaxson_mj import interrupted_experiment
-from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import outputs
-from vimaxson_mj import stats
-from vimaxson_mj import survival
-from vimaxson_mj import vicarious_experiment
+from vimaxson_mj.world import drives
+from vimaxson_mj.infra import executor
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.experiments import interrupted as interrupted_experiment
+from vimaxson_mj.world import layout as layout_lib
+from vimaxson_mj.infra import outputs
+from vimaxson_mj.reporting import stats
+from vimaxson_mj.experiments import survival
+from vimaxson_mj.experiments import vicarious as vicarious_experiment
 from vimaxson_mj.brain import adapter as brain_adapter
 from vimaxson_mj.brain import exploration as brain_exploration
 from vimaxson_mj.brain import value as brain_value
@@ -249,7 +249,7 @@ def run_job(job, on_step=None):
 
 def _render(args, job):
   """`job` here, into the video at --render (written only once complete)."""
-  from vimaxson_mj import video
+  from vimaxson_mj.reporting import video
   lines = {'vicarious': vicarious_experiment.Run.overlay_lines,
            'interrupted': interrupted_experiment.Run.overlay_lines}.get(args.experiment)
   recorder = video.Recorder(args.render, args.frame_every, lines)

@@ -19,7 +19,7 @@ import vimaxson_mj  # noqa: F401  (leaves GLFW to the viewer when a display is s
 import numpy as np
 
 from vimaxson_mj import brain
-from vimaxson_mj import suite
+from vimaxson_mj.environments import suite
 
 POLICIES = ('teacher', 'learner', 'random')
 #: A random policy's chance of pulling each trigger at a step.

@@ -19,11 +19,11 @@ import time
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
-from vimaxson_mj import executor
-from vimaxson_mj import experiment
-from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import outputs
-from vimaxson_mj import wall_report
+from vimaxson_mj.infra import executor
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.world import layout as layout_lib
+from vimaxson_mj.infra import outputs
+from vimaxson_mj.reporting import wall_report
 from vimaxson_mj.brain import adapter as brain_adapter
 from vimaxson_mj.brain import untaught as brain_untaught
 
@@ -259,7 +259,7 @@ def run_all(args, progress):
 def render_runs(args, rendered, record):
   """The `rendered` (case, seed) runs, here, into the video (which replaces the file at
   --render only once complete); `record(case, seed, outcome)` takes each."""
-  from vimaxson_mj import video
+  from vimaxson_mj.reporting import video
   recorder = video.Recorder(args.render, args.frame_every)
   try:
     for case, seed in rendered:

@@ -2,8 +2,8 @@
 
 import dataclasses
 
-from vimaxson_mj import experiment
-from vimaxson_mj import layout as layout_lib
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.world import layout as layout_lib
 
 
 def small_wall(n_agents, n_red=6):

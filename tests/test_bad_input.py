@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 from dm_control.rl import control
 
-from vimaxson_mj import building
-from vimaxson_mj import drives
-from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import mjcf_files
-from vimaxson_mj import render
-from vimaxson_mj import suite
+from vimaxson_mj.environments import building
+from vimaxson_mj.world import drives
+from vimaxson_mj.world import layout as layout_lib
+from vimaxson_mj.world.mjcf import files as mjcf_files
+from vimaxson_mj.reporting import render
+from vimaxson_mj.environments import suite
 
 
 @pytest.fixture

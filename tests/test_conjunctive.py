@@ -6,7 +6,7 @@ import pytest
 
 import world_scenes
 from vimaxson_mj import brain
-from vimaxson_mj import layout as layout_lib
+from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.brain import detection as detection_lib
 from vimaxson_mj.brain import nodes as nodes_lib
 from vimaxson_mj.brain import teacher as teacher_lib
@@ -100,7 +100,7 @@ def test_a_taught_conjunction_acts_as_itself_under_either_reading():
 
 
 def test_a_bad_untaught_reading_is_refused_before_a_run():
-  from vimaxson_mj import experiment
+  from vimaxson_mj.experiments import wall as experiment
   with pytest.raises(ValueError, match="unknown untaught_conjunction 'ignore'"):
     experiment.Settings(untaught_conjunction='ignore')
   with pytest.raises(ValueError, match='unknown untaught_conjunction'):

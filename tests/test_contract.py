@@ -10,8 +10,8 @@ import pytest
 
 from vimaxson_mj import brain
 from vimaxson_mj import contract
-from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import suite
+from vimaxson_mj.world import layout as layout_lib
+from vimaxson_mj.environments import suite
 
 
 @pytest.mark.parametrize('domain,task', suite.ALL_TASKS)

@@ -1,7 +1,7 @@
 """tasks.drop_trace in real physics: a small-arena teacher's wall drops are traced."""
 
 from tasks import drop_trace
-from vimaxson_mj import experiment
+from vimaxson_mj.experiments import wall as experiment
 
 SMALL = experiment.Settings(arena='small', n_red=8, max_steps=3000)
 

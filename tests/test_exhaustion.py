@@ -1,11 +1,11 @@
-"""A run stops when nothing is left to build with (vimaxson_mj.exhaustion), in physics."""
+"""A run stops when nothing is left to build with (vimaxson_mj.experiments.exhaustion), in physics."""
 
 import dataclasses
 
 import numpy as np
 
-from vimaxson_mj import experiment
-from vimaxson_mj import exhaustion
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.experiments import exhaustion
 
 SMALL = experiment.Settings(arena='small', n_red=8, max_steps=3000)
 
@@ -59,7 +59,7 @@ def test_a_run_that_builds_is_not_stopped_by_it():
 
 
 def test_with_the_drives_on_a_run_goes_on_after_its_material_is_gone():
-  from vimaxson_mj import drives
+  from vimaxson_mj.world import drives
   settings = dataclasses.replace(SMALL, drives=drives.DriveParams(), max_steps=40)
   run = experiment.Run('A', 0, settings)
   _recolour_material(run, 'green')

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from dm_control.rl import control
 
-from vimaxson_mj import senses
-from vimaxson_mj import stepping
-from vimaxson_mj import suite
+from vimaxson_mj.world.senses import synthesis as senses
+from vimaxson_mj.environments import stepping
+from vimaxson_mj.environments import suite
 from vimaxson_mj import ufuncs
 from vimaxson_mj.brain import arbitration
 

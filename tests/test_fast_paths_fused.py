@@ -8,10 +8,10 @@ import collections
 import numpy as np
 import pytest
 
-from vimaxson_mj import chain
+from vimaxson_mj.environments import chain
 from vimaxson_mj import motion
-from vimaxson_mj import senses
-from vimaxson_mj import suite
+from vimaxson_mj.world.senses import synthesis as senses
+from vimaxson_mj.environments import suite
 from vimaxson_mj import ufuncs
 from vimaxson_mj import vocabulary as vocabulary_lib
 from vimaxson_mj.brain import adapter as adapter_lib

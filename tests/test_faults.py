@@ -21,10 +21,10 @@ import pytest
 
 from tasks import fidelity
 from tasks import wall
-from vimaxson_mj import executor
-from vimaxson_mj import experiment
-from vimaxson_mj import outputs
-from vimaxson_mj import physics_params
+from vimaxson_mj.infra import executor
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.infra import outputs
+from vimaxson_mj.world import physics_params
 from vimaxson_mj import study
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -376,7 +376,7 @@ def test_bad_parameters_are_refused(make, message):
 
 
 def test_layout_positions_are_checked():
-  from vimaxson_mj import layout
+  from vimaxson_mj.world import layout
   with pytest.raises(ValueError, match='is not finite'):
     layout.wall_layout(brown=(float('nan'), 0.0))
   with pytest.raises(ValueError, match=r'a brown marker at \(2.5, 0\) is not inside'):

@@ -6,8 +6,8 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from vimaxson_mj import figures
-from vimaxson_mj import weight_figures
+from vimaxson_mj.reporting import figures
+from vimaxson_mj.reporting import weight_figures
 
 ENDS = [[-0.9, 1.2], [0.9, 1.2]]          # brown, green
 WALL = [[0.74 - 0.16 * i, 1.2] for i in range(9)]  # chain order, from the green end

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from vimaxson_mj import physics_params
+from vimaxson_mj.world import physics_params
 from world_scenes import small_layout
 
 

@@ -5,11 +5,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from vimaxson_mj import building
-from vimaxson_mj import drives
-from vimaxson_mj import forage
-from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import suite
+from vimaxson_mj.environments import building
+from vimaxson_mj.world import drives
+from vimaxson_mj.environments import forage
+from vimaxson_mj.world import layout as layout_lib
+from vimaxson_mj.environments import suite
 from world_scenes import touch
 
 

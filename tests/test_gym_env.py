@@ -13,8 +13,8 @@ from shimmy import dm_control_compatibility
 
 from rl_scenes import finished_wall
 from rl_scenes import small_wall
-from vimaxson_mj import gym_env
-from vimaxson_mj import suite
+from vimaxson_mj.environments.adapters import gym_env
+from vimaxson_mj.environments import suite
 
 SMALL = {'random': 0, 'layout': small_wall(1)}
 
@@ -100,7 +100,7 @@ def test_task_seed_kept_until_reset_reseeds():
 
 
 def test_bad_arguments_say_what_is_wrong():
-  with pytest.raises(ValueError, match="task 'wall' has 2 agents: use vimaxson_mj.pettingzoo_env"):
+  with pytest.raises(ValueError, match="task 'wall' has 2 agents: use vimaxson_mj.environments.adapters.pettingzoo_env"):
     gym_env.DiscoTechEnv('wall')
   with pytest.raises(ValueError, match="render_mode must be one of \\['rgb_array'\\]"):
     gym_env.DiscoTechEnv(render_mode='human')

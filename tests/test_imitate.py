@@ -14,11 +14,11 @@ import pytest
 
 from tasks import imitate
 from vimaxson_mj import brain
-from vimaxson_mj import experiment
-from vimaxson_mj import generations
-from vimaxson_mj import imitation
-from vimaxson_mj import protocol
-from vimaxson_mj import sequence_spec
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.experiments import generations
+from vimaxson_mj.experiments import imitation
+from vimaxson_mj.experiments import protocol
+from vimaxson_mj.experiments import sequence_file as sequence_spec
 from vimaxson_mj.brain import observed_pass
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

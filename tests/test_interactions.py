@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from vimaxson_mj import contract
-from vimaxson_mj import drives
-from vimaxson_mj import layout as layout_lib
+from vimaxson_mj.world import drives
+from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj import vocabulary
 from world_scenes import small_layout
 from world_scenes import touch as _touch

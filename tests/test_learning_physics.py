@@ -14,8 +14,8 @@ import vimaxson_mj  # noqa: F401
 
 import pytest
 
-from vimaxson_mj import experiment
-from vimaxson_mj import protocol
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.experiments import protocol
 
 SMALL = experiment.Settings(arena='small', n_red=10, max_steps=8000)
 #: Both tests step the same runs: one worker under pytest-xdist (the runs are built once).

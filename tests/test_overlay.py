@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from vimaxson_mj import overlay
+from vimaxson_mj.reporting import overlay
 
 
 def _frame(height=120, width=160, value=90):

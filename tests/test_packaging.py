@@ -15,7 +15,7 @@ def test_non_editable_install_finds_the_mjcf(tmp_path):
   subprocess.run([sys.executable, '-m', 'pip', 'install', '-q', '--no-deps',
                   '--target', str(target), REPO],
                  check=True, timeout=300, cwd=tmp_path)
-  script = ('import vimaxson_mj, os; from vimaxson_mj import suite, mjcf_files; '
+  script = ('import vimaxson_mj, os; from vimaxson_mj import suite; from vimaxson_mj.world.mjcf import files as mjcf_files; '
             'assert vimaxson_mj.__file__.startswith(os.environ["PYTHONPATH"]), '
             'vimaxson_mj.__file__; '
             'print(mjcf_files.xml_dir()); '

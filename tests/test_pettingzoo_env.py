@@ -12,8 +12,8 @@ from shimmy import dm_control_multiagent_compatibility
 
 from rl_scenes import finished_wall
 from rl_scenes import small_wall
-from vimaxson_mj import pettingzoo_env
-from vimaxson_mj import suite
+from vimaxson_mj.environments.adapters import pettingzoo_env
+from vimaxson_mj.environments import suite
 
 SMALL = {'random': 0, 'layout': small_wall(2)}
 AGENTS = ['agent_0', 'agent_1']
@@ -87,7 +87,7 @@ def test_task_seed_kept_until_reset_reseeds():
 
 
 def test_bad_arguments_say_what_is_wrong():
-  with pytest.raises(ValueError, match="task 'wall_solo' has one agent: use vimaxson_mj.gym_env"):
+  with pytest.raises(ValueError, match="task 'wall_solo' has one agent: use vimaxson_mj.environments.adapters.gym_env"):
     pettingzoo_env.DiscoTechParallelEnv('wall_solo')
   env = pettingzoo_env.DiscoTechParallelEnv(task_kwargs=SMALL)
   env.reset()

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from vimaxson_mj import building
+from vimaxson_mj.environments import building
 from vimaxson_mj import motion
-from vimaxson_mj import physics_params
+from vimaxson_mj.world import physics_params
 from world_scenes import small_layout
 
 

@@ -4,7 +4,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from vimaxson_mj import plots
+from vimaxson_mj.reporting import plots
 
 WALL_SEQUENCE = [('Null', 'g1', 1.0), ('Holding_Red', 'g2', 1.0),
                  ('Holding_Brown', 'g3', 1.0), ('Carry_Bump_Green', 'g4', 1.0)]

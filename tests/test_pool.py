@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from tasks import pool
-from vimaxson_mj import provenance
-from vimaxson_mj import stats
+from vimaxson_mj.infra import provenance
+from vimaxson_mj.reporting import stats
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 RECORDS = [str(ROOT / 'results' / f) for f in ('results.json', 'seeds-10-19.json')]

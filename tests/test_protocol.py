@@ -5,7 +5,7 @@ import types
 import numpy as np
 import pytest
 
-from vimaxson_mj import protocol
+from vimaxson_mj.experiments import protocol
 
 P, S = protocol.Phase, protocol.Signal
 

@@ -125,7 +125,7 @@ def test_apparent_size_distance_reads_the_angular_size(make_scene, gap):
 
 
 def test_apparent_size_falls_steeply_near_and_slowly_far():
-  from vimaxson_mj import senses
+  from vimaxson_mj.world.senses import synthesis as senses
   distance = np.array([[0.2, 0.4, 2.0, 4.0]])
   radius = np.full(4, 0.08)
   got = senses.apparent_size(distance, radius, np.full((1, 4), 0.2), 10.0)[0]

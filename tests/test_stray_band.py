@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from tasks import stray_trace
-from vimaxson_mj import experiment
-from vimaxson_mj import layout as layout_lib
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.world import layout as layout_lib
 
 
 def settings(scenario, arena='small', **kwargs):

@@ -6,7 +6,7 @@ import pytest
 
 import world_scenes
 from tasks import stray_trace
-from vimaxson_mj import experiment
+from vimaxson_mj.experiments import wall as experiment
 
 
 def small(scenario, max_steps):

@@ -11,9 +11,9 @@ import time
 import pytest
 
 from tasks import fidelity
-from vimaxson_mj import experiment
-from vimaxson_mj import metrics
-from vimaxson_mj import physics_params
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.study import metrics
+from vimaxson_mj.world import physics_params
 from vimaxson_mj import study
 
 #: The tests of the loopback Dask cluster and the study's reference run share one worker

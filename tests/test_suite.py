@@ -14,11 +14,11 @@ from dm_control.rl import control
 from dm_env import specs
 from dm_env import test_utils
 
-from vimaxson_mj import building
+from vimaxson_mj.environments import building
 from vimaxson_mj import contract
-from vimaxson_mj import names
-from vimaxson_mj import physics_params
-from vimaxson_mj import suite
+from vimaxson_mj.world.mjcf import names
+from vimaxson_mj.world import physics_params
+from vimaxson_mj.environments import suite
 
 
 class ContractTest(test_utils.EnvironmentTestMixin):

@@ -10,14 +10,14 @@ import pytest
 
 from tasks import survival as survival_cli
 from vimaxson_mj import brain
-from vimaxson_mj import drives
-from vimaxson_mj import experiment
-from vimaxson_mj import interrupted_experiment
-from vimaxson_mj import layout as layout_lib
-from vimaxson_mj import protocol
-from vimaxson_mj import video as video_lib
+from vimaxson_mj.world import drives
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.experiments import interrupted as interrupted_experiment
+from vimaxson_mj.world import layout as layout_lib
+from vimaxson_mj.experiments import protocol
+from vimaxson_mj.reporting import video as video_lib
 from vimaxson_mj import vocabulary
-from vimaxson_mj import vicarious_experiment
+from vimaxson_mj.experiments import vicarious as vicarious_experiment
 
 
 @pytest.mark.parametrize('argv,message', [

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from vimaxson_mj import brain
-from vimaxson_mj import experiment
+from vimaxson_mj.experiments import wall as experiment
 from world_scenes import small_layout
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from vimaxson_mj import brain
-from vimaxson_mj import layout as layout_lib
+from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.brain import nodes as nodes_lib
 from vimaxson_mj.brain import policy as policy_lib
 from world_scenes import small_layout

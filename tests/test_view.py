@@ -54,7 +54,7 @@ def _env(display):
 
 
 def test_with_a_display_the_gl_choice_is_left_to_glfw(display):
-  code = ('import os, vimaxson_mj; from vimaxson_mj import gl; '
+  code = ('import os, vimaxson_mj; from vimaxson_mj.infra import gl; '
           'print(os.environ.get("MUJOCO_GL"), gl.choose_backend())')
   out = subprocess.run([sys.executable, '-c', code], env=_env(display), cwd=ROOT,
                        capture_output=True, text=True, timeout=60, check=True).stdout

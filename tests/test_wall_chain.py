@@ -5,9 +5,9 @@ import vimaxson_mj  # noqa: F401
 import numpy as np
 import pytest
 
-from vimaxson_mj import chain
-from vimaxson_mj import experiment
-from vimaxson_mj import layout as layout_lib
+from vimaxson_mj.environments import chain
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.world import layout as layout_lib
 from world_scenes import Stage
 
 R = 0.08                      # disc radius

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from tasks import wall
-from vimaxson_mj import experiment
-from vimaxson_mj import provenance
-from vimaxson_mj import video as video_lib
-from vimaxson_mj import wall_report
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.infra import provenance
+from vimaxson_mj.reporting import video as video_lib
+from vimaxson_mj.reporting import wall_report
 
 #: The tests of the loopback Dask cluster and the study's reference run share one worker
 #: under pytest-xdist, so each fixture is built once.

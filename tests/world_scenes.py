@@ -5,8 +5,8 @@ import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control load
 import numpy as np
 from dm_control import composer
 
-from vimaxson_mj import building
-from vimaxson_mj import layout as layout_lib
+from vimaxson_mj.environments import building
+from vimaxson_mj.world import layout as layout_lib
 
 
 def small_layout(extra=(), n_agents=1, n_red=2, **kwargs):

@@ -1,5 +1,27 @@
-"""vimaxson-mj: the VI-MAXSON animats of Crabbe & Dyer in a physical MuJoCo DiscoTech."""
+"""vimaxson-mj: the VI-MAXSON animats of Crabbe & Dyer in a physical MuJoCo DiscoTech.
 
-from vimaxson_mj import gl as _gl
+The package reads as the design:
+
+* `brain`: the seven networks and their learning rules (pure numpy, no physics);
+* `world`: the physical DiscoTech (MJCF scene, layout, senses, motion, drives);
+* `environments`: the dm_control tasks, their `suite` registry, Gymnasium and PettingZoo;
+* `experiments`: the paper's protocol (cases A, B and C), runs, observers and records;
+* `reporting`: tables, figures, plots and video;
+* `study`: physics-fidelity studies; `infra`: executor, outputs, provenance, GL.
+
+`vocabulary` (colours, sense types, actions), `contract` (one agent's observation and
+action), `motion` (what a motion command means) and `ufuncs` are the language the brain
+and the world share.
+"""
+
+from vimaxson_mj.infra import gl as _gl
 
 _gl.choose_backend()  # before dm_control or mujoco pick an OpenGL backend themselves.
+
+
+def __getattr__(name):
+  """``from vimaxson_mj import suite``: the registry, imported when first asked for."""
+  if name == 'suite':
+    from vimaxson_mj.environments import suite
+    return suite
+  raise AttributeError(f'module {__name__!r} has no attribute {name!r}')

@@ -2,7 +2,7 @@
      its own frame (thrust along its heading, lateral grip, yaw). The collision proxy is
      a sphere of the cylinder's radius: in this planar world (every centre at the same
      height) sphere contacts are exactly the 2-D disc contacts. The margin (set from
-     vimaxson_mj.entities.TOUCH_MARGIN) is the skin within which a contact, and touch,
+     vimaxson_mj.world.mjcf.entities.TOUCH_MARGIN) is the skin within which a contact, and touch,
      begins. -->
 <mujoco model="agent">
   <compiler angle="radian"/>

@@ -1,5 +1,5 @@
 <!-- The DiscoTech arena: a floor, four boundary walls, lights and cameras.
-     Sizes here are placeholders; vimaxson_mj.entities.Arena resizes them from the layout.
+     Sizes here are placeholders; vimaxson_mj.world.mjcf.entities.Arena resizes them from the layout.
      Collision bits (contype/conaffinity): walls 2/0, reach walls 0/5 (agents and resting
      discs), agents 4/7, resting discs 1/15; a held disc is lifted to 8/1 (see
      vimaxson_mj.world): it meets resting discs only. The reach walls stand a disc's width

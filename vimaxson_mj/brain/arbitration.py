@@ -9,7 +9,7 @@ Here a drive's goal node is active in proportion to its level and saturates at
 
 A sequence goal is active at 1, so a drive takes control from construction when it
 reaches ``DRIVE_URGENT`` (0.6) and gives it back when relieved below it. Eating or
-drinking relieves 0.5 (`vimaxson_mj.drives.DriveParams`), so one meal leaves a need well
+drinking relieves 0.5 (`vimaxson_mj.world.drives.DriveParams`), so one meal leaves a need well
 below the threshold and the agent returns to building: it neither starves while food
 is in reach nor keeps snacking. A need below ``DRIVE_FELT`` (0.3) is not felt: it is no
 goal, and the eating and drinking reflexes (`reflexes`) wait for it too, so a sated agent

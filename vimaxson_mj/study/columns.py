@@ -12,8 +12,8 @@ import dataclasses
 import typing
 from typing import Optional
 
-from vimaxson_mj import experiment
-from vimaxson_mj import physics_params
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.world import physics_params
 
 Kind = collections.namedtuple('Kind', 'type optional')
 CELL_TYPES = (bool, int, float, str)

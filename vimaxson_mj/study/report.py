@@ -9,8 +9,8 @@ import os
 
 import numpy as np
 
-from vimaxson_mj import outputs
-from vimaxson_mj import stats
+from vimaxson_mj.infra import outputs
+from vimaxson_mj.reporting import stats
 from vimaxson_mj.study import table
 
 #: Metrics plotted against each swept parameter: column -> (axis label, kind).
@@ -150,7 +150,7 @@ def _group_values(rows, name, metric, kind):
 
 def plot(study, rows, folder):
   """One PNG per swept parameter and metric: means with 95% CIs per case; the paths."""
-  from vimaxson_mj import plots
+  from vimaxson_mj.reporting import plots
   paths = []
   for name in study.swept:
     for metric, (label, kind) in PLOTTED.items():

@@ -10,16 +10,16 @@ import os
 import time
 import traceback
 
-from vimaxson_mj import executor
-from vimaxson_mj import experiment
-from vimaxson_mj import metrics
+from vimaxson_mj.infra import executor
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.study import metrics
 from vimaxson_mj.study import columns
 from vimaxson_mj.study import table as table_lib
 
 _PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: What is not simulation (running and tabulating studies): left out of code_version.
 _PLUMBING = (os.path.dirname(os.path.abspath(__file__)),
-             os.path.join(_PACKAGE, 'executor.py'))
+             os.path.join(_PACKAGE, 'infra'))
 _CODE_VERSION = None
 
 

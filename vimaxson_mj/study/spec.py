@@ -15,8 +15,8 @@ from typing import Optional
 
 import numpy as np
 
-from vimaxson_mj import experiment
-from vimaxson_mj import physics_params
+from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.world import physics_params
 from vimaxson_mj.study import columns
 
 STUDY_KEYS = ('name', 'description', 'cases', 'seeds', 'output', 'workers', 'settings',

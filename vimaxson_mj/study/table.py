@@ -8,7 +8,7 @@ cells are not of their column's type and a second row of a run are left out on r
 import csv
 import os
 
-from vimaxson_mj import outputs
+from vimaxson_mj.infra import outputs
 from vimaxson_mj.study import columns
 
 RESULTS_CSV = 'results.csv'

@@ -10,14 +10,13 @@ animates it, one concept a module:
 * `actuation`: checking actions, the motion model, actuator noise, ideal-mode substeps;
 * `grasp`: the agent-disc welds, lifted and laid discs, the grasp's swing;
 * `interactions`: pick up, drop, colour, eat, drink and the emotes;
-* `sensing`: every agent's senses, computed once per control step;
+* `senses/`: every agent's senses, computed once per control step;
+* `layout`, `physics_params`: what a world holds and where (arena, discs, agents), and
+  the physical rendition's parameters;
+* `drives`: hunger, thirst and pain;
+* `mjcf/`: the scene's MJCF files, names and composer entities;
 * `discotech`: `World`, which composes them for the composer task.
 
 Objects are numbered discs first (layout order), then agents; "M" is their count.
 """
 
-from vimaxson_mj.world.discotech import World
-from vimaxson_mj.world.sensing import Senses
-from vimaxson_mj.world.state import Event
-
-__all__ = ('World', 'Senses', 'Event')

@@ -6,7 +6,7 @@ its rows of `disc_qpos` and `disc_dof` are -1.
 
 import numpy as np
 
-from vimaxson_mj import names
+from vimaxson_mj.world.mjcf import names
 
 
 class Binding:

@@ -8,15 +8,15 @@ grasp swing, drives.
 
 import numpy as np
 
-from vimaxson_mj import drives as drives_lib
-from vimaxson_mj import entities
-from vimaxson_mj import physics_params as physics_params_lib
+from vimaxson_mj.world import drives as drives_lib
+from vimaxson_mj.world.mjcf import entities
+from vimaxson_mj.world import physics_params as physics_params_lib
 from vimaxson_mj.world import actuation as actuation_lib
 from vimaxson_mj.world import binding as binding_lib
 from vimaxson_mj.world import grasp
 from vimaxson_mj.world import interactions as interactions_lib
 from vimaxson_mj.world import placement
-from vimaxson_mj.world import sensing as sensing_lib
+from vimaxson_mj.world.senses import sensing as sensing_lib
 from vimaxson_mj.world import state as state_lib
 
 

@@ -9,8 +9,8 @@ import functools
 
 import numpy as np
 
-from vimaxson_mj import drives
-from vimaxson_mj import senses as senses_lib
+from vimaxson_mj.world import drives
+from vimaxson_mj.world.senses import synthesis as senses_lib
 from vimaxson_mj import vocabulary as vocabulary_lib
 from vimaxson_mj.world import placement
 from vimaxson_mj.world import state as state_lib

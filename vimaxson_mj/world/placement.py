@@ -7,7 +7,7 @@ Randomness comes in as a numpy RandomState.
 
 import numpy as np
 
-from vimaxson_mj import layout as layout_lib
+from vimaxson_mj.world import layout as layout_lib
 
 
 def spawn(physics, binding, objects, layout, discs, random_state):

@@ -1,0 +1,8 @@
+"""What the experiments' records become for a reader: tables, figures, plots and video.
+
+* `stats`: means, 95% intervals and how they print; `wall_report`: the wall's JSON
+  summary and tables;
+* `figures`, `weight_figures`, `figure_checks`: the paper's Figures 7-10;
+* `plots`: the learner's networks and the studies' bar charts;
+* `render`, `overlay`, `video`: offscreen frames, their name tags and panels, the mp4.
+"""

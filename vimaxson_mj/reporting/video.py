@@ -1,0 +1,308 @@
+"""The experiment's video: top-down frames of runs with name tags, the networks panel
+and a status box, written to one mp4 (``python -m tasks.wall --render``).
+
+A `Recorder` sends a copy of each frame's MuJoCo state (the arrays the picture reads),
+with the frame's text, to a drawing process, which renders, overlays and encodes it
+while the run goes on: the pictures are the ones the run's own process would draw (the
+same model, state, camera and overlay code), and on a second core the run no longer
+waits for them.
+"""
+
+from multiprocessing import connection
+import os
+import pickle
+import queue
+import subprocess
+import sys
+import threading
+import traceback
+
+import numpy as np
+
+VIDEO_SIZE = 480
+PANEL_WIDTH = 320
+STATUS_HEIGHT = 84
+FPS = 25
+AGENT_NAMES = ('teacher', 'learner')
+#: The model arrays the picture reads that a run may change (a disc painted), sent with
+#: each frame.
+MODEL_FIELDS = ('geom_rgba', 'geom_size', 'geom_matid', 'geom_group', 'mat_rgba')
+#: The data arrays ``mjv_updateScene`` reads for this scene (geoms, bodies, cameras and
+#: lights; no contacts, tendons, flexes or skins are drawn), sent with each frame.
+DATA_FIELDS = ('qpos', 'mocap_pos', 'mocap_quat', 'xpos', 'xquat', 'xmat', 'xipos',
+               'ximat', 'geom_xpos', 'geom_xmat', 'site_xpos', 'site_xmat', 'cam_xpos',
+               'cam_xmat', 'light_xpos', 'light_xdir', 'subtree_com')
+#: Frames waiting to be sent before the run waits for the drawing process (a frame's
+#: message is about 40 kB).
+QUEUED_FRAMES = 64
+
+
+class Recorder:
+  """Renders every k-th control step of runs, with an overlay, into one mp4 (drawn by
+  a second process, `serve`)."""
+
+  def __init__(self, path, every, lines=None):
+    """`lines(run)`: the status box's text (default: the wall run's `overlay_lines`)."""
+    from vimaxson_mj.reporting import render
+    self.path = render.check_video_path(path, FPS)
+    self.every = every
+    self.frames = 0
+    self._lines = lines or overlay_lines
+    self._panel_key = None
+    self._failure = None
+    self._process, self._conn = _start_drawing(self.path)
+    self._outbox = queue.Queue(QUEUED_FRAMES)
+    self._sender = threading.Thread(target=self._send_all, daemon=True)
+    self._sender.start()
+
+  def watch(self, run):
+    """Starts recording `run` (a new renderer for its physics)."""
+    self._post('watch', run.env.physics.model.ptr)
+    self.frame(run)
+
+  def __call__(self, run):
+    """The on_step hook: a frame every `every` steps and at the end."""
+    if run.step_count % self.every == 0 or run.done:
+      self.frame(run)
+
+  def frame(self, run):
+    """Sends one annotated frame of `run` to be drawn: its state, tags, panel, text."""
+    physics, world = run.env.physics, run.world
+    xy = np.array(world.positions(physics)[world.n_discs:])
+    self._post('frame', _arrays(physics.model.ptr, MODEL_FIELDS),
+               _arrays(physics.data.ptr, DATA_FIELDS), xy, np.array(world.active),
+               list(self._lines(run)), self._panel(run))
+    self.frames += 1
+
+  def _panel(self, run):
+    """The networks panel's arguments when what it shows changed, else None."""
+    brain = run.learner or run.teacher
+    net = brain.networks
+    sequence, interaction = net.sequence.nonzero(), net.interaction.nonzero()
+    key = (run.learner is not None, tuple(sequence), tuple(interaction))
+    if key == self._panel_key:         # the networks change a few times a run
+      return None
+    self._panel_key = key
+    return sequence, interaction, 'Learner networks' if run.learner else 'Teacher networks'
+
+  def _post(self, kind, *args):
+    """Queues one message for the drawing process; raises if it has failed."""
+    self._check()
+    self._outbox.put(pickle.dumps((kind,) + args, pickle.HIGHEST_PROTOCOL))
+
+  def _send_all(self):
+    """The sending thread: each queued message to the drawing process, in order."""
+    while (message := self._outbox.get()) is not None:
+      try:
+        self._conn.send_bytes(message)
+      except OSError as e:             # the drawing process is gone
+        self._failure = self._failure or f'the drawing process is gone ({e})'
+
+  def _check(self):
+    """Raises RuntimeError when the drawing process reported a failure."""
+    if self._failure is None and self._conn.poll():
+      self._failure = _receive(self._conn)[1]
+    if self._failure is not None:
+      raise RuntimeError(f'video {self.path}: {self._failure}')
+
+  def close(self, keep=True):
+    """Finishes the video (renamed to its path; with `keep` false, removed)."""
+    if self._process is None:
+      return
+    if not keep:
+      _drain(self._outbox)
+    self._outbox.put(pickle.dumps(('close', keep)))
+    self._outbox.put(None)
+    self._sender.join()
+    failure = self._failure
+    while True:
+      kind, text = _receive(self._conn)
+      failure = failure or text
+      if kind != 'failed':
+        break
+    self._process.wait()
+    self._conn.close()
+    self._process = None
+    if keep and failure is not None:
+      raise RuntimeError(f'video {self.path} not written: {failure}')
+
+
+def _arrays(struct, fields):
+  """Copies of the arrays `fields` of a MuJoCo model or data `struct`."""
+  return [np.array(getattr(struct, name)) for name in fields]
+
+
+def _start_drawing(path):
+  """A started drawing process for the video at `path`: (process, connection to it).
+
+  It runs `serve` in a fresh interpreter (no module of this one re-imported) in its own
+  session, so Ctrl-C reaches this process only, which closes the video (kept or dropped);
+  when this process is gone the drawing process drops the video and ends.
+  """
+  import vimaxson_mj
+  child_reads, parent_writes = os.pipe()
+  parent_reads, child_writes = os.pipe()
+  env = dict(os.environ)
+  root = os.path.dirname(os.path.dirname(os.path.abspath(vimaxson_mj.__file__)))
+  env['PYTHONPATH'] = os.pathsep.join([root] + [p for p in [env.get('PYTHONPATH')] if p])
+  code = 'import sys; from vimaxson_mj.reporting import video; video.serve(*sys.argv[1:])'
+  try:
+    process = subprocess.Popen(
+        [sys.executable, '-c', code, str(child_reads), str(child_writes), path],
+        pass_fds=(child_reads, child_writes), env=env, start_new_session=True)
+  finally:
+    os.close(child_reads)
+    os.close(child_writes)
+  return process, _Channel(parent_reads, parent_writes)
+
+
+class _Channel:
+  """Both ends of this process's side of the pipes to the drawing process."""
+
+  def __init__(self, reading, writing):
+    self._in = connection.Connection(reading, writable=False)
+    self._out = connection.Connection(writing, readable=False)
+    self.send_bytes, self.recv_bytes, self.poll = (self._out.send_bytes,
+                                                   self._in.recv_bytes, self._in.poll)
+
+  def close(self):
+    """Closes both ends."""
+    self._in.close()
+    self._out.close()
+
+
+def _receive(conn):
+  """The next (kind, text) reply of the drawing process; ('gone', why) if it ended."""
+  try:
+    return pickle.loads(conn.recv_bytes())
+  except (EOFError, OSError):
+    return 'gone', 'the drawing process ended without closing the video'
+
+
+def _drain(outbox):
+  """Drops the messages not sent yet."""
+  while True:
+    try:
+      outbox.get_nowait()
+    except queue.Empty:
+      return
+
+
+def serve(reading, writing, path):
+  """The drawing process: draws each frame received until told to close (`reading`,
+  `writing`: its pipes' file descriptors)."""
+  conn = _Channel(int(reading), int(writing))
+  failure, drawing = None, None
+  try:
+    drawing = _Drawing(path)
+  except Exception:
+    failure = traceback.format_exc()
+    conn.send_bytes(pickle.dumps(('failed', failure)))
+  while True:
+    try:
+      kind, *args = pickle.loads(conn.recv_bytes())
+    except (EOFError, OSError):
+      kind, args = 'close', [False]     # the recording process is gone: drop the video
+    if kind == 'close':
+      break
+    if failure is None:
+      try:
+        getattr(drawing, kind)(*args)
+      except Exception:
+        failure = traceback.format_exc()
+        conn.send_bytes(pickle.dumps(('failed', failure)))
+  keep = args[0] and failure is None
+  if drawing is not None:
+    try:
+      drawing.close(keep)
+    except Exception:
+      failure = failure or traceback.format_exc()
+  try:
+    conn.send_bytes(pickle.dumps(('closed', failure)))
+  except OSError:
+    pass
+
+
+class _State:
+  """A model and data, read as a physics is by `render.Renderer`."""
+
+  def __init__(self, model, data):
+    self.model, self.data = model, data
+
+
+class _Drawing:
+  """The drawing process's side: a renderer per run watched, the panel, the writer."""
+
+  def __init__(self, path):
+    # matplotlib (plots) is imported now, while the run is being built, not at the
+    # first frame.
+    from vimaxson_mj.reporting import overlay
+    from vimaxson_mj.reporting import plots
+    from vimaxson_mj.reporting import render
+    self._overlay, self._plots, self._render = overlay, plots, render
+    self._writer = render.VideoWriter(path, fps=FPS)
+    self._renderer = self._state = self._panel = None
+
+  def watch(self, model):
+    """A renderer for `model`, the compiled model of the run now recorded."""
+    if self._renderer is not None:
+      self._renderer.close()
+    import mujoco
+    self._state = _State(model, mujoco.MjData(model))
+    self._renderer = self._render.Renderer(self._state, VIDEO_SIZE, VIDEO_SIZE)
+
+  def frame(self, model_arrays, data_arrays, xy, active, lines, panel):
+    """Draws and writes one frame: the state of `MODEL_FIELDS` and `DATA_FIELDS`, agents
+    at `xy` tagged where `active`, the status `lines`, the panel drawn again from `panel`
+    unless None."""
+    overlay = self._overlay
+    state = self._state
+    for struct, fields, arrays in ((state.model, MODEL_FIELDS, model_arrays),
+                                   (state.data, DATA_FIELDS, data_arrays)):
+      for name, array in zip(fields, arrays):
+        getattr(struct, name)[...] = array
+    image = self._renderer.render(state)
+    for a, (col, row) in enumerate(self._renderer.pixels(state, xy)):
+      if active[a]:
+        image = overlay.label(image, AGENT_NAMES[a], (int(col), int(row) - 16))
+    if panel is not None:
+      sequence, interaction, title = panel
+      self._panel = self._plots.network_panel(sequence, interaction, PANEL_WIDTH,
+                                        VIDEO_SIZE - STATUS_HEIGHT, title=title)
+    status = np.full((STATUS_HEIGHT, PANEL_WIDTH, 3), 255, np.uint8)
+    status = overlay.text_block(status, lines, xy=(4, 4), size=12,
+                                colour=(255, 255, 255), background=(40, 40, 60, 255))
+    self._writer.add(overlay.hstack_panel(image, np.concatenate([self._panel, status])))
+
+  def close(self, keep):
+    """Frees the renderer and finishes the video (kept or removed)."""
+    if self._renderer is not None:
+      self._renderer.close()
+    self._writer.close(keep)
+
+
+def overlay_lines(run):
+  """The overlay text: case, step, wall, and each agent's state and goal."""
+  goal = ('complete' if run.task.complete else 'open') if run.settings.wall_length is None \
+      else f'of {run.settings.wall_length}'
+  return [f'case {run.case}  seed {run.seed}  step {run.step_count}',
+          f'wall {len(run.task.wall)} discs ({goal})'] + agent_lines(run)
+
+
+def agent_lines(run):
+  """The overlay lines of the teacher's and the learner's state and goal."""
+  from vimaxson_mj.experiments import wall as experiment
+  lines = []
+  t = run.teacher.state_summary()
+  if run.world.active[experiment.TEACHER]:
+    lines.append(f'teacher: {t["own_detection"]} -> {t["goal"] or "wander"}')
+  else:
+    lines.append('teacher: removed')
+  if run.learner is not None:
+    s = run.learner.state_summary()
+    if s['mode'] == 'observe':
+      lines.append(f'learner: observing (pass {run.protocol.demonstrations + 1}), '
+                   f'goal {s["learning_goal"]}')
+    else:
+      lines.append(f'learner: {s["own_detection"]} -> {s["goal"] or "wander"}')
+  return lines

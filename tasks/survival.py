@@ -37,8 +37,8 @@ from vimaxson_mj.reporting import stats
 from vimaxson_mj.experiments import survival
 from vimaxson_mj.experiments import vicarious as vicarious_experiment
 from vimaxson_mj.brain import adapter as brain_adapter
-from vimaxson_mj.brain import exploration as brain_exploration
-from vimaxson_mj.brain import value as brain_value
+from vimaxson_mj.brain.innate import exploration as brain_exploration
+from vimaxson_mj.brain.networks import value as brain_value
 from tasks import wall as wall_cli
 
 EXPERIMENTS = ('vicarious', 'build', 'interrupted')

@@ -25,7 +25,7 @@ from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.infra import outputs
 from vimaxson_mj.reporting import wall_report
 from vimaxson_mj.brain import adapter as brain_adapter
-from vimaxson_mj.brain import untaught as brain_untaught
+from vimaxson_mj.brain.innate import untaught as brain_untaught
 
 
 # ---- command line -------------------------------------------------------------------

@@ -7,7 +7,7 @@ import pytest
 import world_scenes
 from vimaxson_mj import brain
 from vimaxson_mj.world import layout as layout_lib
-from vimaxson_mj.brain import detection as detection_lib
+from vimaxson_mj.brain.networks import detection as detection_lib
 from vimaxson_mj.brain import nodes as nodes_lib
 from vimaxson_mj.brain import teacher as teacher_lib
 

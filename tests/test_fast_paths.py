@@ -12,7 +12,7 @@ from vimaxson_mj.world.senses import synthesis as senses
 from vimaxson_mj.environments import stepping
 from vimaxson_mj.environments import suite
 from vimaxson_mj import ufuncs
-from vimaxson_mj.brain import arbitration
+from vimaxson_mj.brain.innate import arbitration
 
 
 def _in_control(goals, n_drives):

@@ -17,7 +17,7 @@ from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.experiments import survival
 from vimaxson_mj.experiments import vicarious as vicarious_experiment
 from vimaxson_mj.brain import nodes as nodes_lib
-from vimaxson_mj.brain import value as value_lib
+from vimaxson_mj.brain.networks import value as value_lib
 from vimaxson_mj.brain import vicarious as vicarious_lib
 from world_scenes import touch
 

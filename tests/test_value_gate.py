@@ -7,7 +7,7 @@ import pytest
 from vimaxson_mj import brain
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.brain import nodes as nodes_lib
-from vimaxson_mj.brain import policy as policy_lib
+from vimaxson_mj.brain.networks import policy as policy_lib
 from world_scenes import small_layout
 
 FOOD = layout_lib.DiscGroup('food', count=1, region=(1.0, 1.0, 1.8, 1.8))

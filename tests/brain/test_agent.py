@@ -8,7 +8,7 @@ from vimaxson_mj import contract
 from vimaxson_mj import vocabulary
 from vimaxson_mj import brain
 from vimaxson_mj.brain import adapter
-from vimaxson_mj.brain import follow
+from vimaxson_mj.brain.innate import follow
 
 V = vocabulary.Vocabulary()
 A = V.action_index

@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from vimaxson_mj import vocabulary
-from vimaxson_mj.brain import detection
+from vimaxson_mj.brain.networks import detection
 from vimaxson_mj.brain import nodes
-from vimaxson_mj.brain import policy
-from vimaxson_mj.brain import sequence
-from vimaxson_mj.brain import value
+from vimaxson_mj.brain.networks import policy
+from vimaxson_mj.brain.networks import sequence
+from vimaxson_mj.brain.networks import value
 from vimaxson_mj.brain import vicarious
 
 V = vocabulary.Vocabulary()

@@ -44,20 +44,20 @@ import numpy as np
 
 from vimaxson_mj import ufuncs
 from vimaxson_mj.brain import adapter as adapter_lib
-from vimaxson_mj.brain import arbitration
-from vimaxson_mj.brain import exploration as exploration_lib
-from vimaxson_mj.brain import follow as follow_lib
+from vimaxson_mj.brain.innate import arbitration
+from vimaxson_mj.brain.innate import exploration as exploration_lib
+from vimaxson_mj.brain.innate import follow as follow_lib
 from vimaxson_mj.brain import networks as networks_lib
 from vimaxson_mj.brain import nodes as nodes_lib
-from vimaxson_mj.brain import policy as policy_lib
-from vimaxson_mj.brain import reflexes as reflexes_lib
+from vimaxson_mj.brain.networks import policy as policy_lib
+from vimaxson_mj.brain.innate import reflexes as reflexes_lib
 from vimaxson_mj.brain import seen_enough as seen_enough_lib
-from vimaxson_mj.brain import sequence as sequence_lib
-from vimaxson_mj.brain import untaught as untaught_lib
-from vimaxson_mj.brain import value as value_lib
+from vimaxson_mj.brain.networks import sequence as sequence_lib
+from vimaxson_mj.brain.innate import untaught as untaught_lib
+from vimaxson_mj.brain.networks import value as value_lib
 from vimaxson_mj.brain import vicarious as vicarious_lib
-from vimaxson_mj.brain import wall_reflex as wall_reflex_lib
-from vimaxson_mj.brain import wander as wander_lib
+from vimaxson_mj.brain.innate import wall_reflex as wall_reflex_lib
+from vimaxson_mj.brain.innate import wander as wander_lib
 
 MODES = ('observe', 'imitate', 'perform')
 GOAL_ACTIVE = 0.05

@@ -20,7 +20,7 @@
 import numpy as np
 
 from vimaxson_mj import ufuncs
-from vimaxson_mj.brain import value as value_lib
+from vimaxson_mj.brain.networks import value as value_lib
 
 VIC_REST = 0.5
 

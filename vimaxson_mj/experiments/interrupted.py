@@ -49,7 +49,7 @@ from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.experiments import protocol as protocol_lib
 from vimaxson_mj.experiments import survival
 from vimaxson_mj.reporting import video
-from vimaxson_mj.brain import arbitration
+from vimaxson_mj.brain.innate import arbitration
 
 TEACHER, LEARNER = experiment.TEACHER, experiment.LEARNER
 CONDITIONS = ('forager', 'searcher')

@@ -11,7 +11,7 @@ run's public state after each step and takes no part in it.
 import numpy as np
 
 from vimaxson_mj.world import drives as drives_lib
-from vimaxson_mj.brain import arbitration
+from vimaxson_mj.brain.innate import arbitration
 from vimaxson_mj.brain import nodes as nodes_lib
 
 HIGH = 0.8

@@ -31,7 +31,7 @@ Protocol (model choices, README "Survival"):
   to it, the steps it touched food before its hunger was felt (approach while sated),
   its meals, the sum of its pain rises, the steps it touched a sharp object, and its
   sharp pick-ups.
-* ``reinforcement`` (`brain.value.REINFORCEMENT`): which Value rows reinforce the
+* ``reinforcement`` (`brain.networks.value.REINFORCEMENT`): which Value rows reinforce the
   learner's Policy. With 'in-control' the Vicarious row teaches only while the
   Vicarious node is the goal in control, i.e. until a drive is felt; the drive then in
   control has an empty Value row (the learner never ate) and learns nothing. With
@@ -73,7 +73,7 @@ class Settings:
   n_food: int = layout_lib.FORAGE_FOOD
   n_water: int = layout_lib.FORAGE_WATER
   n_sharp: int = layout_lib.FORAGE_SHARP
-  #: The learner's `brain.agent.Params.reinforcement` (`brain.value.REINFORCEMENT`).
+  #: The learner's `brain.agent.Params.reinforcement` (`brain.networks.value.REINFORCEMENT`).
   reinforcement: str = 'in-control'
   #: The vision and exploration of both agents (experiment.Settings' fields): by default
   #: the wall experiment's (measured against experiment.PREVIOUS_VISION_AND_NOISE,
@@ -91,7 +91,7 @@ class Settings:
       if not isinstance(getattr(self, name), drives_lib.DriveParams):
         raise ValueError(f'{name} must be a drives.DriveParams, got '
                          f'{type(getattr(self, name)).__name__}')
-    brain.value.check_reinforcement(self.reinforcement)
+    brain.networks.value.check_reinforcement(self.reinforcement)
     brain.agent.explored_outputs(self.exploration)
     self.layout()   # refuses bad counts and a bad `closest` now, naming them
 
@@ -160,7 +160,7 @@ class TrialRecord:
     """Records the learner's events, pain rise, sharp and food contact of the last step."""
     w = episode.world
     hunger = float(w.drives[LEARNER, drives_lib.HUNGER])
-    if self.hunger_felt is None and hunger >= brain.arbitration.DRIVE_FELT:
+    if self.hunger_felt is None and hunger >= brain.innate.arbitration.DRIVE_FELT:
       self.hunger_felt = episode.step_count
     sharp = w.types == self._sharp
     for e in w.events:

@@ -127,12 +127,12 @@ class Settings:
   #: (learner; the teacher keeps brain.agent.TEACHER_NOISE under the same rule).
   exploration: str = 'all'
   learner_noise: float = brain.agent.LEARNER_NOISE
-  #: The noise centred on zero (brain.exploration): it chooses the credited output as
+  #: The noise centred on zero (brain.innate.exploration): it chooses the credited output as
   #: U(0, 1) does but does not push the body forward. Both agents.
   noise_centred: bool = True
   #: The teacher's hand-set Policy: with Move_Forward approach weights, or turning only.
   teacher_forward: bool = False
-  #: The innate turn away from a wall felt in front (brain.wall_reflex), both agents.
+  #: The innate turn away from a wall felt in front (brain.innate.wall_reflex), both agents.
   wall_reflex: bool = True
   #: How turn activations above 1 meet the 4-degree cap (brain.adapter), both agents:
   #: scaled by the larger (default), or each clipped (the releases before bilateral
@@ -158,7 +158,7 @@ class Settings:
   closest: str = 'whole-field'
   #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
   conjunctive: str = 'none'
-  #: What an agent acts on in a conjunction nothing was taught to (brain.untaught), both
+  #: What an agent acts on in a conjunction nothing was taught to (brain.innate.untaught), both
   #: agents: 'nothing' (it wanders) or 'holding' (the Holding_Y state it replaced).
   untaught_conjunction: str = 'nothing'
   physics_params: PhysicsParams = PhysicsParams()
@@ -191,7 +191,7 @@ class Settings:
     if self.conjunctive not in CONJUNCTIVE:
       raise ValueError(f'unknown conjunctive {self.conjunctive!r}: valid are '
                        f'{list(CONJUNCTIVE)}')
-    brain.untaught.check_untaught(self.untaught_conjunction)
+    brain.innate.untaught.check_untaught(self.untaught_conjunction)
     if self.drives is not None and not isinstance(self.drives, drives_lib.DriveParams):
       raise ValueError(f'drives must be None or a drives.DriveParams, got '
                        f'{type(self.drives).__name__}')

@@ -18,7 +18,7 @@ networks (Figure 7) hold nothing innate.
 
 import numpy as np
 
-from vimaxson_mj.brain import arbitration
+from vimaxson_mj.brain.innate import arbitration
 from vimaxson_mj.brain import nodes as nodes_lib
 
 

@@ -18,8 +18,8 @@ the teacher is out of view (``others_visible`` 0, its rows all zero) its state i
 
 import numpy as np
 
-from vimaxson_mj.brain import detection as detection_lib
-from vimaxson_mj.brain import sequence as sequence_lib
+from vimaxson_mj.brain.networks import detection as detection_lib
+from vimaxson_mj.brain.networks import sequence as sequence_lib
 from vimaxson_mj.brain import weights as weights_lib
 
 

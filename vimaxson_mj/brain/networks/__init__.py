@@ -1,11 +1,11 @@
 """The seven networks of Figure 1, held together by name."""
 
-from vimaxson_mj.brain import detection as detection_lib
-from vimaxson_mj.brain import interaction as interaction_lib
-from vimaxson_mj.brain import models as models_lib
-from vimaxson_mj.brain import policy as policy_lib
-from vimaxson_mj.brain import sequence as sequence_lib
-from vimaxson_mj.brain import value as value_lib
+from vimaxson_mj.brain.networks import detection as detection_lib
+from vimaxson_mj.brain.networks import interaction as interaction_lib
+from vimaxson_mj.brain.networks import models as models_lib
+from vimaxson_mj.brain.networks import policy as policy_lib
+from vimaxson_mj.brain.networks import sequence as sequence_lib
+from vimaxson_mj.brain.networks import value as value_lib
 
 
 class Networks:

@@ -44,7 +44,7 @@ Model choices:
 
 import numpy as np
 
-from vimaxson_mj.brain import value as value_lib
+from vimaxson_mj.brain.networks import value as value_lib
 from vimaxson_mj.brain import weights as weights_lib
 
 UNKNOWN = -1

@@ -61,7 +61,7 @@ def _floor_seconds(steps, video, folder):
   import mujoco
   import numpy as np
   from vimaxson_mj.experiments import wall as experiment
-  from vimaxson_mj.reporting import render
+  from vimaxson_mj.environments import render
   from vimaxson_mj.reporting import video as video_lib
   run = experiment.Run('B', 0)
   reader = imageio.get_reader(video)

@@ -36,7 +36,7 @@ import mujoco
 import numpy as np
 
 from vimaxson_mj.world import layout
-from vimaxson_mj.reporting import render
+from vimaxson_mj.environments import render
 from vimaxson_mj.environments import suite
 
 

@@ -250,8 +250,8 @@ def run_job(job, on_step=None):
 def _render(args, job):
   """`job` here, into the video at --render (written only once complete)."""
   from vimaxson_mj.reporting import video
-  lines = {'vicarious': vicarious_experiment.Run.overlay_lines,
-           'interrupted': interrupted_experiment.Run.overlay_lines}.get(args.experiment)
+  lines = {'vicarious': video.vicarious_lines,
+           'interrupted': video.interrupted_lines}.get(args.experiment)
   recorder = video.Recorder(args.render, args.frame_every, lines)
   watched = [None]
 

@@ -11,7 +11,7 @@ from vimaxson_mj.environments import building
 from vimaxson_mj.world import drives
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.world.mjcf import files as mjcf_files
-from vimaxson_mj.reporting import render
+from vimaxson_mj.environments import render
 from vimaxson_mj.environments import suite
 
 

@@ -8,7 +8,7 @@ import collections
 import numpy as np
 import pytest
 
-from vimaxson_mj.environments import chain
+from vimaxson_mj.world import chain
 from vimaxson_mj import motion
 from vimaxson_mj.world.senses import synthesis as senses
 from vimaxson_mj.environments import suite

@@ -10,14 +10,14 @@ import numpy as np
 import pytest
 
 from vimaxson_mj.infra import gl
-from vimaxson_mj.reporting import render
+from vimaxson_mj.environments import render
 from vimaxson_mj.environments import suite
 
 _FRAME_SCRIPT = r'''
 import sys, numpy as np
 import vimaxson_mj
 from vimaxson_mj.environments import suite
-from vimaxson_mj.reporting import render
+from vimaxson_mj.environments import render
 env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
 env.reset()
 with render.Renderer(env.physics, 160, 120) as r:

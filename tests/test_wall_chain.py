@@ -5,7 +5,7 @@ import vimaxson_mj  # noqa: F401
 import numpy as np
 import pytest
 
-from vimaxson_mj.environments import chain
+from vimaxson_mj.world import chain
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.world import layout as layout_lib
 from world_scenes import Stage

@@ -15,7 +15,7 @@ environment's time limit.
 import numpy as np
 
 from vimaxson_mj.environments import base_task
-from vimaxson_mj.environments import chain as chain_lib
+from vimaxson_mj.world import chain as chain_lib
 from vimaxson_mj.world import drives
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.world import physics_params as physics_params_lib

@@ -48,7 +48,6 @@ from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.experiments import protocol as protocol_lib
 from vimaxson_mj.experiments import survival
-from vimaxson_mj.reporting import video
 from vimaxson_mj.brain.innate import arbitration
 
 TEACHER, LEARNER = experiment.TEACHER, experiment.LEARNER
@@ -193,18 +192,6 @@ class Run(experiment.Run):
     super().step()
     self.watch.after_step(self)
     self.survival.after_step(self)
-
-  def overlay_lines(self):
-    """The video's status text: the wall run's, plus the learner's departures and needs."""
-    lines = video.overlay_lines(self)
-    hunger, thirst, _ = self.world.drives[LEARNER]
-    needs = f'hunger {hunger:.2f}, thirst {thirst:.2f}'
-    if self.learner.mode == 'observe':
-      doing = (f'away ({self.learner.motion_source})' if is_away(self.learner)
-               else 'following')
-      needs = f'{doing}, left {self.watch.departures}x, {needs}'
-    lines.append(f'learner {needs}')
-    return lines
 
   def result(self):
     """The run's measurements as a dict (the wall run's, the watch's, the learner's drives)."""

@@ -15,7 +15,7 @@ measured (``fields(run)``):
 
 import numpy as np
 
-from vimaxson_mj.environments import chain
+from vimaxson_mj.world import chain
 from vimaxson_mj.experiments import protocol
 
 

@@ -287,21 +287,6 @@ class Run:
         on_step(self)
     return self.result()
 
-  def overlay_lines(self):
-    """The video's status text: condition, phase, step and the learner's state."""
-    e, s = self.episode, self.learner.state_summary()
-    lines = [f'{self.condition}  seed {self.seed}  {e.phase} step {e.step_count}']
-    if e.phase == 'watch':
-      lines.append(f'seen: {self.seen["grins"]} grins, {self.seen["grimaces"]} grimaces')
-      lines.append(f'Vicarious node {self.learner.vicarious.level:.1f}')
-    else:
-      r = self.record
-      lines.append(f'meals {r.meals}  pain taken {r.pain_taken:.1f}')
-      lines.append(f'learner: {s["own_detection"]} -> {s["goal"] or "wander"}')
-    hunger, _, pain = self.world.drives[LEARNER]
-    lines.append(f'learner hunger {hunger:.2f}  pain {pain:.2f}')
-    return lines
-
   def result(self):
     """The run's measurements as a dict."""
     r = self.record

@@ -46,7 +46,7 @@ from typing import Optional
 import numpy as np
 
 from vimaxson_mj import brain
-from vimaxson_mj.environments import chain
+from vimaxson_mj.world import chain
 from vimaxson_mj.world import drives as drives_lib
 from vimaxson_mj.experiments import exhaustion
 from vimaxson_mj.world import layout as layout_lib

@@ -4,7 +4,7 @@ When ``MUJOCO_GL`` is unset and no X display is set (``DISPLAY``), EGL is taken 
 library loads, else OSMesa. With a display, the choice is left to MuJoCo and dm_control
 (GLFW), so that `dm_control.viewer` can open its window and offscreen frames still
 render. A user's own ``MUJOCO_GL`` is always respected. Whether the backend really
-renders is checked when the first renderer is made (``vimaxson_mj.reporting.render``).
+renders is checked when the first renderer is made (``vimaxson_mj.environments.render``).
 """
 
 import ctypes

@@ -4,5 +4,6 @@
   summary and tables;
 * `figures`, `weight_figures`, `figure_checks`: the paper's Figures 7-10;
 * `plots`: the learner's networks and the studies' bar charts;
-* `render`, `overlay`, `video`: offscreen frames, their name tags and panels, the mp4.
+* `overlay`, `video`: name tags and panels over the offscreen frames
+  (`environments.render`), the mp4.
 """

@@ -43,7 +43,7 @@ class Recorder:
 
   def __init__(self, path, every, lines=None):
     """`lines(run)`: the status box's text (default: the wall run's `overlay_lines`)."""
-    from vimaxson_mj.reporting import render
+    from vimaxson_mj.environments import render
     self.path = render.check_video_path(path, FPS)
     self.every = every
     self.frames = 0
@@ -238,7 +238,7 @@ class _Drawing:
     # first frame.
     from vimaxson_mj.reporting import overlay
     from vimaxson_mj.reporting import plots
-    from vimaxson_mj.reporting import render
+    from vimaxson_mj.environments import render
     self._overlay, self._plots, self._render = overlay, plots, render
     self._writer = render.VideoWriter(path, fps=FPS)
     self._renderer = self._state = self._panel = None
@@ -305,4 +305,37 @@ def agent_lines(run):
                    f'goal {s["learning_goal"]}')
     else:
       lines.append(f'learner: {s["own_detection"]} -> {s["goal"] or "wander"}')
+  return lines
+
+
+def interrupted_lines(run):
+  """An interrupted run's (`experiments.interrupted.Run`) status text: the wall run's,
+  plus the learner's departures and needs."""
+  from vimaxson_mj.experiments import interrupted
+  lines = overlay_lines(run)
+  hunger, thirst, _ = run.world.drives[interrupted.LEARNER]
+  needs = f'hunger {hunger:.2f}, thirst {thirst:.2f}'
+  if run.learner.mode == 'observe':
+    doing = (f'away ({run.learner.motion_source})' if interrupted.is_away(run.learner)
+             else 'following')
+    needs = f'{doing}, left {run.watch.departures}x, {needs}'
+  lines.append(f'learner {needs}')
+  return lines
+
+
+def vicarious_lines(run):
+  """A vicarious run's (`experiments.vicarious.Run`) status text: condition, phase, step
+  and the learner's state."""
+  from vimaxson_mj.experiments import vicarious
+  e, s = run.episode, run.learner.state_summary()
+  lines = [f'{run.condition}  seed {run.seed}  {e.phase} step {e.step_count}']
+  if e.phase == 'watch':
+    lines.append(f'seen: {run.seen["grins"]} grins, {run.seen["grimaces"]} grimaces')
+    lines.append(f'Vicarious node {run.learner.vicarious.level:.1f}')
+  else:
+    r = run.record
+    lines.append(f'meals {r.meals}  pain taken {r.pain_taken:.1f}')
+    lines.append(f'learner: {s["own_detection"]} -> {s["goal"] or "wander"}')
+  hunger, _, pain = run.world.drives[vicarious.LEARNER]
+  lines.append(f'learner hunger {hunger:.2f}  pain {pain:.2f}')
   return lines

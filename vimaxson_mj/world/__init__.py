@@ -14,6 +14,7 @@ animates it, one concept a module:
 * `layout`, `physics_params`: what a world holds and where (arena, discs, agents), and
   the physical rendition's parameters;
 * `drives`: hunger, thirst and pain;
+* `chain`: the completed wall of section 5 as geometry (a chain of discs joining the ends);
 * `mjcf/`: the scene's MJCF files, names and composer entities;
 * `discotech`: `World`, which composes them for the composer task.
 

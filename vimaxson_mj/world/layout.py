@@ -12,7 +12,7 @@ from typing import Any, Optional, Tuple
 import numpy as np
 from dm_control.composer import variation
 
-from vimaxson_mj.environments import chain
+from vimaxson_mj.world import chain
 from vimaxson_mj import vocabulary
 
 Region = Tuple[float, float, float, float]  # x_min, y_min, x_max, y_max

@@ -7,7 +7,7 @@ import numpy as np
 from dm_env import specs
 from gymnasium import spaces
 
-from vimaxson_mj.reporting import render
+from vimaxson_mj.environments import render
 from vimaxson_mj.environments import suite
 
 DOMAIN = 'discotech'

@@ -82,19 +82,20 @@ class Params:
   noise: float = LEARNER_NOISE
   exploration: str = 'all'
   #: Exploration noise drawn from U(-0.5, 0.5) rather than U(0, 1): the same credit,
-  #: no push of the body (`exploration`).
-  noise_centred: bool = False
+  #: no push of the body (`exploration`). The model's choice; U(0, 1) is the earlier one.
+  noise_centred: bool = True
   large_change: float = value_lib.LARGE_CHANGE
   goal_active: float = GOAL_ACTIVE
   idle_output: float = IDLE_OUTPUT
   follow_distance: float = follow_lib.FOLLOW_DISTANCE
   drive_urgent: float = arbitration.DRIVE_URGENT
   wall_reflex: bool = True
-  #: How turn activations above 1 meet the 4-degree cap (`adapter`): 'clip' or 'scale'.
-  turn_saturation: str = 'clip'
+  #: How turn activations above 1 meet the 4-degree cap (`adapter`): 'scale' (both by
+  #: the larger: the model's choice) or 'clip' (each on its own: the earlier one).
+  turn_saturation: str = 'scale'
   #: Bilateral Policy learning (`policy.policy_learning`): each learned change is made
-  #: to the connection's mirror image too.
-  bilateral: bool = False
+  #: to the connection's mirror image too (the model's choice; one-sided is the earlier).
+  bilateral: bool = True
   #: The value-gated Policy forward pass (`policy.value_gate`): a goal's connections
   #: carry only from the sensors it values.
   value_gated: bool = False

@@ -131,8 +131,9 @@ class Layout:
   occlusion: bool = False
   #: How vision reads distance: one of DISTANCE_SENSES.
   distance_sense: str = 'linear'
-  #: Which closest object the vision sensors read: one of CLOSEST.
-  closest: str = 'each-half'
+  #: Which closest object the vision sensors read: one of CLOSEST. The model reads the
+  #: one closest of a colour in the whole field; 'each-half' is the earlier reading.
+  closest: str = 'whole-field'
 
   def __post_init__(self):
     object.__setattr__(self, 'palette', vocabulary.check_palette(self.palette))

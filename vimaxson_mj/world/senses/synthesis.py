@@ -10,11 +10,11 @@ whose centre lies at bearing b (radians, counter-clockwise from the heading, wra
   `linear_distance`), or with ``Layout.distance_sense='apparent-size'`` the object's
   angular size over its angular size at contact (`apparent_size`);
 * ``angle = 1 - |b| / (pi/2)`` (1 dead ahead, 0 at 90 degrees to the side);
-* each of the four sensors of a sense type reads the *closest* object of that type in its
-  half (both 0 when the half holds none); or, with ``Layout.closest='whole-field'``, the
-  four read the one closest object of that type in the whole field, on the pair of its
-  side, the other pair reading 0 (`vision`'s `per_half`; two exactly as close on either
-  side are both read). Sensors are ordered type-major, ``DL, AL, DR, AR`` (``RDL, RAL,
+* the four sensors of a sense type read the one *closest* object of that type in the
+  whole field, on the pair of its side, the other pair reading 0 (the model,
+  ``Layout.closest='whole-field'``; two exactly as close on either side are both read);
+  or, with ``'each-half'`` (the earlier reading, `vision`'s `per_half`), each pair reads
+  the closest object of that type in its own half (both 0 when the half holds none). Sensors are ordered type-major, ``DL, AL, DR, AR`` (``RDL, RAL,
   RDR, RAR`` for red), as ``Vocabulary.vision_sensors``;
 * with occlusion on (`Layout.occlusion`), an object is not seen when the ray from the
   agent's centre to its centre passes through a nearer object (a disc or another agent;
@@ -106,7 +106,7 @@ def apparent_size(distance, radius, contact, sensor_range):
   return activation
 
 
-def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=True):
+def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=False):
   """The bilateral vision sensors of every agent.
 
   Args:
@@ -118,8 +118,9 @@ def vision(gap, bearing, seen, types, n_types, distance_activation, per_half=Tru
     n_types: number of sense types T.
     distance_activation: (A, M) each object's distance activation (`linear_distance`
       or `apparent_size`); a sensor reads that of the closest object (smallest gap).
-    per_half: the closest object of each type in each half (True), or the closest in the
-      whole field, read on its own side's pair (False).
+    per_half: the closest object of each type in the whole field, read on its own
+      side's pair (False: the model, `Layout.closest` 'whole-field'), or the closest in
+      each half (True: 'each-half', the earlier reading).
 
   Returns:
     (A, 4 * T) activations, type-major in DL, AL, DR, AR order.

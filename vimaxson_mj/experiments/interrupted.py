@@ -8,7 +8,7 @@ Protocol (model choices, README "Survival"):
 
 * **Scene**: case B of the survival wall (`experiment.Settings(drives=...)`: the drives
   on, a teacher with `teacher.SURVIVAL_NEEDS`), by default on the small arena with 10 red
-  discs and its 3 food and 3 water discs in ``supply_region``, a band along the north
+  discs (``WALL``: the model otherwise) and its 3 food and 3 water discs in ``supply_region``, a band along the north
   wall beyond the green end (the survival wall scatters them over the arena), so that a
   hungry learner has to leave the teacher, who works between the red discs in the south
   and the brown end. The teacher starts at the task's drives (0.2, 0.2, 0); the learner
@@ -59,36 +59,40 @@ SUPPLY_REGION = (-1.1, 0.65, 1.1, 1.1)
 SEQUENCE_ORDER = tuple(inter for _, _, inter, _ in experiment.FIGURE7)
 
 
+#: The wall run's own defaults in this experiment (the model otherwise): the small arena
+#: with 10 red discs, 12000 steps at most.
+WALL = experiment.Settings(arena='small', n_red=10, max_steps=12000)
+
+
 @dataclasses.dataclass(frozen=True)
 class Settings:
-  """Everything an interrupted run depends on besides its seed."""
+  """Everything an interrupted run depends on besides its seed: the wall run's
+  `experiment.Settings` (``wall``: its model, arena and length; drives and oracle are this
+  experiment's) and what makes the demonstration interrupted."""
 
-  arena: str = 'small'
-  n_red: int = 10
+  wall: experiment.Settings = WALL
   #: Where food and water lie (x0, y0, x1, y1); None: over the whole arena, as in the
   #: survival wall. Default: a band along the small arena's north wall, beyond the green
   #: end, away from the red discs and the brown end where the teacher works.
   supply_region: Optional[tuple] = SUPPLY_REGION
   n_food: int = 3
   n_water: int = 3
-  max_steps: int = 12000
   learner_hunger: float = 0.58
   hunger_rate: float = drives_lib.DriveParams.hunger_rate
   thirst_rate: float = drives_lib.DriveParams.thirst_rate
   forager: bool = True
-  #: The learning, vision and exploration of the wall run (experiment.Settings' fields):
-  #: by default the wall experiment's (measured against the earlier
-  #: experiment.PREVIOUS_LEARNING and PREVIOUS_VISION_AND_NOISE, README "Survival").
-  bilateral: bool = experiment.Settings.bilateral
-  turn_saturation: str = experiment.Settings.turn_saturation
-  closest: str = experiment.Settings.closest
-  exploration: str = experiment.Settings.exploration
-  noise_centred: bool = experiment.Settings.noise_centred
 
   def __post_init__(self):
+    if not isinstance(self.wall, experiment.Settings):
+      raise ValueError(f'wall must be an experiment.Settings, got {type(self.wall).__name__}')
     if not isinstance(self.forager, (bool, np.bool_)):
       raise ValueError(f'forager must be True or False, got {self.forager!r}')
     self.layout(experiment.scene_layout(self.wall_settings(), 2))   # refuses bad input
+
+  @property
+  def max_steps(self):
+    """The wall run's step budget."""
+    return self.wall.max_steps
 
   def layout(self, wall_layout):
     """`wall_layout` (the survival wall's) with food and water in ``supply_region``."""
@@ -106,9 +110,7 @@ class Settings:
 
   def wall_settings(self):
     """The `experiment.Settings` of the wall run (case B, drives on, no oracle)."""
-    return experiment.Settings(arena=self.arena, n_red=self.n_red,
-                               max_steps=self.max_steps, drives=self.drives(),
-                               **{k: getattr(self, k) for k in experiment.LEARNING_FIELDS})
+    return dataclasses.replace(self.wall, drives=self.drives())
 
 
 def give_foraging(learner):

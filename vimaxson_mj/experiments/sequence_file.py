@@ -23,8 +23,13 @@ and the completion rule of one imitation task, checked whole before any simulati
     rule = "near"                       # colour, marker, count, distance (m)
     # rule = "chain"                    # colour, from, to (marker colours)
 
-    [settings]                          # optional: experiment.Settings fields that apply
-    max_steps = 20000                   # to any sequence, and PhysicsParams fields
+    [settings]                          # optional: a preset (experiments.presets), then
+    preset = "earlier-vision"           # experiment.Settings fields that apply to any
+    max_steps = 20000                   # sequence, and PhysicsParams fields
+
+    [sequence]                          # or: the brain's built-in sequence of section 5
+    builtin = "wall"                    # (brain.WALL_SEQUENCE), instead of goals and
+                                        # interactions
 
 `load` returns a `Spec`; every problem is a ValueError that names the file, the key and
 what is wrong: malformed TOML, unknown keys, colours outside the palette, unknown
@@ -40,24 +45,27 @@ import tomllib
 
 from vimaxson_mj import brain
 from vimaxson_mj.environments import completion
+from vimaxson_mj.experiments import presets
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj import vocabulary as vocabulary_lib
 from vimaxson_mj.brain import nodes as nodes_lib
 from vimaxson_mj.brain import observed_pass
-from vimaxson_mj.study import spec as study_spec
 
 TOP_KEYS = ('name', 'description', 'palette', 'arena', 'group', 'sequence', 'completion',
             'settings')
 ARENA_KEYS = ('half_size', 'agent_region', 'keep_out')
 GROUP_KEYS = ('kind', 'colour', 'count', 'positions', 'region')
 GROUP_KINDS = ('marker', 'material')
-SEQUENCE_KEYS = ('goals', 'interactions')
+SEQUENCE_KEYS = ('goals', 'interactions', 'builtin')
+#: The built-in sequences a file may name (``[sequence] builtin``): one home each.
+BUILTIN = {'wall': brain.WALL_SEQUENCE}
 RULE_KEYS = {'near': ('rule', 'colour', 'marker', 'count', 'distance'),
              'chain': ('rule', 'colour', 'from', 'to')}
 #: The Settings fields that belong to the wall's scene, not to a sequence file.
 WALL_ONLY = ('wall_length', 'n_red', 'scenario', 'arena')
-SETTINGS_KEYS = tuple(p for p in study_spec.PARAMETERS if p not in WALL_ONLY)
+SETTINGS_KEYS = ('preset',) + tuple(p for p in presets.fields(experiment.Settings())
+                                     if p not in WALL_ONLY)
 
 
 class SpecError(ValueError):
@@ -78,8 +86,16 @@ class Spec:
   groups: tuple
   sequence: brain.GoalSequence
   rule: object                     # a completion rule (completion.Near or Chain)
-  settings: experiment.Settings
+  settings: experiment.Settings    # the preset, then the file's [settings] fields
   events: tuple                    # the teacher's pass on paper (observed_pass.Event)
+  preset: str = presets.DEFAULT    # the [settings] table's preset
+  changes: tuple = ()              # its fields, ((name, typed value), ...)
+
+  def settings_with(self, preset=None, changes=None):
+    """The file's settings under `preset` (default: the file's), its fields, then
+    `changes` ({field: typed value}); ValueError naming the preset or field."""
+    return presets.build(experiment.Settings(), preset or self.preset,
+                         dict(self.changes, **(changes or {})))
 
   def layout(self, n_agents):
     """The arena for `n_agents` agents; the learner starts behind the teacher."""
@@ -205,6 +221,14 @@ def _pairs(table, name, check_state, check_value):
 def _sequence(doc, vocab):
   """The [sequence] table as a brain.GoalSequence (names checked against `vocab`)."""
   table = _table(doc, 'sequence', SEQUENCE_KEYS, required=True)
+  if 'builtin' in table:
+    name = table['builtin']
+    if name not in BUILTIN:
+      raise SpecError('sequence.builtin', f'unknown sequence {name!r}: built in are '
+                                          f'{list(BUILTIN)}')
+    if set(table) != {'builtin'}:
+      raise SpecError('sequence', 'give builtin or goals and interactions, not both')
+    return BUILTIN[name]
   nodes = nodes_lib.Nodes(vocab)
 
   def state(name, where):
@@ -257,17 +281,21 @@ def _rule(doc, palette):
 
 
 def _settings(doc):
-  """The [settings] table as experiment.Settings."""
-  table = _table(doc, 'settings', SETTINGS_KEYS)
-  values = {}
-  for name, value in table.items():
+  """The [settings] table as (its preset, its typed fields, experiment.Settings)."""
+  table = dict(_table(doc, 'settings', SETTINGS_KEYS))
+  name = table.pop('preset', presets.DEFAULT)
+  if name not in presets.PRESETS:
+    raise SpecError('settings.preset', f'unknown preset {name!r}: valid are '
+                                       f'{list(presets.PRESETS)}')
+  changes = {}
+  for field, value in table.items():
     try:
-      values[name] = study_spec.coerce(name, value)
+      changes.update(presets.typed(experiment.Settings(), {field: value}))
     except ValueError as e:
-      raise SpecError(f'settings.{name}', e) from None
+      raise SpecError(f'settings.{field}', e) from None
   try:
-    return study_spec.make_settings(values)
-  except (ValueError, TypeError) as e:
+    return name, tuple(changes.items()), presets.build(experiment.Settings(), name, changes)
+  except ValueError as e:
     raise SpecError('settings', e) from None
 
 
@@ -292,10 +320,11 @@ def parse(doc, default_name='sequence'):
   groups = tuple(_group(g, k, palette) for k, g in enumerate(groups))
   sequence = _sequence(doc, vocabulary_lib.Vocabulary(palette))
   rule = _rule(doc, palette)
-  settings = _settings(doc)
+  preset, changes, settings = _settings(doc)
   spec = Spec(name=str(doc.get('name', default_name)),
               description=str(doc.get('description', '')), palette=palette, arena=arena,
-              groups=groups, sequence=sequence, rule=rule, settings=settings, events=())
+              groups=groups, sequence=sequence, rule=rule, settings=settings, events=(),
+              preset=preset, changes=changes)
   for n_agents in (1, 2):
     try:
       layout = spec.layout(n_agents)

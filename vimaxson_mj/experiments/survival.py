@@ -18,6 +18,14 @@ HIGH = 0.8
 AGENT_NAMES = ('teacher', 'learner')
 
 
+def build_settings(drives, **changes):
+  """The survival wall's `experiment.Settings` (the model, drives on with `drives`): the
+  agents cross the arena for food and water with their wall in the way, so the body
+  feels the discs it cannot push as walls (measured both ways, README "Survival")."""
+  from vimaxson_mj.experiments import wall as experiment
+  return experiment.Settings(felt_walls='immovable', drives=drives, **changes)
+
+
 class Survival:
   """Meals, drinks, steps above HIGH, starvations and interruptions of each agent."""
 

@@ -46,6 +46,7 @@ import numpy as np
 from vimaxson_mj import brain
 from vimaxson_mj import contract
 from vimaxson_mj.world import drives as drives_lib
+from vimaxson_mj.experiments import presets
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.environments import suite
@@ -62,6 +63,11 @@ DEMONSTRATION = brain.GoalSequence(goals=(('Null', 'sharp'),),
 WATCH_DRIVES = drives_lib.DriveParams(initial=((0.65, 0.2, 0.0), (0.2, 0.2, 0.0)))
 
 
+#: This experiment's model: the project's, with the one-sided, clipped Policy learning it
+#: was measured with (preset 'earlier-learning'; README "Survival").
+WALL = presets.build(experiment.Settings(), 'earlier-learning')
+
+
 @dataclasses.dataclass(frozen=True)
 class Settings:
   """Everything a vicarious run depends on besides its condition and seed."""
@@ -74,13 +80,11 @@ class Settings:
   n_water: int = layout_lib.FORAGE_WATER
   n_sharp: int = layout_lib.FORAGE_SHARP
   #: The learner's `brain.agent.Params.reinforcement` (`brain.value.REINFORCEMENT`).
-  reinforcement: str = 'in-control'
-  #: The vision and exploration of both agents (experiment.Settings' fields): by default
-  #: the wall experiment's (measured against experiment.PREVIOUS_VISION_AND_NOISE,
-  #: README "Survival").
-  closest: str = experiment.Settings.closest
-  exploration: str = experiment.Settings.exploration
-  noise_centred: bool = experiment.Settings.noise_centred
+  reinforcement: str = brain.agent.Params.reinforcement
+  #: The model of both agents and their eyes (`experiment.Settings`; its scene fields do
+  #: not apply here): by default the model with the learning this experiment was
+  #: measured with (``WALL``).
+  wall: experiment.Settings = WALL
 
   def __post_init__(self):
     for name in ('watch_steps', 'trial_steps'):
@@ -92,14 +96,15 @@ class Settings:
         raise ValueError(f'{name} must be a drives.DriveParams, got '
                          f'{type(getattr(self, name)).__name__}')
     brain.value.check_reinforcement(self.reinforcement)
-    brain.agent.explored_outputs(self.exploration)
-    self.layout()   # refuses bad counts and a bad `closest` now, naming them
+    if not isinstance(self.wall, experiment.Settings):
+      raise ValueError(f'wall must be an experiment.Settings, got {type(self.wall).__name__}')
+    self.layout()   # refuses bad counts now, naming them
 
   def layout(self):
     """The forage arena of both episodes: two agents, the learner behind the teacher."""
     return layout_lib.forage_layout(self.n_food, self.n_water, self.n_sharp, n_agents=2,
                                     follow_distance=experiment.LEARNER_START_BEHIND,
-                                    closest=self.closest)
+                                    **experiment.layout_settings(self.wall))
 
 
 def _environment(settings, drive_params, seed):
@@ -210,16 +215,15 @@ class Run:
     vocab = settings.layout().vocabulary
     self.teacher = brain.make_teacher(
         DEMONSTRATION, vocab, rngs[2], index=TEACHER, needs=brain.teacher.SURVIVAL_NEEDS,
-        params=brain.agent.Params(noise=brain.agent.TEACHER_NOISE,
-                                  exploration=settings.exploration,
-                                  noise_centred=settings.noise_centred))
+        params=experiment.agent_params(settings.wall, brain.agent.TEACHER_NOISE))
     watching = condition != 'naive'
     self.learner = brain.make_learner(
         vocab, rngs[3], index=LEARNER, teacher=TEACHER,
         mode='observe' if watching else 'imitate',
-        params=brain.agent.Params(exploration=settings.exploration,
-                                  noise_centred=settings.noise_centred,
-                                  reinforcement=settings.reinforcement))
+        params=experiment.agent_params(settings.wall, settings.wall.learner_noise,
+                                       bilateral=settings.wall.bilateral,
+                                       value_gated=settings.wall.value_gated,
+                                       reinforcement=settings.reinforcement))
     self.seen = {'grins': 0, 'grimaces': 0}
     self.record = None
     if watching:

@@ -25,19 +25,15 @@ each agent, through `observers`. A `Run` owns one environment and the brains;
 `Run.step` advances one control step, so a recorder (``tasks.wall``'s video) can watch
 between steps without taking part in them.
 
-Model choices recorded in `Settings` (README "Model choices"): the arena (``ARENAS``);
-the eyes reading the one closest object of a colour in the whole field
-(``closest='whole-field'``) and exploration noise on all three motion outputs alike,
-centred on zero (``exploration='all'``, ``noise_centred``), chosen over the closest in
-each half with uncentred turn-only noise (``PREVIOUS_VISION_AND_NOISE``, the releases
-before) because it builds in the fewest of the paper's findings, measured both ways
-(README "The paper's results, reproduced"); the teacher without
-forward drive (``teacher_forward``), measured both ways in ``tasks/studies/teacher.toml``;
-the learner's bilateral Policy learning with scaled turns (``bilateral``,
-``turn_saturation``), measured both ways over 30 seeds of case C. ``PREVIOUS_LEARNING``
-is the earlier pair (one-sided learning, clipped turns). The survival experiments take
-these defaults too (the vicarious experiment its vision and noise); the shipped heap
-sequences keep the earlier vision and noise they were measured with.
+Model choices: every field of `Settings` that a lower layer also has takes that layer's
+default (`brain.agent.Params`, `layout.Layout`, `PhysicsParams`), so each is written once
+and the model is the default everywhere: the eyes read the one closest object of a colour
+in the whole field, exploration noise goes on all three motion outputs alike, centred on
+zero, the learner's Policy learns bilaterally with scaled turns (README "The paper's
+results, reproduced", "Bilateral learning"), the teacher has no forward drive
+(``teacher_forward``, measured both ways in ``tasks/studies/teacher.toml``). The earlier
+choices are named presets (`presets.PRESETS`: 'earlier-learning', 'earlier-vision',
+'earlier'), not flags.
 """
 
 import dataclasses
@@ -58,16 +54,6 @@ from vimaxson_mj.experiments import records
 from vimaxson_mj.environments import suite
 
 CASES = ('A', 'B', 'C')
-#: The Settings fields of the releases before bilateral learning became the default
-#: (the survival experiments' until this release; their earlier records).
-PREVIOUS_LEARNING = dict(bilateral=False, turn_saturation='clip')
-#: The Settings fields of the releases before the whole-field reading and centred noise
-#: on all three outputs became the default: the shipped heap sequences keep them.
-PREVIOUS_VISION_AND_NOISE = dict(closest='each-half', exploration='turns',
-                                 noise_centred=False)
-#: The Settings fields of learning, vision and exploration that the survival experiments
-#: take from the wall experiment (the two pairs above).
-LEARNING_FIELDS = (*PREVIOUS_LEARNING, *PREVIOUS_VISION_AND_NOISE)
 #: Which agents detect conjunctively (Settings.conjunctive).
 CONJUNCTIVE = ('none', 'learner', 'all')
 #: The scenes (`scene_layout`): 'stray-green' puts one loose green disc `STRAY_GAP` south
@@ -125,42 +111,41 @@ class Settings:
   repeat_demonstration: bool = False
   #: Exploration noise (brain.agent.Params): which motion outputs get it, and how much
   #: (learner; the teacher keeps brain.agent.TEACHER_NOISE under the same rule).
-  exploration: str = 'all'
-  learner_noise: float = brain.agent.LEARNER_NOISE
+  exploration: str = brain.agent.Params.exploration
+  learner_noise: float = brain.agent.Params.noise
   #: The noise centred on zero (brain.exploration): it chooses the credited output as
   #: U(0, 1) does but does not push the body forward. Both agents.
-  noise_centred: bool = True
+  noise_centred: bool = brain.agent.Params.noise_centred
   #: The teacher's hand-set Policy: with Move_Forward approach weights, or turning only.
   teacher_forward: bool = False
   #: The innate turn away from a wall felt in front (brain.wall_reflex), both agents.
-  wall_reflex: bool = True
+  wall_reflex: bool = brain.agent.Params.wall_reflex
   #: How turn activations above 1 meet the 4-degree cap (brain.adapter), both agents:
-  #: scaled by the larger (default), or each clipped (the releases before bilateral
-  #: learning; README "Bilateral learning").
-  turn_saturation: str = 'scale'
+  #: scaled by the larger (the model), or each clipped (preset 'earlier-learning';
+  #: README "Bilateral learning").
+  turn_saturation: str = brain.agent.Params.turn_saturation
   #: Bilateral Policy learning for the learner (brain.agent.Params.bilateral): measured
   #: both ways, README "Bilateral learning".
-  bilateral: bool = True
+  bilateral: bool = brain.agent.Params.bilateral
   #: The learner's value-gated Policy (brain.agent.Params.value_gated): a goal's
   #: connections carry only from the sensors it values. Measured both ways, README
   #: "Survival".
-  value_gated: bool = False
+  value_gated: bool = brain.agent.Params.value_gated
   #: What the body feels as a wall (layout.FELT_WALLS): the reach walls only ('reach') or
   #: also the discs it cannot push ('immovable'); the wall reflex turns away from both.
-  felt_walls: str = 'reach'
+  felt_walls: str = layout_lib.Layout.felt_walls
   #: Whether a nearer object hides what lies behind it from vision (layout.Layout.occlusion).
-  occlusion: bool = False
+  occlusion: bool = layout_lib.Layout.occlusion
   #: How vision reads distance (layout.DISTANCE_SENSES).
-  distance_sense: str = 'linear'
-  #: Which closest object a vision sensor pair reads (layout.CLOSEST): the experiment
-  #: reads the one closest of a colour in the whole field; the world's tasks default
-  #: to each half (layout.Layout.closest).
-  closest: str = 'whole-field'
+  distance_sense: str = layout_lib.Layout.distance_sense
+  #: Which closest object a vision sensor pair reads (layout.CLOSEST): the one closest
+  #: of a colour in the whole field (the model), or in each half (preset 'earlier-vision').
+  closest: str = layout_lib.Layout.closest
   #: Conjunctive detection (section 6.2): for no agent, the learner only, or all agents.
   conjunctive: str = 'none'
   #: What an agent acts on in a conjunction nothing was taught to (brain.untaught), both
   #: agents: 'nothing' (it wanders) or 'holding' (the Holding_Y state it replaced).
-  untaught_conjunction: str = 'nothing'
+  untaught_conjunction: str = brain.agent.Params.untaught_conjunction
   physics_params: PhysicsParams = PhysicsParams()
   #: None: the wall scene, drives off (section 5). A drives.DriveParams: the survival
   #: wall (food and water scattered as in `layout.wall_survival_layout`, the drives on

@@ -21,7 +21,6 @@ the first seed's chain, the generation in the overlay.
 """
 
 import argparse
-import dataclasses
 import os
 import sys
 import time
@@ -33,9 +32,10 @@ from vimaxson_mj.infra import executor
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.experiments import generations
 from vimaxson_mj.experiments import imitation
+from vimaxson_mj.experiments import presets
 from vimaxson_mj.infra import outputs
 from vimaxson_mj.experiments import sequence_file as sequence_spec
-from vimaxson_mj.reporting import stats
+from vimaxson_mj.reporting import tables
 
 
 def build_parser():
@@ -58,8 +58,10 @@ def build_parser():
   p.add_argument('--runs', type=positive('--runs'), default=1,
                  help='runs per case, seeds seed..seed+runs-1 (default 1)')
   p.add_argument('--max-steps', type=positive('--max-steps'), default=None,
-                 help="control steps before a run is cut short (default: the file's "
-                      'settings, else %d)' % experiment.Settings.max_steps)
+                 help="control steps before a run is cut short (--set max_steps; default: "
+                      "the file's settings, else %d)" % experiment.Settings.max_steps)
+  wall_cli.add_settings_flags(p, default=None, what="the model (default: the file's "
+                                                     'preset)')
   p.add_argument('--check', action='store_true',
                  help='check the file and print the predicted networks; run nothing')
   wall_cli.add_run_flags(p, wall_cli.JSON_HELP)
@@ -75,9 +77,15 @@ def parse_args(argv=None):
     args.loaded = sequence_spec.load(args.spec)
   except ValueError as e:
     parser.error(str(e))
-  args.settings = args.loaded.settings
-  if args.max_steps is not None:
-    args.settings = dataclasses.replace(args.settings, max_steps=args.max_steps)
+  args.preset = args.preset or args.loaded.preset
+  shorthands = [] if args.max_steps is None else [f'max_steps={args.max_steps}']
+  # The preset, the file's fields over it, then --max-steps and --set over those.
+  try:
+    args.settings = presets.from_command_line(args.loaded.settings_with(args.preset),
+                                              presets.DEFAULT,
+                                              [*shorthands, *args.assignments])
+  except ValueError as e:
+    parser.error(str(e))
   if args.teacher_mode != 'learning' and not args.generations:
     parser.error('--teacher-mode applies to chains of learners: give --generations')
   if args.generations and args.case not in (None, 'C'):
@@ -209,25 +217,9 @@ def overlay_lines(spec):
 # ---- reporting ----------------------------------------------------------------------
 
 def summarize(args, results):
-  """The JSON document: the file, the predicted networks, per-case runs and statistics."""
-  spec = args.loaded
-  cases = {}
-  for case, runs in results.items():
-    runs = [r for r in runs if r is not None]
-    steps = [r['steps'] for r in runs]
-    mean, lo, hi = stats.mean_ci(steps)
-    entry = {'steps': steps, 'runs': len(runs),
-             'finished': sum(s is not None for s in steps),
-             'mean_steps': stats.finite(mean), 'ci95': [stats.finite(lo), stats.finite(hi)],
-             'runs_detail': runs}
-    if case != 'A':
-      entry['as_predicted'] = sum(bool(r['as_predicted_first_pass']) for r in runs)
-    cases[case] = entry
-  return {'spec': spec_path(args.spec), 'name': spec.name,
-          'description': spec.description, 'rule': spec.rule.describe(),
-          'pass': [[e.state.name, e.interaction] for e in spec.events],
-          'predicted': imitation.network_lines(spec), 'seeds': args.seeds,
-          'settings': dataclasses.asdict(args.settings), 'cases': cases}
+  """The JSON document of `results` (`tables.imitation_summary`)."""
+  return tables.imitation_summary(args.loaded, spec_path(args.spec), args.seeds,
+                                  args.settings, args.preset, results)
 
 
 def spec_path(path):
@@ -236,61 +228,6 @@ def spec_path(path):
   full = os.path.abspath(path)
   relative = os.path.relpath(full)
   return full if relative.startswith(os.pardir) else relative
-
-
-def summarize_chains(args, chains):
-  """The JSON document of chains: per generation, intact sequences and times."""
-  doc = summarize(args, {})
-  done = [c for c in chains if c is not None]
-  per = {}
-  for k in range(args.generations):
-    runs = [c[k] for c in done]
-    steps = [r['steps'] for r in runs]
-    mean, lo, hi = stats.mean_ci(steps)
-    per[k + 1] = {'runs': len(runs), 'intact': sum(bool(r['as_predicted_first_pass'])
-                                                   for r in runs),
-                  'steps': steps, 'finished': sum(s is not None for s in steps),
-                  'mean_steps': stats.finite(mean),
-                  'ci95': [stats.finite(lo), stats.finite(hi)]}
-  # A chain is intact up to generation k when every generation to k was.
-  for k in range(args.generations):
-    per[k + 1]['intact_so_far'] = sum(all(r['as_predicted_first_pass'] for r in c[:k + 1])
-                                      for c in done)
-  doc.update(generations=per, chains=done, teacher_mode=args.teacher_mode)
-  return doc
-
-
-def chain_table(doc):
-  """The per-generation table as markdown."""
-  lines = ['| generation | sequence intact | intact in every generation so far | '
-           'completed (case C) | mean time to complete (steps) | 95% CI |',
-           '|---|---|---|---|---|---|']
-  for k, e in doc['generations'].items():
-    low, high = e['ci95']
-    ci = '-' if low is None else f'{stats.fmt(low, 0)}-{stats.fmt(high, 0)}'
-    lines.append(f'| {k} | {e["intact"]}/{e["runs"]} | {e["intact_so_far"]}/{e["runs"]} | '
-                 f'{e["finished"]}/{e["runs"]} | {stats.fmt(e["mean_steps"], 1)} | {ci} |')
-  return '\n'.join(lines)
-
-
-def table(doc):
-  """The per-case table as markdown."""
-  lines = [f'| case | mean time to complete (steps) | 95% CI | completed | networks as '
-           'predicted after one pass |', '|---|---|---|---|---|']
-  for case, e in doc['cases'].items():
-    low, high = e['ci95']
-    ci = '-' if low is None else f'{stats.fmt(low, 0)}-{stats.fmt(high, 0)}'
-    predicted = f'{e["as_predicted"]}/{e["runs"]}' if 'as_predicted' in e else '-'
-    lines.append(f'| {case} | {stats.fmt(e["mean_steps"], 1)} | {ci} | '
-                 f'{e["finished"]}/{e["runs"]} | {predicted} |')
-  return '\n'.join(lines)
-
-
-def unfinished_lines(doc, max_steps):
-  """One line per run that did not complete within `max_steps`."""
-  return [f'case {case} seed {r["seed"]}: not complete in {max_steps} steps '
-          f'({r["counted"]} discs counted, laid by agent {r["laid_by"]})'
-          for case, e in doc['cases'].items() for r in e['runs_detail'] if r['steps'] is None]
 
 
 def interrupted(args, results, start):
@@ -331,12 +268,12 @@ def main(argv=None):
     sys.exit(interrupted(args, results, start))
   doc = summarize(args, results)
   doc['wall_clock_seconds'] = round(time.time() - start, 1)
-  print(table(doc), file=say)
+  print(tables.imitation_table(doc), file=say)
   for case, e in doc['cases'].items():
     if 'as_predicted' in e:
       print(f"case {case}: the learner's networks equal the predicted ones after the "
             f'first pass in {e["as_predicted"]} of {e["runs"]} runs', file=say)
-  for line in unfinished_lines(doc, args.settings.max_steps):
+  for line in tables.unfinished_lines(doc, args.settings.max_steps):
     print(line, file=say)
   if args.json:
     wall_cli.write_json(args.json, doc)
@@ -349,12 +286,13 @@ def chains_main(args, say, start):
   progress = executor.progress(len(args.seeds), args.quiet)
   chains, stopped = run_chains(args, progress)
   progress.close()
-  doc = summarize_chains(args, chains)
+  doc = tables.chains_summary(summarize(args, {}), chains, args.generations,
+                              args.teacher_mode)
   doc['wall_clock_seconds'] = round(time.time() - start, 1)
   if stopped:
     doc['incomplete'] = {'chains_finished': len(doc['chains']),
                          'chains_planned': len(args.seeds)}
-  print(chain_table(doc), file=say)
+  print(tables.chain_table(doc), file=say)
   if args.json:
     wall_cli.write_json(args.json, doc)
   if stopped:

@@ -3,7 +3,7 @@ was shut in, and where each agent spent its steps.
 
 Run: python -m tasks.stray_trace [--case all] [--seed 0] [--runs 5]
      [--scenario stray-green|stray-green-band|default] [--conjunctive all]
-     [--untaught-conjunction nothing] [--max-steps N] [--json PATH]
+     [--set untaught_conjunction=holding] [--max-steps N] [--json PATH]
      [the learning and vision flags of tasks.diagnostics]
 
 At each ``colour_brown`` (an agent's disc bumped brown: it now holds brown and its goal
@@ -24,7 +24,6 @@ README's "Conjunctive detection" section.
 """
 
 import collections
-import dataclasses
 import json
 
 import numpy as np
@@ -202,15 +201,13 @@ def main(argv=None):
                       "'default' (default %(default)s)")
   p.add_argument('--conjunctive', default='all', choices=experiment.CONJUNCTIVE,
                  help='conjunctive detection for none, the learner or all (default %(default)s)')
-  wall_cli.add_untaught_flag(p)
   p.add_argument('--max-steps', type=wall_cli._positive('--max-steps'),
                  default=experiment.Settings.max_steps, help='step budget of a run')
   p.add_argument('--json', metavar='PATH', help='write every run traced here')
-  args, settings = diagnostics.parse(p, argv)
+  args, settings = diagnostics.parse(
+      p, argv, lambda a: [f'scenario={a.scenario}', f'conjunctive={a.conjunctive}',
+                          f'max_steps={a.max_steps}'])
   cases, seeds = diagnostics.cases_and_seeds(p, args)
-  settings = dataclasses.replace(settings, scenario=args.scenario,
-                                 conjunctive=args.conjunctive, max_steps=args.max_steps,
-                                 untaught_conjunction=args.untaught_conjunction)
   runs = []
   for case in cases:
     traced = []

@@ -20,12 +20,10 @@ import time
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
 from vimaxson_mj.infra import executor
+from vimaxson_mj.experiments import presets
 from vimaxson_mj.experiments import wall as experiment
-from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.infra import outputs
 from vimaxson_mj.reporting import wall_report
-from vimaxson_mj.brain import adapter as brain_adapter
-from vimaxson_mj.brain import untaught as brain_untaught
 
 
 # ---- command line -------------------------------------------------------------------
@@ -34,55 +32,35 @@ JSON_HELP = ("write the results as JSON ('-': to standard output, the table and 
              'then to standard error)')
 
 
-def add_learning_flags(p):
-  """Adds the learning flags, --turn-saturation, --bilateral and --value-gated, to `p`
-  (experiment.Settings' defaults; also the diagnostics')."""
-  p.add_argument('--turn-saturation', default=experiment.Settings.turn_saturation,
-                 choices=brain_adapter.SATURATIONS,
-                 help='turn activations above 1: each clipped to the 4-degree cap on its '
-                      'own, or both scaled by the larger (default %(default)s)')
-  p.add_argument('--bilateral', action=argparse.BooleanOptionalAction,
-                 default=experiment.Settings.bilateral,
-                 help="the learner's Policy learns each change for the connection's "
-                      "mirror image too, left and right swapped (default: on)")
-  p.add_argument('--value-gated', action=argparse.BooleanOptionalAction,
-                 default=experiment.Settings.value_gated,
-                 help="a learner's goal steers only by the sensors it values (its Value "
-                      "weights), not by the random start of the others (default: off)")
+def add_settings_flags(p, default=presets.DEFAULT, what='the model'):
+  """Adds --preset and --set (the settings of the experiment: `what`) to parser `p`."""
+  p.add_argument('--preset', default=default, choices=tuple(presets.PRESETS),
+                 metavar='NAME',
+                 help=f'a named variant of {what} (docs/presets.md): '
+                      f'{", ".join(presets.PRESETS)} (default %(default)s)')
+  p.add_argument('--set', dest='assignments', action='append', default=[],
+                 type=_assignment, metavar='FIELD=VALUE',
+                 help='set one settings field over the preset, typed and checked '
+                      '(repeatable; e.g. --set closest=each-half --set scenario=stray-green)')
 
 
-def add_vision_flags(p):
-  """Adds the vision flags, --occlusion, --distance-sense and --closest, to parser `p`
-  (experiment.Settings' defaults; also the diagnostics')."""
-  p.add_argument('--occlusion', action=argparse.BooleanOptionalAction,
-                 default=experiment.Settings.occlusion,
-                 help='a nearer disc or agent hides what lies behind it from vision '
-                      '(default: %(default)s)')
-  p.add_argument('--distance-sense', default=experiment.Settings.distance_sense,
-                 choices=layout_lib.DISTANCE_SENSES,
-                 help="how vision reads distance: linear in the gap over the sensor's "
-                      "range, or from the object's apparent size (default %(default)s)")
-  p.add_argument('--closest', default=experiment.Settings.closest,
-                 choices=layout_lib.CLOSEST,
-                 help='what a colour\'s two sensor pairs read: the closest object of the '
-                      'colour in each half of the field, or the one closest in the whole '
-                      'field, on its side\'s pair (default %(default)s)')
+def _assignment(text):
+  """An argparse type for FIELD=VALUE (the field and value are checked once the
+  settings are built)."""
+  try:
+    presets.parse_assignment(text)
+  except ValueError as e:
+    raise argparse.ArgumentTypeError(str(e)) from None
+  return text
 
 
-def learning_and_vision(args):
-  """The experiment.Settings keywords of the learning and vision flags in `args`."""
-  return dict(turn_saturation=args.turn_saturation, bilateral=args.bilateral,
-              value_gated=args.value_gated, occlusion=args.occlusion,
-              distance_sense=args.distance_sense, closest=args.closest)
-
-
-def add_untaught_flag(p):
-  """Adds --untaught-conjunction (experiment.Settings.untaught_conjunction) to `p`."""
-  p.add_argument('--untaught-conjunction', default=experiment.Settings.untaught_conjunction,
-                 choices=brain_untaught.UNTAUGHT,
-                 help='in a conjunction nothing was taught to, an agent does nothing (it '
-                      'wanders) or acts on the Holding_Y state the conjunction replaced '
-                      '(default %(default)s)')
+def settings_of(parser, args, base, shorthands=()):
+  """`base` with the preset and the --set fields of `args` (the `shorthands`, 'FIELD=VALUE'
+  texts of the command's own flags, first); a bad one is the parser's error (exit 2)."""
+  try:
+    return presets.from_command_line(base, args.preset, [*shorthands, *args.assignments])
+  except ValueError as e:
+    parser.error(str(e))
 
 
 def _positive(name, minimum=1):
@@ -108,44 +86,13 @@ def build_parser():
   p.add_argument('--seed', type=_positive('--seed', 0), default=0, help='first seed')
   p.add_argument('--runs', type=_positive('--runs'), default=1,
                  help='runs per case, seeds seed..seed+runs-1 (default 1)')
-  p.add_argument('--max-steps', type=_positive('--max-steps'),
-                 default=experiment.Settings.max_steps,
-                 help='control steps before a run is cut short (default %(default)s)')
+  p.add_argument('--max-steps', type=_positive('--max-steps'), default=None,
+                 help='control steps before a run is cut short (--set max_steps; default '
+                      f'{experiment.Settings.max_steps})')
   p.add_argument('--wall-length', type=_positive('--wall-length'), default=None,
-                 help='stop when the wall holds this many discs (short runs; default: '
-                      'when the wall is complete, joining the two ends)')
-  p.add_argument('--exploration', default=experiment.Settings.exploration,
-                 choices=('turns', 'all', 'none'),
-                 help="exploration noise on the turns only, on all three motion outputs, "
-                      "or none (default %(default)s)")
-  p.add_argument('--noise-centred', action=argparse.BooleanOptionalAction,
-                 default=experiment.Settings.noise_centred,
-                 help='exploration noise drawn from U(-0.5, 0.5): the same credit as U(0, '
-                      '1) without pushing the body (default: on)')
-  p.add_argument('--no-wall-reflex', dest='wall_reflex', action='store_false',
-                 help="switch off the agents' innate turn away from a wall felt in front")
-  add_learning_flags(p)
-  add_vision_flags(p)
-  p.add_argument('--felt-walls', default=experiment.Settings.felt_walls,
-                 choices=layout_lib.FELT_WALLS,
-                 help='what the body feels as a wall (the wall reflex turns from it): the '
-                      'reach walls only, or also the discs it cannot push (default '
-                      '%(default)s)')
-  p.add_argument('--teacher-forward', action='store_true',
-                 help='give the teacher Move_Forward approach weights')
-  p.add_argument('--repeat-demonstration', action='store_true',
-                 help="the experimenter's oracle: show the teacher's pass again when the "
-                      'learner did not see it whole (off by default)')
-  p.add_argument('--arena', default=experiment.Settings.arena,
-                 choices=tuple(experiment.ARENAS), help='the arena (default %(default)s)')
-  p.add_argument('--scenario', default='default', choices=experiment.SCENARIOS,
-                 help="'stray-green' puts a green disc 0.45 m south of brown (section 6.1); "
-                      "'stray-green-band' puts it on the wall's axis in the middle of the "
-                      "red band, on the red carriers' way (default %(default)s)")
-  p.add_argument('--conjunctive', default='none', choices=experiment.CONJUNCTIVE,
-                 help='conjunctive detection (section 6.2): for no agent, the learner '
-                      'only, or all agents (default %(default)s)')
-  add_untaught_flag(p)
+                 help='stop when the wall holds this many discs (--set wall_length; short '
+                      'runs; default: when the wall is complete, joining the two ends)')
+  add_settings_flags(p)
   add_run_flags(p, JSON_HELP)
   p.add_argument('--out', metavar='DIR',
                  help="write the table, Figure 7, 8, 9 and 10 images and CSV into DIR")
@@ -196,17 +143,11 @@ def parse_args(argv=None):
       parser.error(str(e))
   args.cases = list(experiment.CASES) if args.case == 'ALL' else [args.case]
   args.seeds = list(range(args.seed, args.seed + args.runs))
-  try:
-    args.settings = experiment.Settings(
-        wall_length=args.wall_length, max_steps=args.max_steps, scenario=args.scenario,
-        exploration=args.exploration, noise_centred=args.noise_centred,
-        teacher_forward=args.teacher_forward,
-        wall_reflex=args.wall_reflex, felt_walls=args.felt_walls,
-        **learning_and_vision(args), arena=args.arena,
-        repeat_demonstration=args.repeat_demonstration, conjunctive=args.conjunctive,
-        untaught_conjunction=args.untaught_conjunction)
-  except ValueError as e:
-    parser.error(str(e))
+  shorthands = [f'{name}={value}' for name, value in
+                (('max_steps', args.max_steps), ('wall_length', args.wall_length))
+                if value is not None]
+  args.settings = settings_of(parser, args, experiment.Settings(), shorthands)
+  args.max_steps, args.wall_length = args.settings.max_steps, args.settings.wall_length
   return args
 
 
@@ -293,7 +234,7 @@ def interrupted(args, results, start):
   done = sum(len(runs) for runs in kept.values())
   where = 'nothing written (no --json)'
   if args.json:
-    doc, _ = wall_report.summarize(kept, args.seeds, args.settings)
+    doc, _ = wall_report.summarize(kept, args.seeds, args.settings, args.preset)
     doc['incomplete'] = {
         'runs_finished': done, 'runs_planned': planned,
         'missing': [[c, s] for c, runs in results.items()
@@ -329,7 +270,7 @@ def main(argv=None):
   progress.close()
   if stopped:
     sys.exit(interrupted(args, results, start))
-  doc, traces = wall_report.summarize(results, args.seeds, args.settings)
+  doc, traces = wall_report.summarize(results, args.seeds, args.settings, args.preset)
   doc['wall_clock_seconds'] = round(time.time() - start, 1)
   print(wall_report.table(doc), file=say)
   for line in wall_report.unfinished_lines(doc, args.max_steps, args.wall_length):

@@ -22,8 +22,9 @@ FIGURE8_LABELS = ('BAL->TL', 'BDL->TL', 'BAR->TL', 'BDR->TL', 'BAL->MF', 'BDL->M
                   'BAR->MF', 'BDR->MF', 'BAL->TR', 'BDL->TR', 'BAR->TR', 'BDR->TR')
 
 
-def summarize(results, seeds, settings):
-  """The JSON document: per-case steps in seed order, their statistics, every run's wall.
+def summarize(results, seeds, settings, preset='default'):
+  """The JSON document: per-case steps in seed order, their statistics, every run's wall,
+  the preset (`experiments.presets`) and every field of `settings`.
 
   The Figures 8-9 traces are taken out of the runs (``traces``: {case: [trace per seed]})
   and returned beside the document, which stays small.
@@ -51,6 +52,7 @@ def summarize(results, seeds, settings):
       entry['demonstrations'] = [r['demonstrations'] for r in runs]
     cases[case] = entry
   doc = {'cases': cases, 'seeds': seeds, 'platform': provenance.platform(),
+         'preset': preset,
          'settings': dict(dataclasses.asdict(settings), cases=list(results))}
   if 'A' in results:
     doc['ratios'] = {}

@@ -1,6 +1,6 @@
 """The columns of a study's table and their types, read from the dataclasses they hold.
 
-A row is a run's identity (run_id, case, seed), every parameter (the fields of
+A row is a run's identity (run_id, case, seed), the study's preset, every parameter (the fields of
 `experiment.Settings` but its physics and its survival drives (studies run the wall with the
 drives off), then those of `physics_params.PhysicsParams`),
 the run's `Metrics`, and its bookkeeping (code_version, wall_clock_s). A column's type is
@@ -71,7 +71,8 @@ RESULT_METRICS = tuple(f.name for f in dataclasses.fields(experiment.RunResult)
 #: Columns that vary from machine to machine: left out when tables are compared.
 TIMING_COLUMNS = ('wall_clock_s',)
 COLUMN_KINDS = dict({'run_id': Kind(str, False), 'case': Kind(str, False),
-                     'seed': Kind(int, False)}, **PARAMETER_KINDS, **kinds(Metrics),
+                     'seed': Kind(int, False), 'preset': Kind(str, False)},
+                    **PARAMETER_KINDS, **kinds(Metrics),
                     code_version=Kind(str, False), wall_clock_s=Kind(float, True))
 COLUMNS = tuple(COLUMN_KINDS)
 

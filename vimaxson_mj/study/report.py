@@ -186,7 +186,8 @@ def markdown(study, rows, plots, elapsed=None):
             f'({len(study.seeds)}); {len(study.points)} parameter point(s), swept: {swept}.',
             '']
   fixed = {n: v for n, v in study.points[0].items() if n not in study.swept}
-  lines += ['Fixed parameters: ' + ', '.join(f'{n}={v}' for n, v in fixed.items()), '']
+  lines += [f'Preset: {study.preset} (docs/presets.md). Fixed parameters: '
+            + ', '.join(f'{n}={v}' for n, v in fixed.items()), '']
   lines += ['Time to build: mean over runs that finished, with a 95% Student t interval; '
             'other metrics: mean [95% CI] over runs that did not crash.', '',
             summary_table(study, rows), '']

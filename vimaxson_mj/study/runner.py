@@ -51,7 +51,8 @@ def code_version():
 
 def _row(job, measured, seconds):
   """The table row of `job` with its Metrics `measured`."""
-  return {'run_id': job.run_id, 'case': job.case, 'seed': job.seed, **job.param_dict,
+  return {'run_id': job.run_id, 'case': job.case, 'seed': job.seed, 'preset': job.preset,
+          **job.param_dict,
           **dataclasses.asdict(measured), 'code_version': code_version(),
           'wall_clock_s': seconds}
 

@@ -1,8 +1,10 @@
-"""A study's file: its cases, seeds, fixed settings and a grid or sample of parameters.
+"""A study's file: its cases, seeds, preset, fixed settings and a grid or sample of parameters.
 
 `load` reads the TOML; every grid or sample point is made into `experiment.Settings` and
-`physics_params.PhysicsParams` then, so an invalid value fails before anything runs. A
-run's identity (`Job.run_id`) is a hash of its case, seed and all parameters.
+`physics_params.PhysicsParams` then (the study's ``preset``, `experiments.presets`, under
+its ``[settings]`` and the point), so an unknown preset or field or an invalid value
+fails before anything runs, naming it. A run's identity (`Job.run_id`) is a hash of its
+case, seed and every parameter's value (not of the preset's name, which only chose them).
 """
 
 import dataclasses
@@ -15,23 +17,21 @@ from typing import Optional
 
 import numpy as np
 
+from vimaxson_mj.experiments import presets
 from vimaxson_mj.experiments import wall as experiment
-from vimaxson_mj.world import physics_params
 from vimaxson_mj.study import columns
 
-STUDY_KEYS = ('name', 'description', 'cases', 'seeds', 'output', 'workers', 'settings',
-              'grid', 'sample')
+STUDY_KEYS = ('name', 'description', 'cases', 'seeds', 'output', 'workers', 'preset',
+              'settings', 'grid', 'sample')
 PARAMETERS = columns.PARAMETERS
 SETTINGS_FIELDS, PHYSICS_FIELDS = columns.SETTINGS_FIELDS, columns.PHYSICS_FIELDS
 coerce = columns.coerce
 
 
-def make_settings(values):
-  """experiment.Settings from parameter values (a parameter not given keeps its default)."""
-  physics = physics_params.PhysicsParams(**{k: values[k] for k in PHYSICS_FIELDS
-                                            if k in values})
-  return experiment.Settings(physics_params=physics, **{k: values[k] for k in SETTINGS_FIELDS
-                                                 if k in values})
+def make_settings(values, preset=presets.DEFAULT):
+  """experiment.Settings from parameter values (a parameter not given keeps the value of
+  `preset`, else its default)."""
+  return presets.build(experiment.Settings(), preset, values)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,6 +41,7 @@ class Job:
   case: str
   seed: int
   params: tuple   # ((name, value), ...) in PARAMETERS order
+  preset: str = presets.DEFAULT   # the study's preset (its values are in params)
 
   @property
   def param_dict(self):
@@ -65,6 +66,7 @@ class Study:
 
   name: str
   description: str
+  preset: str
   cases: list
   seeds: list
   output: str
@@ -180,10 +182,10 @@ def _sample(table):
   return points
 
 
-def _full_params(base, point, where):
-  """Every parameter's value at `point`, checked by building Settings."""
+def _full_params(base, point, where, preset=presets.DEFAULT):
+  """Every parameter's value at `point` over `preset`, checked by building Settings."""
   try:
-    settings = make_settings(dict(base, **point))
+    settings = make_settings(dict(base, **point), preset)
   except (ValueError, TypeError) as e:
     raise ValueError(f'{where}: {e}') from None
   full = {k: getattr(settings, k) for k in SETTINGS_FIELDS}
@@ -199,6 +201,9 @@ def parse(doc, base_dir='.', default_name='study'):
                      f'{list(STUDY_KEYS)}')
   if ('grid' in doc) == ('sample' in doc):
     raise ValueError('a study needs exactly one of [grid] and [sample]')
+  preset = doc.get('preset', presets.DEFAULT)
+  if preset not in presets.PRESETS:
+    raise ValueError(f'unknown preset {preset!r}: valid are {list(presets.PRESETS)}')
   settings = doc.get('settings', {})
   if not isinstance(settings, dict):
     raise ValueError('[settings] must be a table of parameter = value')
@@ -207,7 +212,7 @@ def parse(doc, base_dir='.', default_name='study'):
     _check_name(name, '[settings]')
     base[name] = coerce(name, value)
   raw = _grid(doc['grid']) if 'grid' in doc else _sample(doc['sample'])
-  points = [_full_params(base, p, f'point {i} {p}') for i, p in enumerate(raw)]
+  points = [_full_params(base, p, f'point {i} {p}', preset) for i, p in enumerate(raw)]
   swept = [n for n in PARAMETERS if len({p[n] for p in points}) > 1]
   cases = _cases(doc.get('cases', list(experiment.CASES)))
   seeds = _seeds(doc.get('seeds', 1))
@@ -222,8 +227,9 @@ def parse(doc, base_dir='.', default_name='study'):
     if params in seen:
       continue
     seen.add(params)
-    jobs += [Job(c, s, params) for c in cases for s in seeds]
-  return Study(name=name, description=str(doc.get('description', '')), cases=cases,
+    jobs += [Job(c, s, params, preset) for c in cases for s in seeds]
+  return Study(name=name, description=str(doc.get('description', '')), preset=preset,
+               cases=cases,
                seeds=seeds, output=output, workers=workers, swept=swept, points=points,
                jobs=jobs)
 

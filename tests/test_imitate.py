@@ -97,7 +97,7 @@ def _load(tmp_path, text):
     ('count = 5', 'count = 13', 'completion: 13 discs are to be gathered, but the layout has only 12'),
     ('rule = "near"', 'rule = "heap"', "completion.rule: must be one of ['near', 'chain']"),
     ('max_steps = 30000', 'max_steps = 30000\nn_red = 3', "settings: unknown key(s) ['n_red']"),
-    ('max_steps = 30000', 'max_steps = "long"', 'settings.max_steps: parameter max_steps must be a number'),
+    ('max_steps = 30000', 'max_steps = "long"', 'settings.max_steps: max_steps must be an integer'),
 ])
 def test_bad_sequence_files_are_named(tmp_path, old, new, named):
   assert old in FETCH_TEXT
@@ -111,8 +111,11 @@ def test_bad_sequence_files_are_named(tmp_path, old, new, named):
 def test_the_settings_of_the_layout_reach_the_scene(tmp_path):
   # What the body feels and how it sees are Settings fields the sequence's own layout
   # must carry, not drop.
-  text = FETCH_TEXT.replace('closest = "each-half"', 'closest = "whole-field"'
-                            '\nocclusion = true\nfelt_walls = "immovable"', 1)
+  # The file's fields go over its preset.
+  text = FETCH_TEXT.replace('preset = "earlier-vision"', 'preset = "earlier-vision"\n'
+                            'closest = "whole-field"\nocclusion = true\n'
+                            'felt_walls = "immovable"', 1)
+  assert text != FETCH_TEXT
   _, load = _load(tmp_path, text)
   lay = load().layout(2)
   assert (lay.closest, lay.occlusion, lay.felt_walls) == ('whole-field', True, 'immovable')
@@ -122,6 +125,7 @@ def test_the_settings_of_the_layout_reach_the_scene(tmp_path):
   assert (default.closest, default.occlusion, default.felt_walls) == ('each-half', False,
                                                                        'reach')
   assert (shipped.settings.exploration, shipped.settings.noise_centred) == ('turns', False)
+  assert shipped.preset == 'earlier-vision'
 
 
 def test_malformed_toml_is_named(tmp_path):

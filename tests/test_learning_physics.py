@@ -14,6 +14,7 @@ import vimaxson_mj  # noqa: F401
 
 import pytest
 
+from vimaxson_mj.experiments import presets
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.experiments import protocol
 
@@ -95,8 +96,8 @@ def test_seeing_two_discs_at_once_raises_the_crossed_distance_weights(closest):
   carries it forward, so its crossed distance weight GDR->TL rises with GDL->TL; one
   that sees the one closest disc in the whole field keeps it near its random start."""
   # Measured with the exploration of the releases before (turn-only, uncentred noise).
-  before = dict(experiment.PREVIOUS_VISION_AND_NOISE, closest=closest)
-  run = experiment.Run('C', 0, dataclasses.replace(SMALL, **before))
+  before = presets.build(SMALL, 'earlier-vision', {'closest': closest})
+  run = experiment.Run('C', 0, before)
   assert run.run().steps is not None                   # seed 0 completes the small wall
   w = run.learner.figure8(experiment.goal_valuing(run.learner, 'green'), 'green')
   same_side, crossed = w[1], w[3]                      # GDL->TL, GDR->TL

@@ -30,20 +30,18 @@ from vimaxson_mj.experiments import vicarious as vicarious_experiment
      '--learner-hunger must be a finite'),
     (['--experiment', 'interrupted', '--learner-hunger', 'nan'],
      '--learner-hunger must be a finite'),
-    (['--experiment', 'interrupted', '--n-red', '400'], 'too many discs to scatter'),
-    (['--experiment', 'interrupted', '--arena', 'moon'], "invalid choice: 'moon'"),
-    (['--experiment', 'vicarious', '--felt-walls', 'reach'], '--felt-walls is a build option'),
-    (['--experiment', 'build', '--felt-walls', 'glass'], "invalid choice: 'glass'"),
-    (['--experiment', 'interrupted', '--value-gated'], '--value-gated is a build option'),
-    (['--experiment', 'vicarious', '--exploration', 'sideways'], "invalid choice: 'sideways'"),
-    (['--experiment', 'vicarious', '--turn-saturation', 'scale'],
-     '--turn-saturation is a build and interrupted option'),
-    (['--experiment', 'vicarious', '--bilateral'], '--bilateral is a build and interrupted'),
-    (['--experiment', 'interrupted', '--felt-walls', 'reach'], '--felt-walls is a build option'),
-    (['--experiment', 'build', '--closest', 'nearest'], "invalid choice: 'nearest'"),
-    (['--experiment', 'build', '--reinforcement', 'all-goals'],
-     '--reinforcement is a vicarious option'),
-    (['--experiment', 'vicarious', '--reinforcement', 'max'], "invalid choice: 'max'"),
+    (['--experiment', 'interrupted', '--set', 'n_red=400'], 'too many discs to scatter'),
+    (['--experiment', 'interrupted', '--set', 'arena=moon'], "unknown arena 'moon'"),
+    (['--experiment', 'build', '--set', 'felt_walls=glass'], "felt_walls"),
+    (['--experiment', 'vicarious', '--set', 'exploration=sideways'], "sideways"),
+    (['--experiment', 'build', '--set', 'closest=nearest'], "unknown closest 'nearest'"),
+    # A field the experiment does not have is refused, naming it.
+    (['--experiment', 'build', '--set', 'reinforcement=all-goals'],
+     "unknown field 'reinforcement'"),
+    (['--experiment', 'build', '--watch-steps', '5'],
+     '--watch-steps is not an option of the build experiment'),
+    (['--experiment', 'vicarious', '--set', 'reinforcement=max'], "unknown reinforcement 'max'"),
+    (['--experiment', 'vicarious', '--preset', 'later'], "invalid choice: 'later'"),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
   with pytest.raises(SystemExit) as e:
@@ -93,7 +91,7 @@ def test_vicarious_short_run_writes_json_and_a_video_of_both_episodes(tmp_path, 
 
 def test_impossible_rates_run_and_are_reported_as_starvations(tmp_path):
   result = tmp_path / 'r.json'
-  doc = survival_cli.main(['--experiment', 'build', '--arena', 'small', '--n-red', '8',
+  doc = survival_cli.main(['--experiment', 'build', '--set', 'arena=small', '--set', 'n_red=8',
                            '--hunger-rate', '0.05', '--max-steps', '60', '--runs', '1',
                            '--workers', '1', '--quiet', '--json', str(result)])
   assert json.loads(result.read_text())['groups'] == doc['groups']
@@ -119,18 +117,19 @@ def test_interrupted_short_run_writes_the_table_json_and_a_video(tmp_path, capsy
 
 def test_the_build_feels_immovable_discs_unless_told_otherwise():
   assert survival_cli.parse_args(['--experiment', 'build']).settings.felt_walls == 'immovable'
-  args = survival_cli.parse_args(['--experiment', 'build', '--felt-walls', 'reach'])
+  args = survival_cli.parse_args(['--experiment', 'build', '--set', 'felt_walls=reach'])
   assert args.settings.felt_walls == 'reach'
 
 
 def test_the_build_gates_the_learners_policy_only_when_asked():
   assert not survival_cli.parse_args(['--experiment', 'build']).settings.value_gated
-  assert survival_cli.parse_args(['--experiment', 'build', '--value-gated']).settings.value_gated
+  assert survival_cli.parse_args(['--experiment', 'build', '--set',
+                                  'value_gated=true']).settings.value_gated
 
 
 FIELDS = ('bilateral', 'turn_saturation', 'closest', 'exploration', 'noise_centred')
-EARLIER = ['--no-bilateral', '--turn-saturation', 'clip', '--closest', 'each-half',
-           '--exploration', 'turns', '--no-noise-centred']
+EARLIER_LEARNING = dict(bilateral=False, turn_saturation='clip')
+EARLIER_VISION = dict(closest='each-half', exploration='turns', noise_centred=False)
 
 
 def _learning(settings):
@@ -145,25 +144,25 @@ def test_the_survival_walls_take_the_wall_experiments_learning():
   assert _learning(build) == wall and _learning(interrupted.wall_settings()) == wall
 
 
-def test_the_vicarious_experiment_takes_the_wall_experiments_vision_and_noise():
+def test_the_vicarious_experiment_takes_the_models_vision_and_noise():
   wall = experiment.Settings()
-  taken = survival_cli.parse_args(['--experiment', 'vicarious']).settings
+  taken = survival_cli.parse_args(['--experiment', 'vicarious']).settings.wall
   assert (taken.closest, taken.exploration, taken.noise_centred) == (
       wall.closest, wall.exploration, wall.noise_centred)
-  assert taken.layout().closest == wall.closest
-  earlier = survival_cli.parse_args(['--experiment', 'vicarious', '--closest', 'each-half',
-                                     '--exploration', 'turns', '--no-noise-centred']).settings
-  assert {k: getattr(earlier, k) for k in experiment.PREVIOUS_VISION_AND_NOISE} == \
-      experiment.PREVIOUS_VISION_AND_NOISE
+  # ... with the learning it was measured with (its own default).
+  assert {k: getattr(taken, k) for k in EARLIER_LEARNING} == EARLIER_LEARNING
+  earlier = survival_cli.parse_args(['--experiment', 'vicarious', '--preset',
+                                     'earlier-vision']).settings
+  assert {k: getattr(earlier.wall, k) for k in EARLIER_VISION} == EARLIER_VISION
+  assert earlier.layout().closest == 'each-half'
 
 
-@pytest.mark.parametrize('name', ['build', 'interrupted'])
+@pytest.mark.parametrize('name', ['build', 'interrupted', 'vicarious'])
 def test_the_earlier_learning_on_request(name):
-  """The settings the survival tables were first measured with, one flag set away."""
-  settings = survival_cli.parse_args(['--experiment', name] + EARLIER).settings
+  """The settings the survival tables were first measured with, one preset away."""
+  settings = survival_cli.parse_args(['--experiment', name, '--preset', 'earlier']).settings
   if name == 'interrupted':
     settings = settings.wall_settings()
-  assert _learning(settings) == dict(experiment.PREVIOUS_LEARNING,
-                                     **experiment.PREVIOUS_VISION_AND_NOISE)
-
-
+  if name == 'vicarious':
+    settings = settings.wall
+  assert _learning(settings) == dict(EARLIER_LEARNING, **EARLIER_VISION)

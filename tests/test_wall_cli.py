@@ -36,10 +36,10 @@ def _error(capsys, argv):
     (['--render', 'out.avi'], '--render must end in .mp4'),
     (['--render', '/no/such/dir/out.mp4'], 'folder /no/such/dir does not exist'),
     (['--json', '/no/such/dir/r.json'], 'does not exist'),
-    (['--scenario', 'chaos'], "invalid choice: 'chaos'"),
-    (['--distance-sense', 'sonar'], "invalid choice: 'sonar'"),
-    (['--closest', 'nearest'], "invalid choice: 'nearest'"),
-    (['--untaught-conjunction', 'ignore'], "invalid choice: 'ignore'"),
+    (['--set', 'scenario=chaos'], "unknown scenario 'chaos'"),
+    (['--set', 'distance_sense=sonar'], "unknown distance_sense 'sonar'"),
+    (['--set', 'closest=nearest'], "unknown closest 'nearest'"),
+    (['--set', 'untaught_conjunction=ignore'], "ignore"),
 ])
 def test_bad_flags_fail_before_simulating(capsys, argv, message):
   assert message in _error(capsys, argv)
@@ -57,11 +57,12 @@ def test_defaults_are_case_b_seed_0():
   assert wall.parse_args(['--case', 'all', '--runs', '3', '--seed', '5']).seeds == [5, 6, 7]
   # The learning of the table: bilateral, scaled turns; the previous release's on request.
   assert args.settings.bilateral and args.settings.turn_saturation == 'scale'
-  previous = wall.parse_args(['--no-bilateral', '--turn-saturation', 'clip']).settings
+  previous = wall.parse_args(['--preset', 'earlier-learning']).settings
   assert not previous.bilateral and previous.turn_saturation == 'clip'
   # Vision as the paper's world has it; occlusion and apparent size on request.
   assert not args.settings.occlusion and args.settings.distance_sense == 'linear'
-  vision = wall.parse_args(['--occlusion', '--distance-sense', 'apparent-size']).settings
+  vision = wall.parse_args(['--set', 'occlusion=true', '--set',
+                            'distance_sense=apparent-size']).settings
   assert vision.occlusion and vision.distance_sense == 'apparent-size'
   layout = experiment.scene_layout(vision, 2)
   assert layout.occlusion and layout.distance_sense == 'apparent-size'
@@ -70,14 +71,14 @@ def test_defaults_are_case_b_seed_0():
   assert args.settings.closest == 'whole-field'
   assert experiment.scene_layout(args.settings, 2).closest == 'whole-field'
   assert args.settings.exploration == 'all' and args.settings.noise_centred
-  before = wall.parse_args(['--closest', 'each-half', '--exploration', 'turns',
-                            '--no-noise-centred']).settings
-  assert {k: getattr(before, k) for k in experiment.PREVIOUS_VISION_AND_NOISE} == \
-      experiment.PREVIOUS_VISION_AND_NOISE
+  before = wall.parse_args(['--preset', 'earlier-vision']).settings
+  earlier_vision = dict(closest='each-half', exploration='turns', noise_centred=False)
+  assert {k: getattr(before, k) for k in earlier_vision} == earlier_vision
   assert experiment.scene_layout(before, 2).closest == 'each-half'
   # An untaught conjunction does nothing; acting as its Holding_Y state on request.
   assert args.settings.untaught_conjunction == 'nothing'
-  holding = wall.parse_args(['--conjunctive', 'all', '--untaught-conjunction', 'holding'])
+  holding = wall.parse_args(['--set', 'conjunctive=all', '--set',
+                             'untaught_conjunction=holding'])
   assert holding.settings.untaught_conjunction == 'holding'
   assert experiment.agent_params(holding.settings, 0.0).untaught_conjunction == 'holding'
 

@@ -31,11 +31,17 @@ MARKS = (250, 1800)
 EXPLORATIONS = ('all', 'all-centred', 'turns', 'none')
 
 
+#: The brain's learning these figures were measured with (the brain's defaults before the
+#: model's became them): uncentred noise, one-sided learning, each turn clipped.
+MEASURED_WITH = dict(noise_centred=False, bilateral=False, turn_saturation='clip')
+
+
 def params_for(exploration):
-  """brain.Params of a rule of EXPLORATIONS ('all-centred': 'all', noise_centred)."""
+  """brain.Params of a rule of EXPLORATIONS ('all-centred': 'all', noise_centred), with
+  the learning of MEASURED_WITH."""
   if exploration == 'all-centred':
-    return brain.Params(exploration='all', noise_centred=True)
-  return brain.Params(exploration=exploration)
+    return brain.Params(exploration='all', **dict(MEASURED_WITH, noise_centred=True))
+  return brain.Params(exploration=exploration, **MEASURED_WITH)
 
 
 def brown_learner(seed, exploration='all'):

@@ -280,7 +280,7 @@ def test_exploration_must_be_a_known_rule():
                                                 ('none', ())])
 def test_exploration_noise_goes_to_the_named_outputs(exploration, noisy):
   from vimaxson_mj.brain import agent as agent_lib
-  params = brain.Params(noise=0.5, exploration=exploration)
+  params = brain.Params(noise=0.5, exploration=exploration, noise_centred=False)
   rng = np.random.default_rng(3)
   draws = np.array([agent_lib.explore(rng, np.zeros(3), params) for _ in range(500)])
   quiet = [k for k in range(3) if k not in noisy]
@@ -297,7 +297,8 @@ def test_centred_noise_credits_as_uncentred_noise_does_without_the_push():
   credit, and the noise no longer adds on average half of itself to each output."""
   from vimaxson_mj.brain import agent as agent_lib
   out = np.random.default_rng(1).random((400, 3))
-  plain, centred = brain.Params(noise=1.0), brain.Params(noise=1.0, noise_centred=True)
+  plain = brain.Params(noise=1.0, noise_centred=False)
+  centred = brain.Params(noise=1.0, noise_centred=True)
   a = [agent_lib.explore(np.random.default_rng(s), o.copy(), plain) for s, o in enumerate(out)]
   b = [agent_lib.explore(np.random.default_rng(s), o.copy(), centred)
        for s, o in enumerate(out)]
@@ -305,17 +306,20 @@ def test_centred_noise_credits_as_uncentred_noise_does_without_the_push():
   np.testing.assert_allclose(a - b, 0.5)
   assert np.array_equal(a.argmax(axis=1), b.argmax(axis=1))
   assert abs((b - out).mean()) < 0.05 and abs((a - out).mean() - 0.5) < 0.05
-  assert not brain.Params().noise_centred            # the brain's default: U(0, 1)
+  assert brain.Params().noise_centred                # the model's default: centred
 
 
 @pytest.mark.parametrize('exploration, credited', [('all', {0, 1, 2}), ('turns', {0, 1})])
 def test_any_explored_output_can_win_the_credit(exploration, credited):
   """Which outputs the max-output rule credits: with 'turns' never Move_Forward."""
   learner = brain.make_learner(V, np.random.default_rng(4), mode='imitate',
-                               params=brain.Params(exploration=exploration))
+                               params=brain.Params(exploration=exploration,
+                                                   noise_centred=False))
   learner.networks.sequence.table.set('Null', 'g1', 1.0)
   learner.networks.value.set_type('g1', 'red', 1.0)
-  learner.networks.policy.weights[:] = 0.05      # equal outputs: only the noise decides
+  # Equal outputs: only the noise decides; uncentred, it never leaves an unexplored
+  # output (0.05) on top.
+  learner.networks.policy.weights[:] = 0.05
   seen = set()
   for _ in range(60):
     learner.act(obs_for(vision=[(V.vision_slice('red'), 0.5)]))

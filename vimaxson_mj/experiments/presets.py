@@ -246,19 +246,42 @@ def record(settings, name):
   return {'preset': name, 'fields': values(settings)}
 
 
+def _differences(settings, reference):
+  """The fields (name=value) in which `settings` differs from `reference`."""
+  mine, theirs = values(settings), values(reference)
+  return [f'`{k}={v}`' for k, v in mine.items() if k in theirs and theirs[k] != v]
+
+
 def describe():
-  """The registry as markdown (docs/presets.md is written from it)."""
+  """The registry as markdown (docs/presets.md is this, checked by a test)."""
+  # Imported here: the experiments' own settings import this module.
+  from vimaxson_mj.experiments import interrupted, survival, vicarious, wall
+  from vimaxson_mj.world import drives
   lines = ['# Presets', '',
-           'The model the project stands behind is the default of every settings field; '
-           'a preset is a named variant of it (`--preset NAME` on `tasks.wall`, '
-           '`tasks.imitate` and `tasks.survival`; `preset = "NAME"` in a study or in a '
-           "sequence file's `[settings]`). Single fields are set on top with "
-           '`--set FIELD=VALUE` (or `[settings]`). Every record names its preset and '
-           'every field\'s value.', '',
+           'The model the project stands behind is the default of every settings field, '
+           'written once where the field lives (`brain.agent.Params`, '
+           '`world.layout.Layout`, `world.physics_params.PhysicsParams`, '
+           '`experiments.wall.Settings`). A preset is a named variant of it, as Gymnasium '
+           'keeps `Hopper-v4` beside `Hopper-v5`: `--preset NAME` on `tasks.wall`, '
+           '`tasks.imitate` and `tasks.survival`; `preset = "NAME"` at the top of a study '
+           "or in a sequence file's `[settings]`. Single fields go on top with "
+           '`--set FIELD=VALUE` (or `[settings]`), typed and checked before any run. '
+           "Every record names its preset and every field's value.", '',
            'Generated from `vimaxson_mj.experiments.presets.PRESETS` by '
-           '`python -m tasks.presets --markdown`.', '',
-           '| preset | what it changes | who uses it |', '|---|---|---|']
+           '`presets.describe()` (a test keeps this page equal to it).', '',
+           '| preset | what it is | what it changes | who uses it |', '|---|---|---|---|']
   for p in PRESETS.values():
-    changes = ', '.join(f'`{k}={v}`' for k, v in p.changes) or '(nothing: the model)'
-    lines.append(f'| `{p.name}` | {p.description}: {changes} | {"; ".join(p.used_by)} |')
+    changes = ', '.join(f'`{k}={v}`' for k, v in p.changes) or 'nothing: the model'
+    lines.append(f'| `{p.name}` | {p.description} | {changes} | {"; ".join(p.used_by)} |')
+  model = wall.Settings()
+  bases = (('`tasks.wall`, `tasks.imitate`, studies', model),
+           ('`tasks.survival --experiment build`',
+            survival.build_settings(drives.DriveParams())),
+           ('`tasks.survival --experiment interrupted`', interrupted.Settings().wall),
+           ('`tasks.survival --experiment vicarious`', vicarious.Settings().wall))
+  lines += ['', "A preset applies over an experiment's own settings, which differ from the "
+            'model only in its scene or in what it was measured with:', '',
+            '| experiment | its own settings (before a preset) |', '|---|---|']
+  for name, settings in bases:
+    lines.append(f'| {name} | {", ".join(_differences(settings, model)) or "the model"} |')
   return '\n'.join(lines) + '\n'

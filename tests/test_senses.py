@@ -107,7 +107,9 @@ def test_a_nearer_disc_hides_the_one_behind_only_with_occlusion(make_scene, occl
 
 
 def test_occlusion_spares_what_lies_beside_the_nearer_disc(make_scene):
-  s = _scene_with(make_scene, occlusion=True)
+  # Each half reads its own closest, so the other half's disc is read unless hidden
+  # (in the whole field the nearer disc would be the one read anyway).
+  s = _scene_with(make_scene, occlusion=True, closest='each-half')
   near, far = _red(s)
   _place_polar(s, near, 20, 0.3)
   _place_polar(s, far, -25, 0.7)      # the other half: nothing in front of it

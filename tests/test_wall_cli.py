@@ -188,7 +188,7 @@ def test_the_table_says_when_the_repeat_oracle_was_on(tmp_path, capsys):
   assert not experiment.Settings().repeat_demonstration      # off by default
   wall.main(argv)
   assert 'repeat oracle' not in capsys.readouterr().out
-  wall.main(argv + ['--repeat-demonstration', '--json', str(tmp_path / 'r.json')])
+  wall.main(argv + ['--set', 'repeat_demonstration=true', '--json', str(tmp_path / 'r.json')])
   assert "The experimenter's repeat oracle was on" in capsys.readouterr().out
   assert json.loads((tmp_path / 'r.json').read_text())['settings']['repeat_demonstration']
 

@@ -1,7 +1,7 @@
 """How each drop meets the wall's tip: the geometry that makes a wall zigzag or drift.
 
 Run: python -m tasks.drop_geometry [--case A] [--seed 0] [--runs 10]
-     [--turn-saturation scale|clip] [--no-bilateral]
+     [--preset earlier-learning] [--no-bilateral]
 
 For every drop that joins the wall it records the *contact angle* (the direction from
 the disc it was dropped against to the dropped disc, against the end-to-end line's

@@ -1,7 +1,7 @@
 """What a learner alone (case C) ends with for approaching green: its 12 Policy weights.
 
-Run: python -m tasks.green_weights [--seed 0] [--runs 10] [--turn-saturation scale|clip]
-     [--no-bilateral]
+Run: python -m tasks.green_weights [--seed 0] [--runs 10] [--preset earlier-learning]
+     [--set FIELD=VALUE ...]
 
 For each seed, runs case C to its end and prints the learner's Policy weights from the
 green sensors through the goal that learned to approach green (Figure 8's order), the

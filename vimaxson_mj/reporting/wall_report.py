@@ -96,7 +96,7 @@ def table(doc):
                    f'observing')
   if doc['settings'].get('repeat_demonstration'):
     shown = [n for e in doc['cases'].values() for n in e.get('demonstrations') or [] if n]
-    lines.append(f"\nThe experimenter's repeat oracle was on (--repeat-demonstration): "
+    lines.append(f"\nThe experimenter's repeat oracle was on (--set repeat_demonstration=true): "
                  f'{sum(n > 1 for n in shown)} of {len(shown)} learners were shown more '
                  f'than one pass')
   return '\n'.join(lines)

@@ -1,7 +1,7 @@
 """How each drop meets the wall's tip: the geometry that makes a wall zigzag or drift.
 
 Run: python -m tasks.drop_geometry [--case A] [--seed 0] [--runs 10]
-     [--preset earlier-learning] [--no-bilateral]
+     [--preset earlier-learning] [--set FIELD=VALUE ...]
 
 For every drop that joins the wall it records the *contact angle* (the direction from
 the disc it was dropped against to the dropped disc, against the end-to-end line's

@@ -163,7 +163,7 @@ def _render(args, job):
   """`job` here, into the video at --render (written only once complete)."""
   from vimaxson_mj.reporting import video
   lines = {'vicarious': vicarious_experiment.Run.overlay_lines,
-           'interrupted': interrupted_experiment.Run.overlay_lines}.get(args.experiment)
+           'interrupted': interrupted_experiment.overlay_lines}.get(args.experiment)
   recorder = video.Recorder(args.render, args.frame_every, lines)
   watched = [None]
 

@@ -91,6 +91,9 @@ class Construction:
     """The records of `run`: the learner's networks after the pass, the rule's state."""
     return [run.figure7_networks, Counted(len(run.commands))]
 
+  def prepare(self, run):
+    """Nothing to set once the run's brains are made."""
+
   def result(self, fields):
     """The ImitationResult of a run's `fields`."""
     return ImitationResult(

@@ -34,7 +34,8 @@ gave them; the passes it watched (the teacher's drops while it observed); whethe
 the sequence out of order (it learned an event that comes before, in Figure 7's order,
 an event it had learned already); how often it left the teacher; the steps until it
 ended observation; time to build the wall (``max_steps`` 12000 at most); its meals and
-starvations. `experiment.Run` does the rest (the `protocol` with ``learner_decides``).
+starvations. `experiment.Run` does the rest (the `protocol` with ``learner_decides``),
+built by the `Interrupted` construction.
 """
 
 import dataclasses
@@ -168,52 +169,78 @@ class Watch:
             'out_of_order': self.out_of_order, 'learned_order': names}
 
 
-class Run(experiment.Run):
-  """Case B of the survival wall with a hungry learner that judges its own observation."""
+class _Recorded:
+  """An observer of `experiment.Run` around a record whose ``after_step(run)`` it calls
+  (its fields go into the construction's result, not the wall's)."""
 
-  def __init__(self, condition, seed, settings=Settings()):
-    """The wall run of `seed`; the learner judges itself, forages if `condition` says so."""
+  def __init__(self, record):
+    self.record = record
+
+  def after_step(self, run):
+    self.record.after_step(run)
+
+  def fields(self, run):
+    return {}
+
+
+class Interrupted(experiment.WallConstruction):
+  """The survival wall as `experiment.Run` builds it for this experiment: food and water
+  in ``supply_region``, a hungry learner that judges its own observation (and, as a
+  ``forager``, knows where food and water are); records the `Watch` and `survival`."""
+
+  def __init__(self, condition, settings):
+    """The construction of `condition` ('forager' or 'searcher') and `settings`."""
     if condition not in CONDITIONS:
       raise ValueError(f'unknown condition {condition!r}: valid are {list(CONDITIONS)}')
+    super().__init__(settings.wall_settings())
     self.condition, self.interrupted = condition, settings
-    super().__init__('B', seed, settings.wall_settings())
-    learner = self.learner
-    learner.params = dataclasses.replace(learner.params, judges_observation=True)
-    if condition == 'forager':
-      give_foraging(learner)
-    self.protocol = protocol_lib.Demonstration(learner, False, experiment.matches_figure7,
-                                               learner_decides=True)
-    self.watch = Watch()
-    self.survival = survival.Survival(2)
+    self.watch, self.survival = Watch(), survival.Survival(2)
 
-  def scene_layout(self, n_agents):
+  def layout(self, n_agents):
     """The survival wall with food and water in the settings' ``supply_region``."""
-    return self.interrupted.layout(super().scene_layout(n_agents))
+    return self.interrupted.layout(super().layout(n_agents))
 
-  def step(self):
-    """One control step of the wall run, then the watch's and survival's records."""
-    super().step()
-    self.watch.after_step(self)
-    self.survival.after_step(self)
+  def observers(self, run):
+    """The wall's observers, then the watch's and survival's (also ``run.watch`` and
+    ``run.survival``)."""
+    run.watch, run.survival = self.watch, self.survival
+    return super().observers(run) + [_Recorded(self.watch), _Recorded(self.survival)]
 
-  def overlay_lines(self):
-    """The video's status text: the wall run's, plus the learner's departures and needs."""
-    lines = video.overlay_lines(self)
-    hunger, thirst, _ = self.world.drives[LEARNER]
-    needs = f'hunger {hunger:.2f}, thirst {thirst:.2f}'
-    if self.learner.mode == 'observe':
-      doing = (f'away ({self.learner.motion_source})' if is_away(self.learner)
-               else 'following')
-      needs = f'{doing}, left {self.watch.departures}x, {needs}'
-    lines.append(f'learner {needs}')
-    return lines
+  def prepare(self, run):
+    """The learner judges itself (no oracle) and forages if the condition says so."""
+    learner = run.learner
+    learner.params = dataclasses.replace(learner.params, judges_observation=True)
+    if self.condition == 'forager':
+      give_foraging(learner)
+    run.protocol = protocol_lib.Demonstration(learner, False, experiment.matches_figure7,
+                                              learner_decides=True)
 
-  def result(self):
+  def result(self, fields):
     """The run's measurements as a dict (the wall run's, the watch's, the learner's drives)."""
-    r = super().result()
+    r = super().result(fields)
     record = self.survival.fields()
-    return dict(condition=self.condition, seed=self.seed, figure7=r.figure7,
+    return dict(condition=self.condition, seed=r.seed, figure7=r.figure7,
                 figure7_first_pass=r.figure7_first_pass, passes=r.demonstrations,
                 observe_steps=r.observe_steps, steps=r.steps, steps_run=r.steps_run,
                 meals=record['meals'][LEARNER], drinks=record['drinks'][LEARNER],
                 starvations=record['starvations'][LEARNER], **self.watch.fields())
+
+
+def Run(condition, seed, settings=Settings()):  # pylint: disable=invalid-name
+  """Case B of the survival wall with a hungry learner that judges its own observation:
+  the one `experiment.Run`, built by `Interrupted` (composition, not a subclass)."""
+  return experiment.Run('B', seed, settings.wall_settings(),
+                        construction=Interrupted(condition, settings))
+
+
+def overlay_lines(run):
+  """The video's status text: the wall run's, plus the learner's departures and needs."""
+  lines = video.overlay_lines(run)
+  hunger, thirst, _ = run.world.drives[LEARNER]
+  needs = f'hunger {hunger:.2f}, thirst {thirst:.2f}'
+  if run.learner.mode == 'observe':
+    doing = (f'away ({run.learner.motion_source})' if is_away(run.learner)
+             else 'following')
+    needs = f'{doing}, left {run.watch.departures}x, {needs}'
+  lines.append(f'learner {needs}')
+  return lines

@@ -367,6 +367,10 @@ class WallConstruction:
         LEARNER, FIGURE8_STEPS, lambda learner: goal_valuing(learner, 'brown'))
     return [run.drop_log, run.brown_learning, run.figure7_networks, observers.FinalFrame()]
 
+  def prepare(self, run):
+    """Anything the construction sets in `run` once its brains and protocol are made
+    (nothing for the wall)."""
+
   def result(self, fields):
     """The RunResult of a run's `fields`."""
     return RunResult(**fields)
@@ -424,10 +428,10 @@ class Run:
     self.networks_text = None
     self.figure7_networks = observers.Figure7Networks()
     self.observers = self.construction.observers(self)
+    self.construction.prepare(self)
 
   def scene_layout(self, n_agents):
-    """The layout of this run's scene: its construction's (a variant of the experiment
-    may place things otherwise)."""
+    """The layout of this run's scene: its construction's."""
     return self.construction.layout(n_agents)
 
   @property

@@ -19,7 +19,7 @@ def parser(prog, description):
 def parse(p, argv, shorthands=()):
   """(args, experiment.Settings of --preset and --set over the `shorthands`, 'FIELD=VALUE'
   texts of the command's own flags); bad seed flags are refused."""
-  args = p.parse_args(argv)
+  args = wall_cli.parse_with_retired(p, argv)
   if args.seed < 0 or args.runs < 1:
     p.error('--seed must be >= 0 and --runs >= 1')
   return args, wall_cli.settings_of(p, args, experiment.Settings(), shorthands(args)

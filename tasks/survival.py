@@ -119,7 +119,7 @@ def experiment_base(name, hunger_rate, thirst_rate):
 def parse_args(argv=None):
   """Parses and checks every flag before any simulation starts."""
   parser = build_parser()
-  args = parser.parse_args(argv)
+  args = wall_cli.parse_with_retired(parser, argv)
   try:
     if args.render and not args.render.lower().endswith('.mp4'):
       raise ValueError(f'--render must end in .mp4, got {args.render!r}')

@@ -56,11 +56,52 @@ def _assignment(text):
 
 def settings_of(parser, args, base, shorthands=()):
   """`base` with the preset and the --set fields of `args` (the `shorthands`, 'FIELD=VALUE'
-  texts of the command's own flags, first); a bad one is the parser's error (exit 2)."""
+  texts of the command's own flags, first, then the retired flags in ``args.retired``);
+  a bad one is the parser's error (exit 2)."""
+  retired = retired_assignments(parser, getattr(args, 'retired', []), base)
   try:
-    return presets.from_command_line(base, args.preset, [*shorthands, *args.assignments])
+    return presets.from_command_line(base, args.preset,
+                                     [*shorthands, *retired, *args.assignments])
   except ValueError as e:
     parser.error(str(e))
+
+
+def parse_with_retired(parser, argv):
+  """`parser.parse_args(argv)`, keeping the arguments it does not know in ``retired``
+  (the one-flag-per-field options of earlier releases, read by `retired_assignments`)."""
+  args, args.retired = parser.parse_known_args(argv)
+  return args
+
+
+def retired_assignments(parser, words, base):
+  """The 'FIELD=VALUE' texts of the retired flags `words` (``--closest each-half``,
+  ``--no-bilateral``, ``--value-gated``: one per settings field of `base`), each with a
+  note on standard error naming its --set; anything else is the parser's error."""
+  known = presets.fields(base)
+  out, k = [], 0
+  while k < len(words):
+    word = words[k]
+    flag, _, value = word.partition('=')
+    name = flag[2:].replace('-', '_') if flag.startswith('--') else None
+    negated = name is not None and name.startswith('no_') and name[3:] in known
+    if name in known and known[name].type is bool and not value:
+      out.append(f'{name}=true')
+    elif negated and known[name[3:]].type is bool and not value:
+      out.append(f'{name[3:]}=false')
+    elif name in known and not value and (k + 1 == len(words)
+                                          or words[k + 1].startswith('--')):
+      parser.error(f'{flag} needs a value (it is --set {name}=VALUE now)')
+    elif name in known:
+      if not value:
+        k += 1
+        value = words[k]
+      out.append(f'{name}={value}')
+    else:
+      parser.error(f'unrecognized arguments: {" ".join(words[k:])}')
+    sys.stderr.write(f'note: {word}{" " + value if value and "=" not in word else ""} '
+                     f'is --set {out[-1]} now (docs/presets.md)\n')
+    k += 1
+  return out
 
 
 def _positive(name, minimum=1):
@@ -131,7 +172,7 @@ def add_run_flags(parser, json_help):
 def parse_args(argv=None):
   """Parses and checks every flag before any simulation starts."""
   parser = build_parser()
-  args = parser.parse_args(argv)
+  args = parse_with_retired(parser, argv)
   try:
     _check_outputs(args)
   except ValueError as e:

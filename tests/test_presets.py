@@ -266,3 +266,22 @@ def test_a_study_row_names_its_preset_and_keeps_its_run_id(tmp_path):
   row = study.run_job(job)
   assert row['preset'] == 'earlier-learning' and row['error'] is None
   assert set(row) == set(study.COLUMNS)
+
+
+def test_the_retired_flags_still_read_as_their_fields(capsys):
+  """The README's commands of earlier releases keep working: each retired flag is its
+  field's --set, with a note saying so."""
+  args = wall.parse_args(['--scenario', 'stray-green', '--no-bilateral', '--turn-saturation',
+                          'clip', '--value-gated', '--closest=each-half'])
+  s = args.settings
+  assert (s.scenario, s.bilateral, s.turn_saturation, s.value_gated, s.closest) == (
+      'stray-green', False, 'clip', True, 'each-half')
+  assert 'is --set bilateral=false now' in capsys.readouterr().err
+  build = survival_cli.parse_args(['--experiment', 'build', '--arena', 'small', '--n-red',
+                                   '10']).settings
+  assert (build.arena, build.n_red) == ('small', 10)
+  for argv, message in ((['--bogus'], 'unrecognized arguments: --bogus'),
+                        (['--scenario'], '--scenario needs a value')):
+    with pytest.raises(SystemExit) as e:
+      wall.parse_args(argv)
+    assert e.value.code == 2 and message in capsys.readouterr().err

@@ -197,8 +197,10 @@ def replace(root, changes):
         own[f.name] = rebuild(child, sub)
     if not own:
       return obj
+    # A settings class may know what a change implies (wall.Settings: a derived count).
+    change = getattr(obj, 'replace', None) or (lambda **c: dataclasses.replace(obj, **c))
     try:
-      return dataclasses.replace(obj, **own)
+      return change(**own)
     except TypeError as e:
       raise ValueError(str(e)) from None
   return rebuild(root, ())

@@ -162,8 +162,7 @@ class Settings:
     layout_lib.check_choice('felt_walls', self.felt_walls, layout_lib.FELT_WALLS)
     derived = self.n_red is None and self.wall_length is not None
     if self.n_red is None:
-      n_red = (WALL_RED if self.wall_length is None else 4 * self.wall_length + 4)
-      object.__setattr__(self, 'n_red', n_red)
+      object.__setattr__(self, 'n_red', derived_n_red(self.wall_length))
     if self.n_red < 0:
       raise ValueError(f'n_red must be >= 0, got {self.n_red}')
     if self.n_unused_goals < 0:
@@ -189,6 +188,19 @@ class Settings:
         raise
       raise ValueError(f'wall_length {self.wall_length} brings {self.n_red} red discs (4 '
                        f'per wall disc + 4; set n_red to choose): {e}') from None
+
+
+  def replace(self, **changes):
+    """These settings with `changes`; a red-disc count that was derived from the wall's
+    length (not given) is derived again from the new length."""
+    if 'n_red' not in changes and self.n_red == derived_n_red(self.wall_length):
+      changes['n_red'] = None
+    return dataclasses.replace(self, **changes)
+
+
+def derived_n_red(wall_length):
+  """The red discs of a wall of `wall_length` discs (None: complete) when not given."""
+  return WALL_RED if wall_length is None else 4 * wall_length + 4
 
 
 def layout_settings(settings):

@@ -288,11 +288,11 @@ def test_the_retired_flags_still_read_as_their_fields(capsys):
 
 
 def test_every_study_run_keeps_its_run_id():
-  """A study's run_id is a hash of the same values as before presets (these three are
+  """A study's run_id is a hash of the same values as before presets (these two are
   the ids of today's files, so results.csv rows of the same values are found again)."""
   ids = [study.load(os.path.join(ROOT, 'tasks/studies', f)).jobs[0].run_id
-         for f in ('closest.toml', 'friction.toml', 'teacher.toml')]
-  assert ids[:2] == ['98bde1fca74e27d3', 'a8a8a96fb20703d2']
+         for f in ('closest.toml', 'friction.toml')]
+  assert ids == ['98bde1fca74e27d3', 'a8a8a96fb20703d2']
   # A length given, the red discs not: derived from the length, as before.
   assert study.load(os.path.join(ROOT, 'tasks/studies/friction.toml')).jobs[0].settings(
       ).n_red == experiment.derived_n_red(5)

@@ -1,6 +1,8 @@
 """The experiments: the paper's protocol run in the physical world, and what they record.
 
 * `wall`: section 5's wall, cases A, B and C, one `Run` at a time (`Settings`);
+* `presets`: the named variants of the model and ``--set FIELD=VALUE`` over one settings
+  tree (the wall's `Settings`, held by the survival experiments' own);
 * `protocol`: the experimenter's phase machine of cases B and C;
 * `observers`, `records`: what a run records while it happens, and its record;
 * `exhaustion`: when a run can build no more;

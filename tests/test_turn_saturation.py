@@ -10,8 +10,10 @@ from world_scenes import small_layout
 
 def _turn_between_two_near_discs(make_scene, saturation, steps=10):
   """Degrees a teacher approaching red turns in `steps` steps with a red disc close on
-  each side: 20 degrees to its left and 50 to its right."""
-  stage = make_scene(small_layout(n_red=2))
+  each side: 20 degrees to its left and 50 to its right. Each half reads its own disc
+  (closest 'each-half', with the uncentred noise it was measured with), so both turns
+  are driven; in the whole field one disc of the two is read."""
+  stage = make_scene(small_layout(n_red=2, closest='each-half'))
   stage.park_all()
   stage.place_agent(0, 0.0, 0.0, 0.0)
   left, right = np.flatnonzero(stage.world.objects.of_kind('material'))[:2]
@@ -23,7 +25,7 @@ def _turn_between_two_near_discs(make_scene, saturation, steps=10):
                                np.random.default_rng(0), index=0,
                                params=brain.agent.Params(
                                    noise=brain.agent.TEACHER_NOISE, exploration='turns',
-                                   turn_saturation=saturation))
+                                   noise_centred=False, turn_saturation=saturation))
   start = stage.world.headings(stage.physics)[0]
   for _ in range(steps):
     stage.step(teacher.act(stage.obs()))

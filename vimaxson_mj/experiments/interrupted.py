@@ -8,7 +8,7 @@ Protocol (model choices, README "Survival"):
 
 * **Scene**: case B of the survival wall (`experiment.Settings(drives=...)`: the drives
   on, a teacher with `teacher.SURVIVAL_NEEDS`), by default on the small arena with 10 red
-  discs and its 3 food and 3 water discs in ``supply_region``, a band along the north
+  discs (``WALL``: the model otherwise) and its 3 food and 3 water discs in ``supply_region``, a band along the north
   wall beyond the green end (the survival wall scatters them over the arena), so that a
   hungry learner has to leave the teacher, who works between the red discs in the south
   and the brown end. The teacher starts at the task's drives (0.2, 0.2, 0); the learner
@@ -34,7 +34,8 @@ gave them; the passes it watched (the teacher's drops while it observed); whethe
 the sequence out of order (it learned an event that comes before, in Figure 7's order,
 an event it had learned already); how often it left the teacher; the steps until it
 ended observation; time to build the wall (``max_steps`` 12000 at most); its meals and
-starvations. `experiment.Run` does the rest (the `protocol` with ``learner_decides``).
+starvations. `experiment.Run` does the rest (the `protocol` with ``learner_decides``),
+built by the `Interrupted` construction.
 """
 
 import dataclasses
@@ -58,36 +59,40 @@ SUPPLY_REGION = (-1.1, 0.65, 1.1, 1.1)
 SEQUENCE_ORDER = tuple(inter for _, _, inter, _ in experiment.FIGURE7)
 
 
+#: The wall run's own defaults in this experiment (the model otherwise): the small arena
+#: with 10 red discs, 12000 steps at most.
+WALL = experiment.Settings(arena='small', n_red=10, max_steps=12000)
+
+
 @dataclasses.dataclass(frozen=True)
 class Settings:
-  """Everything an interrupted run depends on besides its seed."""
+  """Everything an interrupted run depends on besides its seed: the wall run's
+  `experiment.Settings` (``wall``: its model, arena and length; drives and oracle are this
+  experiment's) and what makes the demonstration interrupted."""
 
-  arena: str = 'small'
-  n_red: int = 10
+  wall: experiment.Settings = WALL
   #: Where food and water lie (x0, y0, x1, y1); None: over the whole arena, as in the
   #: survival wall. Default: a band along the small arena's north wall, beyond the green
   #: end, away from the red discs and the brown end where the teacher works.
   supply_region: Optional[tuple] = SUPPLY_REGION
   n_food: int = 3
   n_water: int = 3
-  max_steps: int = 12000
   learner_hunger: float = 0.58
   hunger_rate: float = drives_lib.DriveParams.hunger_rate
   thirst_rate: float = drives_lib.DriveParams.thirst_rate
   forager: bool = True
-  #: The learning, vision and exploration of the wall run (experiment.Settings' fields):
-  #: by default the wall experiment's (measured against the earlier
-  #: experiment.PREVIOUS_LEARNING and PREVIOUS_VISION_AND_NOISE, README "Survival").
-  bilateral: bool = experiment.Settings.bilateral
-  turn_saturation: str = experiment.Settings.turn_saturation
-  closest: str = experiment.Settings.closest
-  exploration: str = experiment.Settings.exploration
-  noise_centred: bool = experiment.Settings.noise_centred
 
   def __post_init__(self):
+    if not isinstance(self.wall, experiment.Settings):
+      raise ValueError(f'wall must be an experiment.Settings, got {type(self.wall).__name__}')
     if not isinstance(self.forager, (bool, np.bool_)):
       raise ValueError(f'forager must be True or False, got {self.forager!r}')
     self.layout(experiment.scene_layout(self.wall_settings(), 2))   # refuses bad input
+
+  @property
+  def max_steps(self):
+    """The wall run's step budget."""
+    return self.wall.max_steps
 
   def layout(self, wall_layout):
     """`wall_layout` (the survival wall's) with food and water in ``supply_region``."""
@@ -105,9 +110,7 @@ class Settings:
 
   def wall_settings(self):
     """The `experiment.Settings` of the wall run (case B, drives on, no oracle)."""
-    return experiment.Settings(arena=self.arena, n_red=self.n_red,
-                               max_steps=self.max_steps, drives=self.drives(),
-                               **{k: getattr(self, k) for k in experiment.LEARNING_FIELDS})
+    return dataclasses.replace(self.wall, drives=self.drives())
 
 
 def give_foraging(learner):
@@ -165,40 +168,65 @@ class Watch:
             'out_of_order': self.out_of_order, 'learned_order': names}
 
 
-class Run(experiment.Run):
-  """Case B of the survival wall with a hungry learner that judges its own observation."""
+class _Recorded:
+  """An observer of `experiment.Run` around a record whose ``after_step(run)`` it calls
+  (its fields go into the construction's result, not the wall's)."""
 
-  def __init__(self, condition, seed, settings=Settings()):
-    """The wall run of `seed`; the learner judges itself, forages if `condition` says so."""
+  def __init__(self, record):
+    self.record = record
+
+  def after_step(self, run):
+    self.record.after_step(run)
+
+  def fields(self, run):
+    return {}
+
+
+class Interrupted(experiment.WallConstruction):
+  """The survival wall as `experiment.Run` builds it for this experiment: food and water
+  in ``supply_region``, a hungry learner that judges its own observation (and, as a
+  ``forager``, knows where food and water are); records the `Watch` and `survival`."""
+
+  def __init__(self, condition, settings):
+    """The construction of `condition` ('forager' or 'searcher') and `settings`."""
     if condition not in CONDITIONS:
       raise ValueError(f'unknown condition {condition!r}: valid are {list(CONDITIONS)}')
+    super().__init__(settings.wall_settings())
     self.condition, self.interrupted = condition, settings
-    super().__init__('B', seed, settings.wall_settings())
-    learner = self.learner
-    learner.params = dataclasses.replace(learner.params, judges_observation=True)
-    if condition == 'forager':
-      give_foraging(learner)
-    self.protocol = protocol_lib.Demonstration(learner, False, experiment.matches_figure7,
-                                               learner_decides=True)
-    self.watch = Watch()
-    self.survival = survival.Survival(2)
+    self.watch, self.survival = Watch(), survival.Survival(2)
 
-  def scene_layout(self, n_agents):
+  def layout(self, n_agents):
     """The survival wall with food and water in the settings' ``supply_region``."""
-    return self.interrupted.layout(super().scene_layout(n_agents))
+    return self.interrupted.layout(super().layout(n_agents))
 
-  def step(self):
-    """One control step of the wall run, then the watch's and survival's records."""
-    super().step()
-    self.watch.after_step(self)
-    self.survival.after_step(self)
+  def observers(self, run):
+    """The wall's observers, then the watch's and survival's (also ``run.watch`` and
+    ``run.survival``)."""
+    run.watch, run.survival = self.watch, self.survival
+    return super().observers(run) + [_Recorded(self.watch), _Recorded(self.survival)]
 
-  def result(self):
+  def prepare(self, run):
+    """The learner judges itself (no oracle) and forages if the condition says so."""
+    learner = run.learner
+    learner.params = dataclasses.replace(learner.params, judges_observation=True)
+    if self.condition == 'forager':
+      give_foraging(learner)
+    run.protocol = protocol_lib.Demonstration(learner, False, experiment.matches_figure7,
+                                              learner_decides=True)
+
+  def result(self, fields):
     """The run's measurements as a dict (the wall run's, the watch's, the learner's drives)."""
-    r = super().result()
+    r = super().result(fields)
     record = self.survival.fields()
-    return dict(condition=self.condition, seed=self.seed, figure7=r.figure7,
+    return dict(condition=self.condition, seed=r.seed, figure7=r.figure7,
                 figure7_first_pass=r.figure7_first_pass, passes=r.demonstrations,
                 observe_steps=r.observe_steps, steps=r.steps, steps_run=r.steps_run,
                 meals=record['meals'][LEARNER], drinks=record['drinks'][LEARNER],
                 starvations=record['starvations'][LEARNER], **self.watch.fields())
+
+
+def Run(condition, seed, settings=Settings()):  # pylint: disable=invalid-name
+  """Case B of the survival wall with a hungry learner that judges its own observation:
+  the one `experiment.Run`, built by `Interrupted` (composition, not a subclass)."""
+  return experiment.Run('B', seed, settings.wall_settings(),
+                        construction=Interrupted(condition, settings))

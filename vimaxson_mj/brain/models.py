@@ -1,5 +1,6 @@
-"""The two innate Model Networks (paper section 4.2, Figures 5 and 6): one-to-one mappings
-from what the learner senses of the teacher to the learner's own nodes.
+"""The two Model Networks (paper section 4.2, Figures 5 and 6): innate one-to-one mappings
+(or tables learned by `model_learning`) from what the learner senses of the teacher to
+the learner's own nodes.
 
 * Interaction-Model: a seen interaction of the teacher (sensor node ``Seen_Pick_Up``, ...)
   -> the learner's own interaction output node (``Pick_Up``, ...). Its output is the
@@ -26,12 +27,16 @@ from vimaxson_mj.brain import weights as weights_lib
 class InteractionModel:
   """Innate one-to-one map: teacher's seen interactions -> own interaction outputs."""
 
-  def __init__(self, nodes):
-    """Identity weights from ``Seen_<interaction>`` nodes to the interaction outputs."""
+  def __init__(self, nodes, table=None):
+    """Identity weights from ``Seen_<interaction>`` nodes to the interaction outputs, or
+    the given `table` (a learned one, `model_learning`; same rows and columns)."""
     self.nodes = nodes
     rows = tuple(f'Seen_{a}' for a in nodes.interactions)
-    self.table = weights_lib.WeightTable(rows, nodes.interactions, np.eye(len(rows)),
+    weights = np.eye(len(rows)) if table is None else _checked(table, rows,
+                                                               nodes.interactions)
+    self.table = weights_lib.WeightTable(rows, nodes.interactions, weights,
                                          'Interaction-Model')
+    self.innate = table is None
 
   def forward(self, actor_events):
     """Interaction output vector A from one actor's events array (I, T)."""
@@ -50,14 +55,19 @@ class InteractionModel:
 class DetectionModel:
   """Innate one-to-one map: Teacher Detection Nodes -> own detection nodes."""
 
-  def __init__(self, nodes):
-    """Identity weights from ``Teacher_<node>`` to every detection node."""
+  def __init__(self, nodes, table=None):
+    """Identity weights from ``Teacher_<node>`` to every detection node, or the given
+    `table` (a learned one, `model_learning`): a Teacher node with no connection maps to
+    the unknown state (the learner has no model of it), as an unseen teacher does."""
     self.nodes = nodes
     self.teacher_detection = detection_lib.Detection(nodes)
     rows = tuple(f'Teacher_{d}' for d in nodes.detection)
-    self.table = weights_lib.WeightTable(rows, nodes.detection, np.eye(len(rows)),
-                                         'Detection-Model')
-    self._map = np.argmax(self.table.weights, axis=1)
+    weights = np.eye(len(rows)) if table is None else _checked(table, rows,
+                                                               nodes.detection)
+    self.table = weights_lib.WeightTable(rows, nodes.detection, weights, 'Detection-Model')
+    self.innate = table is None
+    w = self.table.weights
+    self._map = np.where(w.max(axis=1) > 0, np.argmax(w, axis=1), sequence_lib.UNKNOWN)
 
   def forward(self, touching, holding, carry_bump, visible):
     """Learner detection index for the teacher's tactile rows (UNKNOWN when not visible)."""
@@ -72,3 +82,13 @@ class DetectionModel:
   def describe(self):
     """Text listing of the innate connections."""
     return self.table.describe()
+
+
+def _checked(table, rows, cols):
+  """The weights of WeightTable `table` after checking its rows and columns are `rows`
+  and `cols` (a table learned for another vocabulary is refused, naming the difference)."""
+  if tuple(table.rows) != tuple(rows) or tuple(table.cols) != tuple(cols):
+    extra = sorted(set(table.rows) ^ set(rows)) + sorted(set(table.cols) ^ set(cols))
+    raise ValueError(f'{table.name}: the table\'s nodes differ from this agent\'s '
+                     f'({extra or "same nodes, another order"})')
+  return table.weights

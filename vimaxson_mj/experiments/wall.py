@@ -394,13 +394,16 @@ class Run:
   run measures is recorded by `observers` watching it (``run.observers``).
   """
 
-  def __init__(self, case, seed, settings=Settings(), construction=None, teacher=None):
+  def __init__(self, case, seed, settings=Settings(), construction=None, teacher=None,
+               learner_setup=None):
     """Builds the scene and brains for `case` ('A', 'B' or 'C') from `seed`.
 
     `construction` is what is built and by which sequence (default: the wall of
     `settings`, `WallConstruction`; `imitation.Construction` for a sequence file).
     `teacher(rng)`, if given, makes the teacher's brain instead of the hand-set one of
     the construction's sequence (`generations`: a learner of an earlier generation).
+    `learner_setup(learner)`, if given, changes the learner's brain before the episode
+    (`learned_networks`: its learned Model Networks).
     """
     if case not in CASES:
       raise ValueError(f'unknown case {case!r}: valid cases are {list(CASES)}')
@@ -427,6 +430,8 @@ class Run:
                                                             value_gated=settings.value_gated),
                                         n_unused=settings.n_unused_goals, mode='observe',
                                         conjunctive=settings.conjunctive != 'none')
+      if learner_setup is not None:
+        learner_setup(self.learner)
     self.timestep = self.env.reset()
     self.step_count = 0
     self.finished_at = None

@@ -1,0 +1,291 @@
+"""Learned Model Networks (and a learned Detection Network) before the wall, both ways.
+
+The situation (docs/learned-networks.md): a *mirror rig*. Before any demonstration the
+learner and a partner stand face to face in a scene of their own, each before the same
+small set of discs (a movable red disc 0.3 m ahead, a fixed brown and a fixed green
+marker beyond it), the partner's scene the learner's turned half a circle about the
+point between them. The learner babbles (`brain.babble`); the partner mirrors it: on
+each control step it performs the learner's action of that step (its motion and its
+interactions), so in its own copy of the scene it goes through the same states. The
+scene is set again every ``trial_steps`` steps (agents and discs back in place, colours
+restored) for ``phase_steps`` steps in all. The learner's `brain.model_learning` rule
+builds its Model Networks from what it senses; `install` puts them into a wall learner.
+
+The partner is another agent than the wall's teacher (a mirror, in a scene of its own):
+every learned result here is a learner whose networks come from a partner other than
+its teacher. Variants of the partner (robustness): ``partner_palette='other'`` colours
+its scene and its colourings with another palette (red -> blue, brown -> yellow, green
+-> red, blue -> brown, yellow -> green); ``partner_never`` names interactions it never
+mirrors; ``partner_view='hidden'`` places it behind the learner, out of view (blinding).
+
+`Settings` holds the choice of Model Networks (``model_networks``: 'innate', the paper's
+one-to-one tables, or 'learned') and the phase's parameters, validated before any
+simulation; the wall's own settings stay `wall.Settings`.
+"""
+
+import dataclasses
+from typing import Optional, Tuple
+
+import numpy as np
+
+from vimaxson_mj import brain
+from vimaxson_mj.brain import babble as babble_lib
+from vimaxson_mj.brain import detection_learning
+from vimaxson_mj.brain import model_learning
+from vimaxson_mj.brain import models as models_lib
+from vimaxson_mj.brain import nodes as nodes_lib
+from vimaxson_mj.environments import base_task
+from vimaxson_mj.environments import building
+from vimaxson_mj.environments import suite
+from vimaxson_mj.experiments import wall
+from vimaxson_mj.world import layout as layout_lib
+from vimaxson_mj.world import physics_params as physics_params_lib
+from vimaxson_mj import vocabulary as vocab_lib
+
+MODEL_NETWORKS = ('innate', 'learned')
+PALETTES = ('same', 'other')
+VIEWS = ('in-view', 'hidden')
+#: The partner's palette under ``partner_palette='other'`` (a permutation of the default).
+OTHER_PALETTE = {'red': 'blue', 'brown': 'yellow', 'green': 'red', 'blue': 'brown',
+                 'yellow': 'green'}
+PARTNER, LEARNER = wall.TEACHER, wall.LEARNER
+RIG_HALF_SIZE = 2.0
+#: The learner's scene in its own frame (x to its right, y ahead, metres from its centre).
+RIG_SCENE = (('material', 'red', (0.0, 0.3)), ('marker', 'brown', (-0.1, 0.55)),
+             ('marker', 'green', (0.15, 0.8)))
+#: The partner's default distance (m): across the two scenes in view, back to back hidden.
+DISTANCE = {'in-view': 2.4, 'hidden': 1.0}
+#: The nodes of the wall (Figure 7): the rows of the Model Networks the wall needs.
+WALL_STATES = ('Null', 'Touching_Red', 'Holding_Red', 'Carry_Bump_Brown', 'Holding_Brown',
+               'Carry_Bump_Green', 'Holding_Green')
+WALL_INTERACTIONS = ('Pick_Up', 'Colour_Brown', 'Colour_Green', 'Drop')
+
+
+@dataclasses.dataclass(frozen=True)
+class Settings:
+  """Which Model Networks the wall's learner has, and the phase that learns them."""
+
+  model_networks: str = 'innate'
+  phase_steps: int = 3000
+  trial_steps: int = 100
+  window: int = model_learning.WINDOW
+  threshold: float = model_learning.THRESHOLD
+  partner_palette: str = 'same'
+  partner_never: Tuple[str, ...] = ()
+  partner_view: str = 'in-view'
+  #: Centre to centre, learner to partner (m); both must fit in the rig's arena (None:
+  #: `DISTANCE` of the view).
+  partner_distance: Optional[float] = None
+
+  def __post_init__(self):
+    if self.model_networks not in MODEL_NETWORKS:
+      raise ValueError(f'unknown model_networks {self.model_networks!r}: valid are '
+                       f'{list(MODEL_NETWORKS)}')
+    for name in ('phase_steps', 'trial_steps'):
+      value = getattr(self, name)
+      if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f'{name} must be a whole number of control steps >= 1, got '
+                         f'{value!r}')
+    self.rule()                                      # window, threshold
+    if self.partner_palette not in PALETTES:
+      raise ValueError(f'unknown partner_palette {self.partner_palette!r}: valid are '
+                       f'{list(PALETTES)}')
+    if self.partner_view not in VIEWS:
+      raise ValueError(f'unknown partner_view {self.partner_view!r}: valid are '
+                       f'{list(VIEWS)}')
+    if self.partner_distance is None:
+      object.__setattr__(self, 'partner_distance', DISTANCE[self.partner_view])
+    object.__setattr__(self, 'partner_never', tuple(self.partner_never))
+    known = vocab_lib.Vocabulary(vocab_lib.DEFAULT_PALETTE, 2).interactions
+    for name in self.partner_never:
+      if name not in known:
+        raise ValueError(f'partner_never: unknown interaction {name!r}: valid are '
+                         f'{list(known)}')
+    rig_poses(self)                                  # the partner can be placed
+
+  def rule(self):
+    """The `model_learning.ContingencyRule` of these settings."""
+    return model_learning.ContingencyRule(self.window, self.threshold)
+
+
+def rig_poses(settings):
+  """((x, y, heading) of the learner, of the partner); ValueError when an agent or its
+  scene does not fit in the rig's arena, or the two scenes would overlap.
+
+  In view the two face each other across the centre, their scenes between them; hidden,
+  they stand back to back, each scene ahead of its agent, so neither sees the other.
+  """
+  d = settings.partner_distance
+  if isinstance(d, bool) or not (isinstance(d, (int, float)) and np.isfinite(d) and d > 0):
+    raise ValueError(f'partner_distance must be a finite distance > 0 (m), got {d!r}')
+  inward = settings.partner_view == 'in-view'
+  sign = 1.0 if inward else -1.0
+  learner, partner = (0.0, -sign * d / 2), (0.0, sign * d / 2)
+  reach = RIG_HALF_SIZE - 0.16 - 0.12          # the reach inset and an agent's radius
+  far = max(xy[1] for _, _, xy in RIG_SCENE) + 0.08
+  most = 2 * reach if inward else 2 * (reach - far)
+  least = 2 * (far + 0.12 + 0.05) if inward else 2 * 0.12 + 0.05
+  if not least <= d <= most:
+    raise ValueError(f'partner_distance {d:g} m cannot be placed {settings.partner_view} '
+                     f'in the rig ({2 * RIG_HALF_SIZE:g} m square, scenes {far:.2f} m '
+                     f'deep): allowed {least:.2f} to {most:.2f} m')
+  heading = np.pi / 2 if inward else -np.pi / 2
+  return (learner + (heading,), partner + (heading + np.pi,))
+
+
+def partner_colour(settings, colour):
+  """The colour the partner's scene and colourings use for the learner's `colour`."""
+  return OTHER_PALETTE[colour] if settings.partner_palette == 'other' else colour
+
+
+def rig_layout(settings):
+  """The rig's `layout.Layout`: both scenes, the partner's turned half a circle."""
+  (lx, ly, lh), (px, py, _) = rig_poses(settings)
+  turn = 1.0 if lh > 0 else -1.0     # the learner faces +y (in view) or -y (hidden)
+  groups = []
+  for kind, colour, (x, y) in RIG_SCENE:
+    x, y = turn * x, turn * y
+    groups.append(layout_lib.DiscGroup(kind, colour=colour, positions=((lx + x, ly + y),),
+                                       fixed=kind == 'marker'))
+    groups.append(layout_lib.DiscGroup(kind, colour=partner_colour(settings, colour),
+                                       positions=((px - x, py - y),),
+                                       fixed=kind == 'marker'))
+  return layout_lib.Layout(groups=tuple(groups), n_agents=2, arena_half_size=RIG_HALF_SIZE,
+                           agent_region=(1.2, -1.7, 1.7, 1.7))
+
+
+class Rig(base_task.DiscoTechTask):
+  """The mirror rig as a task (no reward: it only stages the phase)."""
+
+  def __init__(self, layout):
+    super().__init__(layout, physics_params_lib.PhysicsParams(), building.WALL_DRIVES,
+                     None)
+
+  def agent_rewards(self, physics):
+    return [np.float64(0.0)] * self.layout.n_agents
+
+
+class Mirror:
+  """The partner: each step, the learner's action of that step (less what it never does,
+  its colourings in its own palette)."""
+
+  def __init__(self, vocabulary, settings):
+    """Index maps from the learner's action vector to the partner's."""
+    names = vocabulary.actions
+    self._order = np.arange(len(names))
+    for k, name in enumerate(names):
+      if name.startswith('colour_'):
+        self._order[k] = names.index('colour_' + partner_colour(settings, name[7:]))
+    self._never = [names.index(n) for n in settings.partner_never]
+
+  def action(self, learner_action):
+    """The partner's action vector for the learner's `learner_action`."""
+    out = np.zeros_like(learner_action)
+    out[self._order] = learner_action
+    out[self._never] = 0.0
+    return out
+
+
+def model_phase(settings, seed):
+  """Runs the phase of `settings` from `seed`; returns the learner's `babble.Babbler`."""
+  lay = rig_layout(settings)
+  rngs = np.random.SeedSequence([int(seed), 32]).spawn(2)
+  env = suite.Environment(Rig(lay), random_state=int(np.random.default_rng(rngs[0])
+                                                     .integers(2 ** 31)),
+                          time_limit=float('inf'))
+  vocab = lay.vocabulary
+  nodes = nodes_lib.Nodes(vocab)
+  babbler = babble_lib.Babbler(nodes, LEARNER, PARTNER, np.random.default_rng(rngs[1]),
+                               settings.rule())
+  mirror = Mirror(vocab, settings)
+  poses = rig_poses(settings)
+  world, task = env.task.world, env.task
+  n_actions = len(vocab.actions)
+  done = 0
+  while done < settings.phase_steps:
+    env.reset()
+    for agent, pose in ((LEARNER, poses[0]), (PARTNER, poses[1])):
+      world.place_agent(env.physics, agent, *pose)
+    timestep = env.step([np.zeros(n_actions)] * 2)   # senses of the placed scene
+    babbler.models.cut()
+    for _ in range(min(settings.trial_steps, settings.phase_steps - done)):
+      obs = task.per_agent(timestep.observation)
+      act = babbler.act(obs[LEARNER])
+      actions = [None, None]
+      actions[LEARNER], actions[PARTNER] = act, mirror.action(act)
+      timestep = env.step(actions)
+      done += 1
+  return babbler
+
+
+def innate_tables(nodes):
+  """(Interaction-Model, Detection-Model) WeightTables of the innate variant."""
+  return (models_lib.InteractionModel(nodes).table, models_lib.DetectionModel(nodes).table)
+
+
+def compare(learned, innate):
+  """{row: 'right' | 'empty' | 'wrong:<column>'} of a learned table against the innate."""
+  out = {}
+  for k, row in enumerate(learned.rows):
+    cols = [learned.cols[j] for j in np.flatnonzero(learned.weights[k])]
+    want = [innate.cols[j] for j in np.flatnonzero(innate.weights[k])]
+    out[row] = ('right' if cols == want else 'empty' if not cols
+                else 'wrong:' + ','.join(cols))
+  return out
+
+
+def summary(babbler, steps=None):
+  """What a phase learned (its first `steps` steps; default all), ready for JSON: both
+  tables against the innate, per row."""
+  nodes = babbler.nodes
+  inter, det = babbler.models.tables(steps)
+  inter0, det0 = innate_tables(nodes)
+  rows = {**compare(inter, inter0), **compare(det, det0)}
+  wall_rows = ([f'Seen_{a}' for a in WALL_INTERACTIONS]
+               + [f'Teacher_{d}' for d in WALL_STATES])
+  c = babbler.models.contingencies(steps)
+  return {
+      'rows': rows,
+      'wall_rows_right': all(rows[r] == 'right' for r in wall_rows),
+      'no_wrong_row': not any(v.startswith('wrong') for v in rows.values()),
+      'rows_right': sum(v == 'right' for v in rows.values()),
+      'rows_empty': sum(v == 'empty' for v in rows.values()),
+      'rows_wrong': sum(v.startswith('wrong') for v in rows.values()),
+      'seen_steps': int(np.sum(babbler.models.seen[:steps])),
+      'steps': len(babbler.models.seen[:steps]),
+      'onsets': {'partner_states': int(c['detection'][1].sum()),
+                 'partner_events': int(c['interaction'][1].sum())},
+      'interaction_model': [list(r) for r in inter.nonzero()],
+      'detection_model': [list(r) for r in det.nonzero()],
+      'detection': detection_learning.agreement(babbler.tactile[:steps], nodes),
+  }
+
+
+def install(learner, babbler):
+  """Gives `learner` the Model Networks `babbler` learned (the learned variant)."""
+  inter, det = babbler.models.tables()
+  n = learner.networks
+  n.interaction_model = models_lib.InteractionModel(learner.nodes, inter)
+  n.detection_model = models_lib.DetectionModel(learner.nodes, det)
+
+
+def run(case, seed, wall_settings, settings):
+  """One wall run of `case` with the Model Networks of `settings`: (RunResult dict,
+  phase summary or None for the innate variant)."""
+  if settings.model_networks == 'innate' or case == 'A':
+    return wall.Run(case, seed, wall_settings).run().as_dict(), None
+  babbler = model_phase(settings, seed)
+  result = wall.Run(case, seed, wall_settings,
+                    learner_setup=lambda learner: install(learner, babbler)).run()
+  return result.as_dict(), summary(babbler)
+
+
+def run_job(job):
+  """Worker: `run(*job)`."""
+  return run(*job)
+
+
+def phase_job(job):
+  """Worker: (settings, seed) -> the phase's summary alone (no wall run)."""
+  settings, seed = job
+  return summary(model_phase(settings, seed))

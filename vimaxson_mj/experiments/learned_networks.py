@@ -289,3 +289,44 @@ def phase_job(job):
   """Worker: (settings, seed) -> the phase's summary alone (no wall run)."""
   settings, seed = job
   return summary(model_phase(settings, seed))
+
+
+#: Phase lengths (control steps) of the phase-length experiment: one phase of the
+#: longest, its tables read after each (a shorter phase is that phase's first steps).
+PHASE_LENGTHS = (250, 500, 1000, 1500, 2000, 3000, 4000, 6000)
+#: The robustness variants: name -> the Settings fields that differ from the default.
+VARIANTS = {
+    'default': {},
+    'short phase': dict(phase_steps=500),
+    'other palette': dict(partner_palette='other'),
+    'never colours green': dict(partner_never=('colour_green',)),
+    'never drops': dict(partner_never=('drop',)),
+    'hidden partner': dict(partner_view='hidden'),
+}
+
+
+def phase_lengths_job(job):
+  """Worker: (settings, seed, lengths) -> {length: summary} of one phase read at each."""
+  settings, seed, lengths = job
+  babbler = model_phase(dataclasses.replace(settings, phase_steps=max(lengths)), seed)
+  return {int(n): summary(babbler, n) for n in lengths}
+
+
+def first_pass(seed, wall_settings, babbler=None):
+  """Case B until the learner's observation of one pass ends: {figure7_first_pass,
+  networks, observe_steps}; the learner has `babbler`'s Model Networks (None: innate)."""
+  setup = None if babbler is None else (lambda learner: install(learner, babbler))
+  run = wall.Run('B', seed, wall_settings, learner_setup=setup)
+  while run.observe_steps is None and run.step_count < wall_settings.max_steps:
+    run.step()
+  return {'figure7_first_pass': run.protocol.figure7_first_pass,
+          'networks': run.networks_text, 'observe_steps': run.observe_steps}
+
+
+def variant_job(job):
+  """Worker: (variant name, settings, seed, wall settings) -> the phase's summary and
+  the first pass a learner with its networks sees (case B)."""
+  name, settings, seed, wall_settings = job
+  babbler = model_phase(settings, seed)
+  return {'variant': name, 'seed': seed, 'phase': summary(babbler),
+          'first_pass': first_pass(seed, wall_settings, babbler)}

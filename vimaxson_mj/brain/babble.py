@@ -3,8 +3,9 @@
 Model choice (the paper has no such phase): before any demonstration the learner creeps
 forward at ``FORWARD`` (half a unit a step) with a random turn of up to ``TURN`` (2 degrees)
 each way every step, and now and then (probability ``P_BOUT`` a step) turns on the spot
-at 4 degrees a step for a bout of ``BOUT`` steps (one side drawn at random), which takes
-it off what it touches; it tries one interaction drawn uniformly from all of its
+at 4 degrees a step for a bout of ``BOUT`` steps (20-72 degrees), to the left and the
+right in turn, which takes it off what it touches while it keeps roughly the way it
+faced (a partner behind it stays behind it); it tries one interaction drawn uniformly from all of its
 interaction outputs with probability ``P_TOUCH`` on a step on which it feels anything
 (touching, holding, carry-bump) and ``P_IDLE`` otherwise, so that its own detection state
 and events change by its own doing. Meanwhile it logs what it senses for
@@ -24,7 +25,7 @@ TURN = 0.5
 P_TOUCH = 0.2
 P_IDLE = 0.02
 P_BOUT = 0.01
-BOUT = (10, 40)
+BOUT = (5, 18)
 
 
 class Babbler:
@@ -39,7 +40,7 @@ class Babbler:
     self.tactile = []          # own (touching, holding, carry_bump) > 0.5 per step
     self._motion = np.zeros(3)
     self._inter = np.zeros(len(nodes.interactions))
-    self._bout, self._side = 0, 0
+    self._bout, self._side = 0, int(rng.integers(2))
 
   def act(self, observation):
     """Logs this step's senses and returns the babbling action vector."""
@@ -56,7 +57,7 @@ class Babbler:
     m[2] = FORWARD
     if self._bout == 0 and self.rng.random() < P_BOUT:
       self._bout = int(self.rng.integers(BOUT[0], BOUT[1] + 1))
-      self._side = int(self.rng.integers(2))
+      self._side = 1 - self._side
     if self._bout > 0:
       self._bout -= 1
       m[:] = 0.0

@@ -108,4 +108,4 @@ def agreement(experience, nodes):
       departs[f'{nodes.detection[b]} -> {nodes.detection[a]}'] += 1
   return {'steps': dict(steps), 'same': dict(same), 'departs': dict(departs),
           'order': [name for name, _ in learned.order()],
-          'innate_order': learned.order() and [k for k in reversed(nodes_lib.DETECTION_KINDS)]}
+          'innate_order': list(reversed(nodes_lib.DETECTION_KINDS))}

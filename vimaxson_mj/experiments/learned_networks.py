@@ -129,8 +129,8 @@ def rig_poses(settings):
     raise ValueError(f'partner_distance {d:g} m cannot be placed {settings.partner_view} '
                      f'in the rig ({2 * RIG_HALF_SIZE:g} m square, scenes {far:.2f} m '
                      f'deep): allowed {least:.2f} to {most:.2f} m')
-  heading = np.pi / 2 if inward else -np.pi / 2
-  return (learner + (heading,), partner + (heading + np.pi,))
+  # The learner faces +y: toward the partner in view, away from it when hidden.
+  return (learner + (np.pi / 2,), partner + (-np.pi / 2,))
 
 
 def partner_colour(settings, colour):
@@ -140,11 +140,9 @@ def partner_colour(settings, colour):
 
 def rig_layout(settings):
   """The rig's `layout.Layout`: both scenes, the partner's turned half a circle."""
-  (lx, ly, lh), (px, py, _) = rig_poses(settings)
-  turn = 1.0 if lh > 0 else -1.0     # the learner faces +y (in view) or -y (hidden)
+  (lx, ly, _), (px, py, _) = rig_poses(settings)
   groups = []
   for kind, colour, (x, y) in RIG_SCENE:
-    x, y = turn * x, turn * y
     groups.append(layout_lib.DiscGroup(kind, colour=colour, positions=((lx + x, ly + y),),
                                        fixed=kind == 'marker'))
     groups.append(layout_lib.DiscGroup(kind, colour=partner_colour(settings, colour),

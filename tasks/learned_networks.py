@@ -4,6 +4,7 @@
     python -m tasks.learned_networks phases --runs 10 --json P.json   # tables by phase length
     python -m tasks.learned_networks robustness --runs 10 --json R.json
     python -m tasks.learned_networks report --records results/learned-networks
+    MUJOCO_GL=egl python -m tasks.learned_networks video --out phase.mp4 --phase-steps 600
 
 ``wall`` runs cases B and C with the innate and with learned Model Networks (each learned
 run first runs the mirror rig's phase from its seed); ``phases`` reads one phase per seed
@@ -120,6 +121,11 @@ def build_parser():
   p.add_argument('--variants', default='all',
                  help=f'comma-separated of {list(ln.VARIANTS)} (default all)')
   add_run_flags(p)
+  p = sub.add_parser('video', help='a video of the mirror phase (MUJOCO_GL=egl)')
+  p.add_argument('--out', required=True, metavar='PATH.mp4')
+  p.add_argument('--seed', type=int, default=0)
+  p.add_argument('--frame-every', type=_positive('--frame-every'), default=4)
+  add_phase_flags(p)
   p = sub.add_parser('report', help='figures and tables of the page from the records')
   p.add_argument('--records', default='results/learned-networks',
                  help='folder of wall.json, phases.json, robustness.json')
@@ -143,7 +149,9 @@ def parse_args(argv=None):
   parser = build_parser()
   args = parser.parse_args(argv)
   try:
-    if args.command in ('wall', 'phases'):
+    if args.command == 'video':
+      outputs.check_video_and_json(args.out, None)
+    if args.command in ('wall', 'phases', 'video'):
       args.settings = phase_settings(args)
     if args.command == 'wall':
       args.wall_settings = wall.Settings(arena=args.arena, wall_length=args.wall_length,
@@ -174,13 +182,12 @@ def commit():
   return rev + ('+changes' if dirty else '')
 
 
-def record(argv, experiment, settings, runs):
-  """A record: the command, platform, date, code commit, settings and runs."""
+def record(argv, experiment, settings, runs, started):
+  """A record: the command, platform, date, code commit (`started`: the commit and date
+  taken when the command started), settings and runs."""
   return {'command': 'python -m tasks.learned_networks ' + ' '.join(argv),
-          'experiment': experiment,
-          'date': datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds'),
-          'commit': commit(), 'platform': provenance.platform(),
-          'settings': settings, 'runs': runs}
+          'experiment': experiment, 'date': started[1], 'commit': started[0],
+          'platform': provenance.platform(), 'settings': settings, 'runs': runs}
 
 
 def mapped(fn, jobs, args):
@@ -233,6 +240,22 @@ def robustness_command(args):
           'wall': _asdict(ws)}, runs
 
 
+def video_command(args):
+  """The mirror phase of one seed, drawn every --frame-every steps into --out."""
+  from vimaxson_mj.reporting import video
+  phase = ln.Phase(args.settings, args.seed)
+  recorder = video.Recorder(args.out, args.frame_every, lines=ln.phase_lines)
+  try:
+    phase.step()
+    recorder.watch(ln.PhaseView(phase))
+    phase.run(on_step=lambda p: recorder(ln.PhaseView(p)))
+  except BaseException:
+    recorder.close(keep=False)
+    raise
+  recorder.close()
+  print(f'video written to {args.out} ({recorder.frames} frames)')
+
+
 def _plain(value):
   """`value` with tuples as lists (JSON)."""
   return json.loads(json.dumps(value))
@@ -252,11 +275,15 @@ def main(argv=None):
     for line in report.write(args.records, args.page):
       print(line)
     return None
+  if args.command == 'video':
+    return video_command(args)
   start = time.time()
+  started = (commit(), datetime.datetime.now(datetime.timezone.utc).isoformat(
+      timespec='seconds'))
   command = {'wall': wall_command, 'phases': phases_command,
              'robustness': robustness_command}[args.command]
   settings, runs = command(args)
-  doc = record(argv, args.command, settings, runs)
+  doc = record(argv, args.command, settings, runs, started)
   doc['wall_clock_seconds'] = round(time.time() - start, 1)
   if args.json:
     with outputs.atomic(args.json) as f:

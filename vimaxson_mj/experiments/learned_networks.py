@@ -184,36 +184,112 @@ class Mirror:
     return out
 
 
+class Phase:
+  """One mirror phase: the rig's environment, the babbling learner, the mirror; `step`
+  advances one control step (a video recorder watches between steps, as a wall `Run`)."""
+
+  def __init__(self, settings, seed):
+    """Builds the rig of `settings`, seeded from `seed` (apart from the wall's seeds)."""
+    self.settings, self.seed = settings, seed
+    lay = rig_layout(settings)
+    rngs = np.random.SeedSequence([int(seed), 32]).spawn(2)
+    self.env = suite.Environment(
+        Rig(lay), random_state=int(np.random.default_rng(rngs[0]).integers(2 ** 31)),
+        time_limit=float('inf'))
+    self.world, self.task = self.env.task.world, self.env.task
+    self.vocabulary = lay.vocabulary
+    self.nodes = nodes_lib.Nodes(self.vocabulary)
+    self.babbler = babble_lib.Babbler(self.nodes, LEARNER, PARTNER,
+                                      np.random.default_rng(rngs[1]), settings.rule())
+    self.mirror = Mirror(self.vocabulary, settings)
+    self.poses = rig_poses(settings)
+    self.step_count = 0
+    self.timestep = None
+    self.learner = self.teacher = None       # (a wall Run's names, for the recorder)
+
+  @property
+  def done(self):
+    """Whether the phase's steps are spent."""
+    return self.step_count >= self.settings.phase_steps
+
+  def _set_scene(self):
+    """Agents and discs back in place, colours restored; no onset spans the break."""
+    self.env.reset()
+    for agent, pose in ((LEARNER, self.poses[0]), (PARTNER, self.poses[1])):
+      self.world.place_agent(self.env.physics, agent, *pose)
+    n_actions = len(self.vocabulary.actions)
+    self.timestep = self.env.step([np.zeros(n_actions)] * 2)   # senses of the placed scene
+    self.babbler.models.cut()
+
+  def step(self):
+    """One control step of both agents (the scene set again at each trial's start)."""
+    if self.step_count % self.settings.trial_steps == 0:
+      self._set_scene()
+    obs = self.task.per_agent(self.timestep.observation)
+    act = self.babbler.act(obs[LEARNER])
+    actions = [None, None]
+    actions[LEARNER], actions[PARTNER] = act, self.mirror.action(act)
+    self.timestep = self.env.step(actions)
+    self.step_count += 1
+
+  def run(self, on_step=None):
+    """Steps to the phase's end (`on_step(self)` after each); returns the babbler."""
+    while not self.done:
+      self.step()
+      if on_step is not None:
+        on_step(self)
+    return self.babbler
+
+
+class _Tables:
+  """A learned table as the video's networks panel reads a network (`nonzero`)."""
+
+  def __init__(self, table):
+    self._table = table
+
+  def nonzero(self):
+    return self._table.nonzero()
+
+
+class PhaseView:
+  """A `Phase` in the form `reporting.video.Recorder` watches: its physics, world and
+  step, and (as the learner's networks) the Model Networks learned so far."""
+
+  def __init__(self, phase):
+    self.phase, self.env, self.world = phase, phase.env, phase.world
+    self.step_count, self.done = phase.step_count, phase.done
+    inter, det = phase.babbler.models.tables()
+    self.learner = self.teacher = self
+    self.networks = self
+    self.sequence, self.interaction = _Tables(det), _Tables(inter)
+
+
+def phase_lines(view):
+  """The video's status text of a phase: step, both agents' states, rows learned."""
+  phase = view.phase
+  b, nodes = phase.babbler, phase.nodes
+  own = nodes.detection[b.detection.detect(*_tactile(phase, LEARNER))]
+  seen = 'out of view'
+  obs = phase.task.per_agent(phase.timestep.observation)[LEARNER]
+  if obs['others_visible'][1] > 0.5:       # the learner's row 1 is its partner
+    seen = nodes.detection[b.models.partner_detection.detect(
+        obs['others_touching'][1], obs['others_holding'][1], obs['others_carry_bump'][1])]
+  n_det, n_int = len(view.sequence.nonzero()), len(view.interaction.nonzero())
+  return [f'mirror phase  seed {phase.seed}  step {phase.step_count}',
+          f'learner: {own}   partner seen as: {seen}',
+          f'learned so far: {n_det} Detection-Model, {n_int} Interaction-Model rows',
+          'panel: Detection-Model (top), Interaction-Model']
+
+
+def _tactile(phase, agent):
+  """(touching, holding, carry_bump) of `agent` in the phase's last observation."""
+  obs = phase.task.per_agent(phase.timestep.observation)[agent]
+  return obs['touching'], obs['holding'], obs['carry_bump']
+
+
 def model_phase(settings, seed):
   """Runs the phase of `settings` from `seed`; returns the learner's `babble.Babbler`."""
-  lay = rig_layout(settings)
-  rngs = np.random.SeedSequence([int(seed), 32]).spawn(2)
-  env = suite.Environment(Rig(lay), random_state=int(np.random.default_rng(rngs[0])
-                                                     .integers(2 ** 31)),
-                          time_limit=float('inf'))
-  vocab = lay.vocabulary
-  nodes = nodes_lib.Nodes(vocab)
-  babbler = babble_lib.Babbler(nodes, LEARNER, PARTNER, np.random.default_rng(rngs[1]),
-                               settings.rule())
-  mirror = Mirror(vocab, settings)
-  poses = rig_poses(settings)
-  world, task = env.task.world, env.task
-  n_actions = len(vocab.actions)
-  done = 0
-  while done < settings.phase_steps:
-    env.reset()
-    for agent, pose in ((LEARNER, poses[0]), (PARTNER, poses[1])):
-      world.place_agent(env.physics, agent, *pose)
-    timestep = env.step([np.zeros(n_actions)] * 2)   # senses of the placed scene
-    babbler.models.cut()
-    for _ in range(min(settings.trial_steps, settings.phase_steps - done)):
-      obs = task.per_agent(timestep.observation)
-      act = babbler.act(obs[LEARNER])
-      actions = [None, None]
-      actions[LEARNER], actions[PARTNER] = act, mirror.action(act)
-      timestep = env.step(actions)
-      done += 1
-  return babbler
+  return Phase(settings, seed).run()
 
 
 def innate_tables(nodes):

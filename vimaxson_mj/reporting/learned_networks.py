@@ -192,6 +192,8 @@ def figure_phase_lengths(doc, path):
   ax.plot(lengths, y, color='k', lw=3, label='all wall rows')
   ax.axvline(ln.Settings().phase_steps, color='grey', ls=':', label='default phase')
   ax.set_xscale('log')
+  ax.set_xticks(lengths, [str(n) for n in lengths])
+  ax.minorticks_off()
   ax.set_xlabel('phase length (control steps)')
   ax.set_ylabel(f'fraction of {len(runs)} seeds: learned row = innate')
   ax.set_ylim(-0.03, 1.03)

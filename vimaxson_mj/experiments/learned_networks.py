@@ -13,7 +13,8 @@ builds its Model Networks from what it senses; `install` puts them into a wall l
 
 The partner is another agent than the wall's teacher (a mirror, in a scene of its own):
 every learned result here is a learner whose networks come from a partner other than
-its teacher. Variants of the partner (robustness): ``partner_palette='other'`` colours
+its teacher. ``partner='teacher'`` puts the wall's hand-set teacher in the partner's
+place instead, acting on its own sequence (not mirroring): the contrast. Variants of the partner (robustness): ``partner_palette='other'`` colours
 its scene and its colourings with another palette (red -> blue, brown -> yellow, green
 -> red, blue -> brown, yellow -> green); ``partner_never`` names interactions it never
 mirrors; ``partner_view='hidden'`` places it behind the learner, out of view (blinding).
@@ -43,6 +44,9 @@ from vimaxson_mj.world import physics_params as physics_params_lib
 from vimaxson_mj import vocabulary as vocab_lib
 
 MODEL_NETWORKS = ('innate', 'learned')
+#: Who the partner is: the mirror, or the wall's hand-set teacher acting on its own
+#: sequence in its scene (it does not mirror: the contrast).
+PARTNERS = ('mirror', 'teacher')
 PALETTES = ('same', 'other')
 VIEWS = ('in-view', 'hidden')
 #: The partner's palette under ``partner_palette='other'`` (a permutation of the default).
@@ -70,6 +74,7 @@ class Settings:
   trial_steps: int = 100
   window: int = model_learning.WINDOW
   threshold: float = model_learning.THRESHOLD
+  partner: str = 'mirror'
   partner_palette: str = 'same'
   partner_never: Tuple[str, ...] = ()
   partner_view: str = 'in-view'
@@ -87,6 +92,8 @@ class Settings:
         raise ValueError(f'{name} must be a whole number of control steps >= 1, got '
                          f'{value!r}')
     self.rule()                                      # window, threshold
+    if self.partner not in PARTNERS:
+      raise ValueError(f'unknown partner {self.partner!r}: valid are {list(PARTNERS)}')
     if self.partner_palette not in PALETTES:
       raise ValueError(f'unknown partner_palette {self.partner_palette!r}: valid are '
                        f'{list(PALETTES)}')
@@ -202,6 +209,12 @@ class Phase:
     self.babbler = babble_lib.Babbler(self.nodes, LEARNER, PARTNER,
                                       np.random.default_rng(rngs[1]), settings.rule())
     self.mirror = Mirror(self.vocabulary, settings)
+    self.teacher_brain = None
+    if settings.partner == 'teacher':
+      self.teacher_brain = brain.make_teacher(
+          brain.WALL_SEQUENCE, self.vocabulary, np.random.default_rng(rngs[0]),
+          index=PARTNER, params=wall.agent_params(wall.Settings(),
+                                                  brain.agent.TEACHER_NOISE))
     self.poses = rig_poses(settings)
     self.step_count = 0
     self.timestep = None
@@ -228,7 +241,9 @@ class Phase:
     obs = self.task.per_agent(self.timestep.observation)
     act = self.babbler.act(obs[LEARNER])
     actions = [None, None]
-    actions[LEARNER], actions[PARTNER] = act, self.mirror.action(act)
+    actions[LEARNER] = act
+    actions[PARTNER] = (self.mirror.action(act) if self.teacher_brain is None
+                        else self.teacher_brain.act(obs[PARTNER]))
     self.timestep = self.env.step(actions)
     self.step_count += 1
 
@@ -376,6 +391,7 @@ VARIANTS = {
     'never colours green': dict(partner_never=('colour_green',)),
     'never drops': dict(partner_never=('drop',)),
     'hidden partner': dict(partner_view='hidden'),
+    'teacher as partner': dict(partner='teacher'),
 }
 
 

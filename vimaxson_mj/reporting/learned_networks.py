@@ -151,12 +151,13 @@ def wall_tables(doc):
           + note + '\n\n' + provenance_line(doc)}
 
 
-def robustness_tables(doc):
-  """{block: markdown} of the robustness record."""
+def robustness_tables(docs):
+  """{block: markdown} of the robustness records (their runs pooled by variant)."""
   rows = []
-  names = list(dict.fromkeys(r['variant'] for r in doc['runs']))
+  every = [r for doc in docs for r in doc['runs']]
+  names = list(dict.fromkeys(r['variant'] for r in every))
   for name in names:
-    runs = [r for r in doc['runs'] if r['variant'] == name]
+    runs = [r for r in every if r['variant'] == name]
     n = len(runs)
     failing = {}
     for r in runs:
@@ -172,7 +173,7 @@ def robustness_tables(doc):
   return {'robustness': table(['variant', 'wall rows = innate', 'wrong rows (mean)',
                                'Figure 7 after one pass (case B)',
                                'wall rows not innate (seeds)'], rows)
-          + '\n\n' + provenance_line(doc)}
+          + ''.join('\n\n' + provenance_line(doc) for doc in docs)}
 
 
 def figure_phase_lengths(doc, path):
@@ -214,10 +215,12 @@ def write(folder, page):
     os.makedirs(figures, exist_ok=True)
     figure_phase_lengths(phases, os.path.join(figures, 'phase-length.png'))
     done.append(f'figure {figures}/phase-length.png')
-  for name, fn in (('wall', wall_tables), ('robustness', robustness_tables)):
-    doc = load(folder, name)
-    if doc:
-      blocks.update(fn(doc))
+  wall_doc = load(folder, 'wall')
+  if wall_doc:
+    blocks.update(wall_tables(wall_doc))
+  docs = [d for d in (load(folder, 'robustness'), load(folder, 'robustness-teacher')) if d]
+  if docs:
+    blocks.update(robustness_tables(docs))
   with open(page) as f:
     text = f.read()
 

@@ -167,10 +167,15 @@ def robustness_tables(docs):
     worst = ', '.join(f'`{k}` {v}' for k, v in sorted(failing.items(), key=lambda kv: -kv[1])
                       [:4]) or 'none'
     rows.append((name, wilson(sum(r['phase']['wall_rows_right'] for r in runs), n),
+                 f'{np.mean([r["phase"]["rows_right"] for r in runs]):.1f}',
+                 f'{np.mean([r["phase"]["rows_empty"] for r in runs]):.1f}',
                  f'{np.mean([r["phase"]["rows_wrong"] for r in runs]):.1f}',
+                 f'{np.mean([r["phase"]["seen_steps"] / r["phase"]["steps"] for r in runs]):.2f}',
                  wilson(sum(bool(r['first_pass']['figure7_first_pass']) for r in runs), n),
                  worst))
-  return {'robustness': table(['variant', 'wall rows = innate', 'wrong rows (mean)',
+  return {'robustness': table(['variant', 'wall rows = innate', 'rows = innate (mean)',
+                               'empty rows (mean)', 'wrong rows (mean)',
+                               'partner in view (fraction of steps)',
                                'Figure 7 after one pass (case B)',
                                'wall rows not innate (seeds)'], rows)
           + ''.join('\n\n' + provenance_line(doc) for doc in docs)}

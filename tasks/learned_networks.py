@@ -19,6 +19,7 @@ import dataclasses
 import datetime
 import json
 import os
+import shlex
 import subprocess
 import sys
 import time
@@ -185,7 +186,7 @@ def commit():
 def record(argv, experiment, settings, runs, started):
   """A record: the command, platform, date, code commit (`started`: the commit and date
   taken when the command started), settings and runs."""
-  return {'command': 'python -m tasks.learned_networks ' + ' '.join(argv),
+  return {'command': shlex.join(['python', '-m', 'tasks.learned_networks'] + argv),
           'experiment': experiment, 'date': started[1], 'commit': started[0],
           'platform': provenance.platform(), 'settings': settings, 'runs': runs}
 

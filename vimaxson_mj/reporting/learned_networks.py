@@ -41,15 +41,15 @@ def wilson(k, n):
   return f'{k}/{n} [{ci.low:.2f}, {ci.high:.2f}]'
 
 
-def mean_ci(values):
+def mean_ci(values, digits=1):
   """'mean [low, high]' of the finite values (Student's t), '-' when there are none."""
   x = [v for v in values if v is not None]
   if not x:
     return '-'
   if len(x) == 1:
-    return f'{x[0]:.1f} (n=1)'
+    return f'{x[0]:.{digits}f} (n=1)'
   m, lo, hi = stats.mean_ci(x)
-  return f'{m:.1f} [{lo:.1f}, {hi:.1f}] (n={len(x)})'
+  return f'{m:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}] (n={len(x)})'
 
 
 def provenance_line(doc):
@@ -134,7 +134,7 @@ def wall_tables(doc):
                    wilson(sum(r['steps'] is not None for r in runs), n),
                    wilson(sum(bool(r['complete']) for r in runs), n),
                    mean_ci([r['steps'] for r in runs]),
-                   mean_ci([r['straightness'] for r in runs])))
+                   mean_ci([r['straightness'] for r in runs], 2)))
   same = [(r['case'], r['seed']) for r in doc['runs'] if r['model_networks'] == 'learned'
           and r['phase']['wall_rows_right']]
   twins = 0

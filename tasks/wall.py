@@ -7,8 +7,11 @@ A run is one episode of a case (A: teacher alone; B: learner observes one pass, 
 teacher and learner build; C: learner observes one pass, then builds alone); its time to
 build is the control steps from the episode's start until the wall is complete. Runs of
 several seeds go to worker processes; the rendered runs (the first seed of each case)
-run in this process and are written to one video. Ctrl-C stops at once and writes the
-runs finished so far to --json, marked incomplete (exit status 130).
+run in this process and are written to one video. Ctrl-C (or SIGTERM) stops at once
+and writes the runs finished so far to --json, marked incomplete (exit status 130, or
+143 for SIGTERM); a second signal while they are written is ignored. A run that fails
+(or runs past --time-limit) is an error row in --json (``errors``: its case, seed and
+error) and the others go on; the exit status is then 1.
 """
 
 import argparse
@@ -19,7 +22,9 @@ import time
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
+from vimaxson_mj.infra import command
 from vimaxson_mj.infra import executor
+from vimaxson_mj.infra import interrupts
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.infra import outputs
@@ -85,8 +90,13 @@ def add_untaught_flag(p):
                       '(default %(default)s)')
 
 
-def _positive(name, minimum=1):
-  """An argparse type for integers >= `minimum`."""
+#: The most runs per case (or chain) a command takes: seeds are listed up front, and a
+#: batch this large already takes days.
+MAX_RUNS = 100_000
+
+
+def _positive(name, minimum=1, maximum=None):
+  """An argparse type for integers >= `minimum` (and <= `maximum`, unless None)."""
   def parse(text):
     try:
       value = int(text)
@@ -94,6 +104,8 @@ def _positive(name, minimum=1):
       raise argparse.ArgumentTypeError(f'{name} must be an integer, got {text!r}') from None
     if value < minimum:
       raise argparse.ArgumentTypeError(f'{name} must be >= {minimum}, got {value}')
+    if maximum is not None and value > maximum:
+      raise argparse.ArgumentTypeError(f'{name} must be <= {maximum}, got {value}')
     return value
   return parse
 
@@ -106,7 +118,7 @@ def build_parser():
                  help='A: teacher alone; B: teacher and learner; C: learner alone after '
                       'observing; all: A, B and C (default: B)')
   p.add_argument('--seed', type=_positive('--seed', 0), default=0, help='first seed')
-  p.add_argument('--runs', type=_positive('--runs'), default=1,
+  p.add_argument('--runs', type=_positive('--runs', maximum=MAX_RUNS), default=1,
                  help='runs per case, seeds seed..seed+runs-1 (default 1)')
   p.add_argument('--max-steps', type=_positive('--max-steps'),
                  default=experiment.Settings.max_steps,
@@ -179,6 +191,7 @@ def add_run_flags(parser, json_help):
                       default=os.cpu_count() or 1,
                       help='worker processes for independent runs (default: the cores)')
   parser.add_argument('--quiet', action='store_true', help='no progress bar')
+  executor.add_time_limit_flag(parser)
 
 
 def parse_args(argv=None):
@@ -224,11 +237,13 @@ def run_all(args, progress):
   """Every (case, seed) run; rendered ones here, the rest in workers.
 
   Returns ({case: [result dict per seed]}, {(case, seed): Figure 7 networks record},
-  interrupted): after Ctrl-C the runs not finished are None and `interrupted` is true.
+  interrupted, failures): after Ctrl-C the runs not finished are None and `interrupted`
+  is true; a run that failed is None too, and in `failures` ([case, seed,
+  executor.Failure], in the order they failed).
   """
   settings = args.settings
   results = {c: [None] * len(args.seeds) for c in args.cases}
-  records = {}
+  records, failures = {}, []
   rendered = [(c, args.seeds[0]) for c in args.cases] if args.render else []
   remote = [(c, s, settings) for c in args.cases for s in args.seeds
             if (c, s) not in rendered]
@@ -236,41 +251,77 @@ def run_all(args, progress):
 
   def record(case, seed, outcome):
     nonlocal unfinished
-    result, records[case, seed] = outcome
-    results[case][args.seeds.index(seed)] = result
-    unfinished += result['steps'] is None
-    if unfinished:
-      progress.set_postfix_str(f'{unfinished} not finished', refresh=False)
+    if isinstance(outcome, executor.Failure):
+      failures.append([case, seed, outcome])
+    else:
+      result, records[case, seed] = outcome
+      results[case][args.seeds.index(seed)] = result
+      unfinished += result['steps'] is None
+    notes = [f'{n} {what}' for n, what in ((unfinished, 'not finished'),
+                                           (len(failures), 'failed')) if n]
+    if notes:
+      progress.set_postfix_str(', '.join(notes), refresh=False)
     progress.update()
 
   try:
     with executor.mapped(run_job, remote, min(args.workers, len(remote)), args.scheduler,
+                         on_error=executor.failure,
                          key=lambda job: f'wall-{job[0]}-{job[1]}',
-                         scheduler_timeout=args.scheduler_timeout) as finished:
+                         scheduler_timeout=args.scheduler_timeout,
+                         time_limit=args.time_limit) as finished:
       if rendered:
-        render_runs(args, rendered, record)
+        render_video(args, rendered, record)
       for (case, seed, _), outcome in finished:
         record(case, seed, outcome)
   except KeyboardInterrupt:
-    return results, records, True
-  return results, records, False
+    return results, records, True, failures
+  return results, records, False, failures
 
 
 def render_runs(args, rendered, record):
   """The `rendered` (case, seed) runs, here, into the video (which replaces the file at
-  --render only once complete); `record(case, seed, outcome)` takes each."""
+  --render only once complete and verified); `record(case, seed, outcome)` takes each
+  (a run that fails: an executor.Failure, the video going on to the next)."""
   from vimaxson_mj.reporting import video
   recorder = video.Recorder(args.render, args.frame_every)
   try:
     for case, seed in rendered:
-      run = experiment.Run(case, seed, args.settings)
-      recorder.watch(run)
-      record(case, seed, (run.run(on_step=recorder).as_dict(),
-                          run.figure7_networks.record))
+      try:
+        run = experiment.Run(case, seed, args.settings)
+        recorder.watch(run)
+        outcome = (run.run(on_step=recorder).as_dict(), run.figure7_networks.record)
+      except Exception as e:  # noqa: BLE001 - a failed run is an error row
+        if isinstance(e, outputs.OutputError) or recorder.failed():
+          raise
+        outcome = executor.Failure(f'{type(e).__name__}: {e}')
+      record(case, seed, outcome)
   except BaseException:
     recorder.close(keep=False)
     raise
   recorder.close()
+
+
+def render_video(args, rendered, render_runs_here, render=None):
+  """`render(args, rendered, record)` (default `render_runs`), a video that cannot be
+  written noted in ``args.video_error`` (one line) so the other runs go on and are kept."""
+  args.video_error = None
+  try:
+    (render or render_runs)(args, rendered, render_runs_here)
+  except outputs.OutputError as e:
+    args.video_error = str(e)
+
+
+def error_rows(failures):
+  """The record's ``errors``: one row per failed run (its case, seed, error)."""
+  return [{'case': case, 'seed': seed, 'error': f.error, 'timed_out': f.timed_out}
+          for case, seed, f in failures]
+
+
+def report_failures(failures, say):
+  """One line per failed run on `say`."""
+  for case, seed, f in failures:
+    print(f'case {case} seed {seed}: {"timed out" if f.timed_out else "failed"}: '
+          f'{f.error}', file=say)
 
 
 def finished_only(results):
@@ -286,62 +337,97 @@ def write_json(path, doc):
     f.write('\n')
 
 
-def interrupted(args, results, start):
-  """After Ctrl-C: the finished runs to --json, marked incomplete; one line on stderr."""
+def interrupted(args, results, start, failures=()):
+  """After Ctrl-C or SIGTERM: the finished runs to --json, marked incomplete (an earlier
+  file is not replaced when none finished); one line on stderr. Returns the exit status."""
   planned = len(args.cases) * len(args.seeds)
   kept = finished_only(results)
   done = sum(len(runs) for runs in kept.values())
   where = 'nothing written (no --json)'
-  if args.json:
+  if args.json and args.json != outputs.STDOUT and not done and os.path.exists(args.json):
+    where = f'nothing finished, so {args.json} is left as it was'
+  elif args.json:
     doc, _ = wall_report.summarize(kept, args.seeds, args.settings)
     doc['incomplete'] = {
         'runs_finished': done, 'runs_planned': planned,
         'missing': [[c, s] for c, runs in results.items()
                     for s, r in zip(args.seeds, runs) if r is None]}
+    if failures:
+      doc['errors'] = error_rows(failures)
     doc['wall_clock_seconds'] = round(time.time() - start, 1)
     write_json(args.json, doc)
     where = (f'kept in {"standard output" if args.json == outputs.STDOUT else args.json}'
              ' (marked incomplete)')
   video = '; no video written' if args.render else ''
-  sys.stderr.write(f'interrupted: {done} of {planned} runs finished, {where}; '
-                   f'{planned - done} dropped{video}\n')
-  return 130
+  failed = f', {len(failures)} failed' if failures else ''
+  name = signal_name()
+  sys.stderr.write(f'{name}: {done} of {planned} runs finished{failed}, {where}; '
+                   f'{planned - done - len(failures)} dropped{video}\n')
+  return interrupts.status()
+
+
+def signal_name():
+  """How the stop is named on stderr: 'interrupted' (SIGINT) or 'terminated' (SIGTERM)."""
+  import signal
+  return 'terminated' if interrupts.received() == signal.SIGTERM else 'interrupted'
 
 
 def say_done(args, start, say):
-  """The last lines of a command: where the video went, and how long it all took."""
-  if args.render:
+  """The last lines of a command: where the video went (or why it was not written), and
+  how long it all took."""
+  error = getattr(args, 'video_error', None)
+  if error:
+    print(f'error: {error}', file=sys.stderr)
+  elif args.render:
     print(f'video written to {args.render}', file=say)
   print(f'done in {time.time() - start:.1f} s', file=say)
 
 
 def main(argv=None):
-  """Runs the experiment and writes what the flags ask for."""
+  """Runs the experiment and writes what the flags ask for (`command.ending`: signals,
+  output failures)."""
+  with command.ending():
+    return _main(argv)
+
+
+def _main(argv):
+  """main() within `command.ending`."""
   args = parse_args(argv)
   say = sys.stderr if args.json == outputs.STDOUT else sys.stdout
   start = time.time()
   progress = executor.progress(len(args.cases) * len(args.seeds), args.quiet)
   try:
-    results, records, stopped = run_all(args, progress)
+    results, records, stopped, failures = run_all(args, progress)
   except executor.SchedulerError as e:
     progress.close()
     sys.exit(f'error: {e}')
   progress.close()
-  if stopped:
-    sys.exit(interrupted(args, results, start))
-  doc, traces = wall_report.summarize(results, args.seeds, args.settings)
-  doc['wall_clock_seconds'] = round(time.time() - start, 1)
-  print(wall_report.table(doc), file=say)
-  for line in wall_report.unfinished_lines(doc, args.max_steps, args.wall_length):
-    print(line, file=say)
-  if args.json:
-    write_json(args.json, doc)
-  if args.out:
-    summary = wall_report.write_figures(args.out, doc, traces, records)
-    if summary:
-      print(summary, file=say)
-    print(f'figures and table written to {args.out}/', file=say)
-  say_done(args, start, say)
+  with command.saving():
+    if stopped:
+      sys.exit(interrupted(args, results, start, failures))
+    doc, traces = wall_report.summarize(finished_only(results) if failures else results,
+                                        args.seeds, args.settings)
+    if failures:
+      doc['errors'] = error_rows(failures)
+    doc['wall_clock_seconds'] = round(time.time() - start, 1)
+    print(wall_report.table(doc), file=say)
+    for line in wall_report.unfinished_lines(doc, args.max_steps, args.wall_length):
+      print(line, file=say)
+    report_failures(failures, say)
+    if args.json:
+      write_json(args.json, doc)
+    if args.out:
+      outputs.make_folder(args.out, '--out')
+      summary = wall_report.write_figures(args.out, doc, traces, records)
+      if summary:
+        print(summary, file=say)
+      print(f'figures and table written to {args.out}/', file=say)
+    say_done(args, start, say)
+  if failures:
+    sys.exit(f'{len(failures)} of {len(args.cases) * len(args.seeds)} runs failed '
+             f'(the record lists them under "errors")')
+  if getattr(args, 'video_error', None):
+    sys.exit(1)
   return doc
 
 

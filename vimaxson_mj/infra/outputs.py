@@ -1,17 +1,26 @@
 """Output files: checked up front by writing there, written whole or not at all.
 
-`check` proves a path writable before any compute is spent by creating and removing a
-file in its folder (``os.access`` says yes to root on a read-only or virtual file
-system); `distinct` refuses two outputs that name one file; `atomic` and `atomic_path`
-write to a temporary file in the same folder and rename it over the target only when
-the writing finished, so an interrupted or failed write leaves the old file (or none),
-never a truncated one. The path ``-`` (`STDOUT`) means standard output where allowed.
+`resolve` says which file writing a path replaces: a symlink's target, and only a regular
+file (a device, a FIFO or a directory is refused, never replaced). `check` proves a path
+writable before any compute is spent by creating and removing a file in its folder
+(``os.access`` says yes to root on a read-only or virtual file system); `distinct`
+refuses two outputs that name one file; `claim` refuses a second process writing the
+same file. `atomic` and `atomic_path` write to a temporary file in the same folder and
+rename it over the target only when the writing finished (and, for `Partial.commit`, a
+check of the finished file passed), so an interrupted or failed write, a full disk
+say, leaves the old file (or none), never a truncated one, and fails with one
+`OutputError` line. The path ``-`` (`STDOUT`) means standard output where allowed.
 """
 
+import atexit
 import contextlib
+import fcntl
 import os
+import stat
 import sys
 import tempfile
+
+from vimaxson_mj.infra import interrupts
 
 #: The output path that means standard output (``--json -``).
 STDOUT = '-'
@@ -24,36 +33,151 @@ def _umask():
   return mask
 
 
+class OutputError(ValueError):
+  """An output that cannot be written (checked up front, or failing as it is written)."""
+
+
+def _kind(mode):
+  """What a file of `mode` (os.stat's) is, in words."""
+  for test, name in ((stat.S_ISDIR, 'a directory'), (stat.S_ISFIFO, 'a FIFO (named pipe)'),
+                     (stat.S_ISCHR, 'a character device'), (stat.S_ISBLK, 'a block device'),
+                     (stat.S_ISSOCK, 'a socket')):
+    if test(mode):
+      return name
+  return 'not a regular file'
+
+
+def resolve(path, what='output'):
+  """The file that writing `path` replaces: the target of a symlink (followed all the
+  way), as an absolute path; OutputError unless nothing or a regular file stands there.
+
+  A rename over `path` itself would replace a device, a FIFO or a symlink with a regular
+  file (and leave a symlink's target unwritten), so the rename goes to what it names.
+  """
+  if not isinstance(path, str) or not path:
+    raise OutputError(f'{what} path must be a file name, got {path!r}')
+  full = os.path.abspath(path)
+  real = os.path.realpath(full)
+  try:
+    mode = os.stat(real).st_mode
+  except FileNotFoundError:
+    return real
+  except OSError as e:
+    raise OutputError(f'cannot write {what} {full}: {e.strerror}') from None
+  if not stat.S_ISREG(mode):
+    named = full if real == full else f'{full} (-> {real})'
+    raise OutputError(f'{what} path {named} is {_kind(mode)}: only a regular file, or '
+                      'a new one, can be written there')
+  return real
+
+
 def check(path, what='output'):
-  """The absolute `path`, or ValueError unless a file can be created there now."""
-  path = os.path.abspath(path)
+  """The file `path` names (`resolve`), or OutputError unless a file can be created
+  there now."""
+  path = resolve(path, what)
   folder = os.path.dirname(path)
-  if os.path.isdir(path):
-    raise ValueError(f'{what} path {path} is a directory')
   if not os.path.isdir(folder):
     reason = 'is a file, not a folder' if os.path.exists(folder) else 'does not exist'
-    raise ValueError(f'cannot write {what} {path}: folder {folder} {reason}')
+    raise OutputError(f'cannot write {what} {path}: folder {folder} {reason}')
   try:
     fd, probe = tempfile.mkstemp(dir=folder, prefix='.probe-')
   except OSError as e:
     reason = 'is not writable' if isinstance(e, PermissionError) else 'refuses new files'
-    raise ValueError(f'cannot write {what} {path}: folder {folder} {reason} '
-                     f'({e.strerror})') from None
+    raise OutputError(f'cannot write {what} {path}: folder {folder} {reason} '
+                      f'({e.strerror})') from None
   os.close(fd)
   os.remove(probe)
   return path
 
 
 def check_folder(folder, what='output folder'):
-  """Creates `folder` if needed; ValueError unless a file can be created in it now."""
-  if os.path.exists(folder) and not os.path.isdir(folder):
-    raise ValueError(f'{what} {folder!r} exists and is not a directory')
+  """The absolute `folder`, or OutputError unless it is (or can be made) a folder that
+  takes new files; nothing is created (a command refused later leaves no folder tree)."""
+  full = os.path.abspath(folder)
+  if os.path.exists(full) and not os.path.isdir(full):
+    raise OutputError(f'{what} {folder!r} exists and is not a directory')
+  existing = full
+  while not os.path.exists(existing):
+    existing = os.path.dirname(existing)
+  if not os.path.isdir(existing):
+    raise OutputError(f'cannot create {what} {folder!r}: {existing} is not a directory')
+  try:
+    check(os.path.join(existing, 'probe'), what)
+  except OutputError as e:
+    if existing == full:
+      raise
+    raise OutputError(f'cannot create {what} {folder!r}: {e}') from None
+  return full
+
+
+def make_folder(folder, what='output folder'):
+  """Creates `folder` (checked by `check_folder`) when the command writes into it."""
   try:
     os.makedirs(folder, exist_ok=True)
   except OSError as e:
-    raise ValueError(f'cannot create {what} {folder!r}: {e.strerror}') from None
-  check(os.path.join(folder, 'probe'), what)
+    raise OutputError(f'cannot create {what} {folder!r}: {e.strerror}') from None
   return folder
+
+
+# ---- one writer per output file -----------------------------------------------------
+
+_claims = {}   # real path -> the open, flock'ed lock file beside it
+
+
+def _lock_path(real):
+  """The lock file of the output file `real`: beside it, hidden."""
+  folder, name = os.path.split(real)
+  return os.path.join(folder, f'.{name}.lock')
+
+
+def claim(path, what='output'):
+  """Holds the output file `path` for this process until `release`: OutputError when
+  another process holds it (two commands writing one file: the last would silently win).
+
+  An advisory flock on a lock file beside it: the kernel drops it when the process ends
+  however it ends; a lock file left by a killed process is taken over.
+  """
+  real = resolve(path, what)
+  if real in _claims:
+    return real
+  lock = _lock_path(real)
+  while True:
+    try:
+      fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as e:
+      raise OutputError(f'cannot write {what} {real}: cannot make its lock file {lock} '
+                        f'({e.strerror})') from None
+    try:
+      fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+      holder = os.pread(fd, 32, 0).decode(errors='replace').strip()
+      os.close(fd)
+      who = f'process {holder}' if holder.isdigit() else 'another process'
+      raise OutputError(f'{what} {real} is being written by {who} (lock file {lock}): '
+                        'wait for it, or give another path') from None
+    try:
+      same = os.stat(lock).st_ino == os.fstat(fd).st_ino
+    except FileNotFoundError:
+      same = False
+    if same:                      # not a file its last holder removed meanwhile
+      break
+    os.close(fd)
+  os.ftruncate(fd, 0)
+  os.pwrite(fd, f'{os.getpid()}\n'.encode(), 0)
+  _claims[real] = fd
+  return real
+
+
+def release():
+  """Lets go of every output file this process claimed (removing their lock files)."""
+  while _claims:
+    real, fd = _claims.popitem()
+    with contextlib.suppress(FileNotFoundError):
+      os.remove(_lock_path(real))
+    os.close(fd)
+
+
+atexit.register(release)
 
 
 def distinct(named):
@@ -70,31 +194,67 @@ def distinct(named):
 
 
 def check_video_and_json(render, json_path, more=None):
-  """ValueError unless the video `render` (an .mp4) and `json_path` (or `STDOUT`) can be
-  written now, and they and `more` ({flag: path}) are distinct files; None skips one."""
+  """OutputError unless the video `render` (an .mp4) and `json_path` (or `STDOUT`) can
+  be written now, and they and `more` ({flag: path}) are distinct files; None skips one.
+  Both are claimed (`claim`) for this process."""
+  for flag, path in (('--render', render), ('--json', json_path)):
+    if path is not None and not path:
+      raise OutputError(f'{flag} needs a file name, got an empty one')
   if render and not render.lower().endswith('.mp4'):
-    raise ValueError(f'--render must end in .mp4, got {render!r}')
+    raise OutputError(f'--render must end in .mp4, got {render!r}')
   if render:
     check(render, '--render')
   if json_path and json_path != STDOUT:
     check(json_path, '--json')
   distinct({'--render': render, '--json': json_path, **(more or {})})
+  for flag, path in (('--render', render), ('--json', json_path)):
+    if path and path != STDOUT:
+      claim(path, flag)
+
+
+def _failed(what, path, error):
+  """The OutputError of a write to `path` that failed with OSError `error`."""
+  kept = 'the earlier file is left as it was' if os.path.exists(path) else 'nothing written'
+  return OutputError(f'cannot write {what} {path}: {error.strerror or error} ({kept})')
 
 
 class Partial:
-  """A temporary file beside `path` (same suffix) that becomes `path` on `commit`."""
+  """A temporary file beside `path` (same suffix) that becomes `path` on `commit`.
 
-  def __init__(self, path):
-    self.target = os.path.abspath(path)
+  `path` is resolved first (`resolve`: a symlink's target, a regular file or nothing);
+  the temporary file is made and named with a stopping signal held back, so a Ctrl-C
+  cannot leave it behind unnamed.
+  """
+
+  def __init__(self, path, what='output'):
+    self.target, self.what = resolve(path, what), what
     folder, name = os.path.split(self.target)
-    fd, self.path = tempfile.mkstemp(dir=folder, prefix=f'.{name}.',
-                                     suffix=f'.partial{os.path.splitext(name)[1]}')
-    os.close(fd)
-    os.chmod(self.path, 0o666 & ~_umask())   # as open() would make it, not mkstemp's 0600
+    with interrupts.deferred():
+      try:
+        fd, self.path = tempfile.mkstemp(dir=folder, prefix=f'.{name}.',
+                                         suffix=f'.partial{os.path.splitext(name)[1]}')
+      except OSError as e:
+        raise _failed(what, self.target, e) from None
+      os.close(fd)
+      os.chmod(self.path, 0o666 & ~_umask())   # as open() would make it, not mkstemp's
 
-  def commit(self):
-    """Renames the temporary file to the target."""
-    os.replace(self.path, self.target)
+  def commit(self, verify=None):
+    """Renames the temporary file to the target, after `verify(path)` (which raises
+    ValueError for a file that must not replace the target) accepted it; on any failure
+    the temporary file is removed and the target left as it was."""
+    try:
+      if verify is not None:
+        try:
+          verify(self.path)
+        except ValueError as e:
+          kept = ('the earlier file is left as it was' if os.path.exists(self.target)
+                  else 'nothing written')
+          raise OutputError(f'{self.what} {self.target} not written: {e} ({kept})') from None
+      with interrupts.deferred():
+        os.replace(self.path, self.target)
+    except BaseException:
+      self.discard()
+      raise
 
   def discard(self):
     """Removes the temporary file."""
@@ -103,34 +263,40 @@ class Partial:
 
 
 @contextlib.contextmanager
-def atomic_path(path):
+def atomic_path(path, what='output'):
   """Yields a temporary path beside `path` (same suffix); renamed to `path` on success,
-  removed on failure."""
-  partial = Partial(path)
+  removed on failure (an OSError, a full disk say, becomes an OutputError)."""
+  partial = Partial(path, what)
   try:
     yield partial.path
+  except OSError as e:
+    partial.discard()
+    raise _failed(what, partial.target, e) from None
   except BaseException:
     partial.discard()
     raise
-  partial.commit()
+  try:
+    partial.commit()
+  except OSError as e:
+    raise _failed(what, partial.target, e) from None
 
 
 @contextlib.contextmanager
-def atomic(path, mode='w', newline=None):
+def atomic(path, mode='w', newline=None, what='output'):
   """Yields a file that becomes `path` when the block ends without an error (`STDOUT`:
   standard output)."""
   if path == STDOUT:
     yield sys.stdout
     sys.stdout.flush()
     return
-  with atomic_path(path) as tmp:
+  with atomic_path(path, what) as tmp:
     with open(tmp, mode, newline=newline) as f:
       yield f
       f.flush()
       os.fsync(f.fileno())
 
 
-def write_text(path, text):
+def write_text(path, text, what='output'):
   """Writes `text` to `path` atomically."""
-  with atomic(path) as f:
+  with atomic(path, what=what) as f:
     f.write(text)

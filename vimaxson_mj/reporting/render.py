@@ -118,6 +118,26 @@ def check_video_path(path, fps=20):
   return outputs.check(path, 'video')
 
 
+def _last_line(error):
+  """The line of `error`'s message (ffmpeg's are long) that says what went wrong."""
+  lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+  telling = [line for line in lines if any(word in line.lower() for word in (
+      'not found', 'no space', 'invalid data', 'error', 'failed'))]
+  return (telling or lines or [type(error).__name__])[0]
+
+
+def verify_video(path, frames):
+  """ValueError unless the video at `path` decodes whole with `frames` frames (ffmpeg
+  reads it through: a file cut short, by a full disk say, has no moov atom)."""
+  import imageio_ffmpeg
+  try:
+    found, _ = imageio_ffmpeg.count_frames_and_secs(path)
+  except (RuntimeError, OSError) as e:
+    raise ValueError(f'the finished file does not decode ({_last_line(e)})') from None
+  if found != frames:
+    raise ValueError(f'the finished file holds {found} of its {frames} frames')
+
+
 class VideoWriter:
   """Writes RGB frames to an mp4 file (H.264 through imageio-ffmpeg).
 
@@ -144,10 +164,19 @@ class VideoWriter:
     self.frames += 1
 
   def close(self, keep=True):
-    """Finishes the file and renames it to `path`; with `keep` false removes it."""
-    self._writer.close()
+    """Finishes the file and, once `verify_video` has read all its frames back, renames
+    it to `path` (OutputError, the earlier file kept, when it cannot); with `keep` false
+    removes it."""
+    try:
+      self._writer.close()
+    except Exception as e:  # noqa: BLE001 - ffmpeg failed (a full disk, say)
+      self._partial.discard()
+      if keep:
+        raise outputs.OutputError(f'video {self.path} not written: the encoder failed '
+                                  f'({type(e).__name__}: {_last_line(e)})') from None
+      return
     if keep:
-      self._partial.commit()
+      self._partial.commit(verify=lambda path: verify_video(path, self.frames))
     else:
       self._partial.discard()
 

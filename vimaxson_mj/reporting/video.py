@@ -19,6 +19,8 @@ import traceback
 
 import numpy as np
 
+from vimaxson_mj.infra import outputs
+
 VIDEO_SIZE = 480
 PANEL_WIDTH = 320
 STATUS_HEIGHT = 84
@@ -99,11 +101,15 @@ class Recorder:
         self._failure = self._failure or f'the drawing process is gone ({e})'
 
   def _check(self):
-    """Raises RuntimeError when the drawing process reported a failure."""
+    """Raises OutputError when the drawing process reported a failure."""
     if self._failure is None and self._conn.poll():
       self._failure = _receive(self._conn)[1]
     if self._failure is not None:
-      raise RuntimeError(f'video {self.path}: {self._failure}')
+      raise outputs.OutputError(f'video {self.path}: {_one_line(self._failure)}')
+
+  def failed(self):
+    """Whether the drawing process has reported a failure (the video cannot go on)."""
+    return self._failure is not None
 
   def close(self, keep=True):
     """Finishes the video (renamed to its path; with `keep` false, removed)."""
@@ -124,7 +130,15 @@ class Recorder:
     self._conn.close()
     self._process = None
     if keep and failure is not None:
-      raise RuntimeError(f'video {self.path} not written: {failure}')
+      failure = _one_line(failure)
+      raise outputs.OutputError(failure if failure.startswith('video ')
+                                else f'video {self.path} not written: {failure}')
+
+
+def _one_line(text):
+  """The last non-empty line of `text` (a traceback's says what was raised)."""
+  lines = [line for line in text.splitlines() if line.strip()]
+  return lines[-1].strip() if lines else text
 
 
 def _arrays(struct, fields):
@@ -195,8 +209,8 @@ def serve(reading, writing, path):
   failure, drawing = None, None
   try:
     drawing = _Drawing(path)
-  except Exception:
-    failure = traceback.format_exc()
+  except Exception as e:  # noqa: BLE001 - sent back to the recording process
+    failure = _message(e)
     conn.send_bytes(pickle.dumps(('failed', failure)))
   while True:
     try:
@@ -208,19 +222,30 @@ def serve(reading, writing, path):
     if failure is None:
       try:
         getattr(drawing, kind)(*args)
-      except Exception:
-        failure = traceback.format_exc()
+      except Exception as e:  # noqa: BLE001 - sent back to the recording process
+        failure = _message(e)
         conn.send_bytes(pickle.dumps(('failed', failure)))
   keep = args[0] and failure is None
   if drawing is not None:
     try:
       drawing.close(keep)
-    except Exception:
-      failure = failure or traceback.format_exc()
+    except Exception as e:  # noqa: BLE001 - sent back, one line for a known failure
+      failure = failure or _message(e)
   try:
     conn.send_bytes(pickle.dumps(('closed', failure)))
   except OSError:
     pass
+
+
+def _message(error):
+  """What the drawing process sends back of `error`: an output's one line, else the
+  traceback (a bug to read)."""
+  from vimaxson_mj.infra import outputs
+  if isinstance(error, outputs.OutputError):
+    return str(error)
+  if isinstance(error, OSError):
+    return f'cannot write the video: {error.strerror or error}'
+  return traceback.format_exc()
 
 
 class _State:

@@ -7,19 +7,23 @@ The study file names the cases, the seeds, fixed [settings] and a [grid] (or [sa
 of parameters; see vimaxson_mj/study/. Every run is appended to OUTPUT/results.csv as
 soon as it finishes, so a study that is interrupted resumes where it stopped when started
 again; OUTPUT/.lock keeps a second process from running the study into the same
-folder meanwhile. Ctrl-C keeps every finished row (exit status 130). At the end the table is also written as Parquet (with pyarrow), each swept
+folder meanwhile. Ctrl-C or SIGTERM keeps every finished row (exit status 130 or 143; a
+second signal is ignored while the table is read back). At the end the table is also written as Parquet (with pyarrow), each swept
 parameter's metrics are plotted with 95% intervals per case, and OUTPUT/report.md
 summarises the study.
 """
 
 import argparse
 import os
+import signal
 import sys
 import time
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
+from vimaxson_mj.infra import command
 from vimaxson_mj.infra import executor
+from vimaxson_mj.infra import interrupts
 from vimaxson_mj.infra import outputs
 from vimaxson_mj import study as study_lib
 
@@ -102,13 +106,16 @@ def counter(progress, skipped=0):
 
 
 def main(argv=None):
-  """Runs the study (what is not done yet) and writes its table, plots and report."""
-  args = parse_args(argv)
-  try:
-    with study_lib.locked(args.loaded.output):
-      return _main(args)
-  except study_lib.Locked as e:
-    sys.exit(f'error: {e}')
+  """Runs the study (what is not done yet) and writes its table, plots and report
+  (`command.ending`: SIGINT and SIGTERM keep every finished row, output failures)."""
+  with command.ending():
+    args = parse_args(argv)
+    outputs.make_folder(args.loaded.output)
+    try:
+      with study_lib.locked(args.loaded.output):
+        return _main(args)
+    except study_lib.Locked as e:
+      sys.exit(f'error: {e}')
 
 
 def _main(args):
@@ -141,14 +148,16 @@ def _main(args):
                             on_row=counter(progress, skipped),
                             scheduler_timeout=args.scheduler_timeout)
   except (KeyboardInterrupt, executor.SchedulerError) as e:
-    progress.close()
-    done = len(ids & study_lib.Table(study.output).done_ids)
-    kept = (f'{done} of {len(study.jobs)} runs done, kept in {csv_path}; start the study '
-            'again to resume')
-    if isinstance(e, KeyboardInterrupt):
-      sys.stderr.write(f'interrupted: {kept}\n')
-      sys.exit(130)
-    sys.exit(f'error: {e} ({kept})')
+    with command.saving():
+      progress.close()
+      done = len(ids & study_lib.Table(study.output).done_ids)
+      kept = (f'{done} of {len(study.jobs)} runs done, kept in {csv_path}; start the '
+              'study again to resume')
+      if isinstance(e, KeyboardInterrupt):
+        name = 'terminated' if interrupts.received() == signal.SIGTERM else 'interrupted'
+        sys.stderr.write(f'{name}: {kept}\n')
+        sys.exit(interrupts.status())
+      sys.exit(f'error: {e} ({kept})')
   progress.close()
   if not args.no_report:
     text = finish(study, rows, time.time() - start)

@@ -10,8 +10,10 @@ The file gives the layout, the teacher's goal sequence and the completion rule
 prints the teacher's pass and the networks Algorithm 1 should give the learner from one
 pass of it; after each pass it checks the learner's networks against them. Time to
 complete counts control steps from the episode's start until the rule holds. Runs go to
-worker processes, the rendered ones (the first seed of each case) run here. Ctrl-C stops
-at once and writes the runs finished so far to --json, marked incomplete (exit 130).
+worker processes, the rendered ones (the first seed of each case) run here. Ctrl-C (or
+SIGTERM) stops at once and writes the runs finished so far to --json, marked incomplete
+(exit 130, 143 for SIGTERM). A run that fails is an error row (``errors``) and the
+others go on; the exit status is then 1.
 
 With --generations N each seed runs a chain of learners (`vimaxson_mj.experiments.generations`):
 generation 1 is case C, and each generation's learner then teaches the next, in case C
@@ -29,7 +31,9 @@ import time
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
 from tasks import wall as wall_cli
+from vimaxson_mj.infra import command
 from vimaxson_mj.infra import executor
+from vimaxson_mj.infra import interrupts
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.experiments import generations
 from vimaxson_mj.experiments import imitation
@@ -55,7 +59,7 @@ def build_parser():
                  help="with --generations: a learned teacher goes on learning from its own "
                       "acts as it did while building, or is frozen (default %(default)s)")
   p.add_argument('--seed', type=positive('--seed', 0), default=0, help='first seed')
-  p.add_argument('--runs', type=positive('--runs'), default=1,
+  p.add_argument('--runs', type=positive('--runs', maximum=wall_cli.MAX_RUNS), default=1,
                  help='runs per case, seeds seed..seed+runs-1 (default 1)')
   p.add_argument('--max-steps', type=positive('--max-steps'), default=None,
                  help="control steps before a run is cut short (default: the file's "
@@ -114,15 +118,22 @@ def run_chains(args, progress):
   remote = [(args.loaded, s, args.generations, args.settings, args.teacher_mode)
             for s in args.seeds if s not in rendered]
 
+  args.failures = []
+
   def record(seed, results):
-    chains[args.seeds.index(seed)] = results
+    if isinstance(results, executor.Failure):
+      args.failures.append(['C', seed, results])
+    else:
+      chains[args.seeds.index(seed)] = results
     progress.update()
 
   try:
     with executor.mapped(chain_job, remote, min(args.workers, len(remote)),
+                         on_error=executor.failure, time_limit=args.time_limit,
                          key=lambda job: f'chain-{job[1]}') as finished:
       for seed in rendered:
-        record(seed, render_chain(args, seed))
+        wall_cli.render_video(args, seed, record,
+                              lambda a, s, r: r(s, render_chain(a, s)))
       for (_, seed, *_), results in finished:
         record(seed, results)
   except KeyboardInterrupt:
@@ -163,15 +174,21 @@ def run_all(args, progress):
   remote = [(args.loaded, c, s, args.settings) for c in args.cases for s in args.seeds
             if (c, s) not in rendered]
 
+  args.failures = []
+
   def record(case, seed, result):
-    results[case][args.seeds.index(seed)] = result
+    if isinstance(result, executor.Failure):
+      args.failures.append([case, seed, result])
+    else:
+      results[case][args.seeds.index(seed)] = result
     progress.update()
 
   try:
     with executor.mapped(run_job, remote, min(args.workers, len(remote)),
+                         on_error=executor.failure, time_limit=args.time_limit,
                          key=lambda job: f'imitate-{job[1]}-{job[2]}') as finished:
       if rendered:
-        render_runs(args, rendered, record)
+        wall_cli.render_video(args, rendered, record, render_runs)
       for (_, case, seed, _), result in finished:
         record(case, seed, result)
   except KeyboardInterrupt:
@@ -185,9 +202,15 @@ def render_runs(args, rendered, record):
   recorder = video.Recorder(args.render, args.frame_every, lines=overlay_lines(args.loaded))
   try:
     for case, seed in rendered:
-      run = experiment.Run(case, seed, args.settings, imitation.Construction(args.loaded))
-      recorder.watch(run)
-      record(case, seed, run.run(on_step=recorder).as_dict())
+      try:
+        run = experiment.Run(case, seed, args.settings, imitation.Construction(args.loaded))
+        recorder.watch(run)
+        outcome = run.run(on_step=recorder).as_dict()
+      except Exception as e:  # noqa: BLE001 - a failed run is an error row
+        if isinstance(e, outputs.OutputError) or recorder.failed():
+          raise
+        outcome = executor.Failure(f'{type(e).__name__}: {e}')
+      record(case, seed, outcome)
   except BaseException:
     recorder.close(keep=False)
     raise
@@ -294,24 +317,46 @@ def unfinished_lines(doc, max_steps):
 
 
 def interrupted(args, results, start):
-  """After Ctrl-C: the finished runs to --json, marked incomplete; one line on stderr."""
+  """After Ctrl-C or SIGTERM: the finished runs to --json, marked incomplete (an earlier
+  file is not replaced when none finished); one line on stderr. Returns the exit status."""
   planned = len(args.cases) * len(args.seeds)
   done = sum(r is not None for runs in results.values() for r in runs)
   where = 'nothing written (no --json)'
-  if args.json:
+  if args.json and args.json != outputs.STDOUT and not done and os.path.exists(args.json):
+    where = f'nothing finished, so {args.json} is left as it was'
+  elif args.json:
     doc = summarize(args, results)
     doc['incomplete'] = {'runs_finished': done, 'runs_planned': planned,
                          'missing': [[c, s] for c, runs in results.items()
                                      for s, r in zip(args.seeds, runs) if r is None]}
+    if args.failures:
+      doc['errors'] = wall_cli.error_rows(args.failures)
     doc['wall_clock_seconds'] = round(time.time() - start, 1)
     wall_cli.write_json(args.json, doc)
     where = f'kept in {args.json} (marked incomplete)'
-  sys.stderr.write(f'interrupted: {done} of {planned} runs finished, {where}\n')
-  return 130
+  sys.stderr.write(f'{wall_cli.signal_name()}: {done} of {planned} runs finished, '
+                   f'{where}\n')
+  return interrupts.status()
 
 
 def main(argv=None):
-  """Checks the file, prints the predicted networks, runs the cases, reports."""
+  """Checks the file, prints the predicted networks, runs the cases, reports
+  (`command.ending`: signals, output failures)."""
+  with command.ending():
+    return _main(argv)
+
+
+def _finish(args, doc):
+  """The exit after a batch: 1 with one line when runs failed or the video did."""
+  if args.failures:
+    sys.exit(f'{len(args.failures)} run(s) failed (the record lists them under "errors")')
+  if getattr(args, 'video_error', None):
+    sys.exit(1)
+  return doc
+
+
+def _main(argv):
+  """main() within `command.ending`."""
   args = parse_args(argv)
   say = sys.stderr if args.json == outputs.STDOUT else sys.stdout
   spec = args.loaded
@@ -327,21 +372,25 @@ def main(argv=None):
   progress = executor.progress(len(args.cases) * len(args.seeds), args.quiet)
   results, stopped = run_all(args, progress)
   progress.close()
-  if stopped:
-    sys.exit(interrupted(args, results, start))
-  doc = summarize(args, results)
-  doc['wall_clock_seconds'] = round(time.time() - start, 1)
-  print(table(doc), file=say)
-  for case, e in doc['cases'].items():
-    if 'as_predicted' in e:
-      print(f"case {case}: the learner's networks equal the predicted ones after the "
-            f'first pass in {e["as_predicted"]} of {e["runs"]} runs', file=say)
-  for line in unfinished_lines(doc, args.settings.max_steps):
-    print(line, file=say)
-  if args.json:
-    wall_cli.write_json(args.json, doc)
-  wall_cli.say_done(args, start, say)
-  return doc
+  with command.saving():
+    if stopped:
+      sys.exit(interrupted(args, results, start))
+    doc = summarize(args, results)
+    if args.failures:
+      doc['errors'] = wall_cli.error_rows(args.failures)
+    doc['wall_clock_seconds'] = round(time.time() - start, 1)
+    print(table(doc), file=say)
+    for case, e in doc['cases'].items():
+      if 'as_predicted' in e:
+        print(f"case {case}: the learner's networks equal the predicted ones after the "
+              f'first pass in {e["as_predicted"]} of {e["runs"]} runs', file=say)
+    for line in unfinished_lines(doc, args.settings.max_steps):
+      print(line, file=say)
+    wall_cli.report_failures(args.failures, say)
+    if args.json:
+      wall_cli.write_json(args.json, doc)
+    wall_cli.say_done(args, start, say)
+  return _finish(args, doc)
 
 
 def chains_main(args, say, start):
@@ -349,20 +398,27 @@ def chains_main(args, say, start):
   progress = executor.progress(len(args.seeds), args.quiet)
   chains, stopped = run_chains(args, progress)
   progress.close()
-  doc = summarize_chains(args, chains)
-  doc['wall_clock_seconds'] = round(time.time() - start, 1)
-  if stopped:
-    doc['incomplete'] = {'chains_finished': len(doc['chains']),
-                         'chains_planned': len(args.seeds)}
-  print(chain_table(doc), file=say)
-  if args.json:
-    wall_cli.write_json(args.json, doc)
-  if stopped:
-    sys.stderr.write(f'interrupted: {len(doc["chains"])} of {len(args.seeds)} chains '
-                     'finished' + (f', kept in {args.json}\n' if args.json else '\n'))
-    sys.exit(130)
-  wall_cli.say_done(args, start, say)
-  return doc
+  with command.saving():
+    doc = summarize_chains(args, chains)
+    if args.failures:
+      doc['errors'] = wall_cli.error_rows(args.failures)
+    doc['wall_clock_seconds'] = round(time.time() - start, 1)
+    if stopped:
+      doc['incomplete'] = {'chains_finished': len(doc['chains']),
+                           'chains_planned': len(args.seeds)}
+    print(chain_table(doc), file=say)
+    keep = not (stopped and not doc['chains'] and args.json != outputs.STDOUT
+                and args.json and os.path.exists(args.json))
+    if args.json and keep:
+      wall_cli.write_json(args.json, doc)
+    if stopped:
+      kept = (f', kept in {args.json}' if keep else
+              f', so {args.json} is left as it was') if args.json else ''
+      sys.stderr.write(f'{wall_cli.signal_name()}: {len(doc["chains"])} of '
+                       f'{len(args.seeds)} chains finished{kept}\n')
+      sys.exit(interrupts.status())
+    wall_cli.say_done(args, start, say)
+  return _finish(args, doc)
 
 
 if __name__ == '__main__':

@@ -14,8 +14,10 @@ teacher's pass, leaves to eat and decides by itself when it has seen enough: Fig
 networks, passes watched, out-of-order observation (a learner that knows where food is,
 ``forager``, and one with only the innate search, ``searcher``). Runs go to worker
 processes; the rendered run (the first seed of condition ``vicarious`` or ``forager``,
-or of case B) runs here into the video. Ctrl-C stops at once and writes the runs
-finished so far to --json, marked incomplete (exit status 130).
+or of case B) runs here into the video. Ctrl-C (or SIGTERM) stops at once and writes the
+runs finished so far to --json, marked incomplete (exit status 130, 143 for SIGTERM). A
+run that fails is an error row (``errors``) and the others go on; the exit status is
+then 1.
 """
 
 import argparse
@@ -27,6 +29,8 @@ import time
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
+from vimaxson_mj.infra import command
+from vimaxson_mj.infra import interrupts
 from vimaxson_mj.world import drives
 from vimaxson_mj.infra import executor
 from vimaxson_mj.experiments import wall as experiment
@@ -121,7 +125,7 @@ def build_parser():
                               formatter_class=argparse.RawDescriptionHelpFormatter)
   p.add_argument('--experiment', required=True, choices=EXPERIMENTS)
   p.add_argument('--seed', type=positive('--seed', 0), default=0, help='first seed')
-  p.add_argument('--runs', type=positive('--runs'), default=10,
+  p.add_argument('--runs', type=positive('--runs', maximum=wall_cli.MAX_RUNS), default=10,
                  help='runs per condition or case (default %(default)s)')
   p.add_argument('--watch-steps', type=positive('--watch-steps'),
                  default=vicarious_experiment.Settings.watch_steps,
@@ -183,6 +187,7 @@ def build_parser():
   p.add_argument('--workers', type=positive('--workers'), default=os.cpu_count() or 1,
                  help='worker processes (default: the cores)')
   p.add_argument('--quiet', action='store_true', help='no progress bar')
+  executor.add_time_limit_flag(p)
   return p
 
 
@@ -191,13 +196,7 @@ def parse_args(argv=None):
   parser = build_parser()
   args = parser.parse_args(argv)
   try:
-    if args.render and not args.render.lower().endswith('.mp4'):
-      raise ValueError(f'--render must end in .mp4, got {args.render!r}')
-    if args.render:
-      outputs.check(args.render, '--render')
-    if args.json and args.json != outputs.STDOUT:
-      outputs.check(args.json, '--json')
-    outputs.distinct({'--render': args.render, '--json': args.json})
+    outputs.check_video_and_json(args.render, args.json)
     rates = dict(hunger_rate=args.hunger_rate, thirst_rate=args.thirst_rate)
     for flag, experiments in SCOPED_FLAGS.items():
       if getattr(args, flag) is not None and args.experiment not in experiments:
@@ -269,6 +268,18 @@ def _render(args, job):
   return result
 
 
+def _render_all(args, rendered, record):
+  """The `rendered` jobs here, into the video; a run that fails is an error row."""
+  for job in rendered:
+    try:
+      result = _render(args, job)
+    except Exception as e:  # noqa: BLE001 - a failed run is an error row
+      if isinstance(e, outputs.OutputError):
+        raise
+      result = executor.Failure(f'{type(e).__name__}: {e}')
+    record(job, result)
+
+
 def run_all(args, progress):
   """Every run: ({group: [result or None per seed]}, interrupted)."""
   results = {g: [None] * len(args.seeds) for g in args.groups}
@@ -278,13 +289,19 @@ def run_all(args, progress):
       else []
   remote = [j for j in jobs if j not in rendered]
 
+  args.failures = []
+
   def record(job, result):
-    results[job[1]][args.seeds.index(job[2])] = result
+    if isinstance(result, executor.Failure):
+      args.failures.append([job[1], job[2], result])
+    else:
+      results[job[1]][args.seeds.index(job[2])] = result
     progress.update()
   try:
-    with executor.mapped(run_job, remote, min(args.workers, len(remote))) as finished:
-      for job in rendered:
-        record(job, _render(args, job))
+    with executor.mapped(run_job, remote, min(args.workers, len(remote)),
+                         on_error=executor.failure, time_limit=args.time_limit) as finished:
+      if rendered:
+        wall_cli.render_video(args, rendered, record, _render_all)
       for job, result in finished:
         record(job, result)
   except KeyboardInterrupt:
@@ -359,28 +376,47 @@ def table(doc):
 
 
 def main(argv=None):
-  """Runs the experiment and writes what the flags ask for."""
+  """Runs the experiment and writes what the flags ask for (`command.ending`: signals,
+  output failures)."""
+  with command.ending():
+    return _main(argv)
+
+
+def _main(argv):
+  """main() within `command.ending`."""
   args = parse_args(argv)
   say = sys.stderr if args.json == outputs.STDOUT else sys.stdout
   start = time.time()
   progress = executor.progress(len(args.groups) * len(args.seeds), args.quiet)
   results, stopped = run_all(args, progress)
   progress.close()
-  doc = summarize(args, results)
-  doc['wall_clock_seconds'] = round(time.time() - start, 1)
-  if stopped:
-    done = sum(r is not None for runs in results.values() for r in runs)
-    planned = len(args.groups) * len(args.seeds)
-    doc['incomplete'] = {'runs_finished': done, 'runs_planned': planned}
+  with command.saving():
+    doc = summarize(args, results)
+    if args.failures:
+      doc['errors'] = wall_cli.error_rows(args.failures)
+    doc['wall_clock_seconds'] = round(time.time() - start, 1)
+    if stopped:
+      done = sum(r is not None for runs in results.values() for r in runs)
+      planned = len(args.groups) * len(args.seeds)
+      doc['incomplete'] = {'runs_finished': done, 'runs_planned': planned}
+      keep = not (not done and args.json and args.json != outputs.STDOUT
+                  and os.path.exists(args.json))
+      if args.json and keep:
+        wall_cli.write_json(args.json, doc)
+      where = ((f', kept in {args.json}' if keep else f', so {args.json} is left as it '
+                'was') if args.json else ', nothing written')
+      sys.stderr.write(f'{wall_cli.signal_name()}: {done} of {planned} runs finished'
+                       f'{where}\n')
+      sys.exit(interrupts.status())
+    print(table(doc), file=say)
+    wall_cli.report_failures(args.failures, say)
     if args.json:
       wall_cli.write_json(args.json, doc)
-    sys.stderr.write(f'interrupted: {done} of {planned} runs finished'
-                     f'{", kept in " + args.json if args.json else ", nothing written"}\n')
-    sys.exit(130)
-  print(table(doc), file=say)
-  if args.json:
-    wall_cli.write_json(args.json, doc)
-  wall_cli.say_done(args, start, say)
+    wall_cli.say_done(args, start, say)
+  if args.failures:
+    sys.exit(f'{len(args.failures)} run(s) failed (the record lists them under "errors")')
+  if getattr(args, 'video_error', None):
+    sys.exit(1)
   return doc
 
 

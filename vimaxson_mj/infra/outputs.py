@@ -12,11 +12,13 @@ say, leaves the old file (or none), never a truncated one, and fails with one
 `OutputError` line. The path ``-`` (`STDOUT`) means standard output where allowed.
 """
 
-import atexit
 import contextlib
-import fcntl
+import errno
+import hashlib
 import os
+import socket
 import stat
+import struct
 import sys
 import tempfile
 
@@ -121,63 +123,57 @@ def make_folder(folder, what='output folder'):
 
 # ---- one writer per output file -----------------------------------------------------
 
-_claims = {}   # real path -> the open, flock'ed lock file beside it
+_claims = {}   # real path -> the listening socket that holds it
 
 
-def _lock_path(real):
-  """The lock file of the output file `real`: beside it, hidden."""
-  folder, name = os.path.split(real)
-  return os.path.join(folder, f'.{name}.lock')
+def _claim_name(real):
+  """The abstract Unix socket name that holds the output file `real` (Linux: a name in
+  no file system, freed by the kernel when its process ends however it ends)."""
+  return b'\0vimaxson-mj-output-' + hashlib.sha1(real.encode()).hexdigest().encode()
+
+
+def _holder(name):
+  """The pid of the process listening on abstract socket `name`, or None."""
+  with contextlib.suppress(OSError), socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+    s.connect(name)
+    creds = s.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize('3i'))
+    return struct.unpack('3i', creds)[0]
+  return None
 
 
 def claim(path, what='output'):
   """Holds the output file `path` for this process until `release`: OutputError when
-  another process holds it (two commands writing one file: the last would silently win).
+  another process holds it (two commands writing one file: the last would silently
+  win). Where abstract Unix sockets are missing (not Linux) nothing is held.
 
-  An advisory flock on a lock file beside it: the kernel drops it when the process ends
-  however it ends; a lock file left by a killed process is taken over.
+  The claim is a listening socket bound to a name made from the file's real path: the
+  kernel frees it when the process ends however it ends (kill -9 included), and it
+  leaves nothing in the output's folder.
   """
   real = resolve(path, what)
-  if real in _claims:
+  if real in _claims or not sys.platform.startswith('linux'):
     return real
-  lock = _lock_path(real)
-  while True:
-    try:
-      fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
-    except OSError as e:
-      raise OutputError(f'cannot write {what} {real}: cannot make its lock file {lock} '
-                        f'({e.strerror})') from None
-    try:
-      fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-      holder = os.pread(fd, 32, 0).decode(errors='replace').strip()
-      os.close(fd)
-      who = f'process {holder}' if holder.isdigit() else 'another process'
-      raise OutputError(f'{what} {real} is being written by {who} (lock file {lock}): '
-                        'wait for it, or give another path') from None
-    try:
-      same = os.stat(lock).st_ino == os.fstat(fd).st_ino
-    except FileNotFoundError:
-      same = False
-    if same:                      # not a file its last holder removed meanwhile
-      break
-    os.close(fd)
-  os.ftruncate(fd, 0)
-  os.pwrite(fd, f'{os.getpid()}\n'.encode(), 0)
-  _claims[real] = fd
+  name = _claim_name(real)
+  sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+  try:
+    sock.bind(name)
+  except OSError as e:
+    sock.close()
+    if e.errno != errno.EADDRINUSE:
+      return real                   # no abstract sockets here: nothing to hold
+    holder = _holder(name)
+    who = f'process {holder}' if holder else 'another process'
+    raise OutputError(f'{what} {real} is being written by {who}: wait for it to finish, '
+                      'or give another path') from None
+  sock.listen(1)
+  _claims[real] = sock
   return real
 
 
 def release():
-  """Lets go of every output file this process claimed (removing their lock files)."""
+  """Lets go of every output file this process claimed."""
   while _claims:
-    real, fd = _claims.popitem()
-    with contextlib.suppress(FileNotFoundError):
-      os.remove(_lock_path(real))
-    os.close(fd)
-
-
-atexit.register(release)
+    _claims.popitem()[1].close()
 
 
 def distinct(named):
@@ -229,14 +225,19 @@ class Partial:
   def __init__(self, path, what='output'):
     self.target, self.what = resolve(path, what), what
     folder, name = os.path.split(self.target)
-    with interrupts.deferred():
-      try:
-        fd, self.path = tempfile.mkstemp(dir=folder, prefix=f'.{name}.',
-                                         suffix=f'.partial{os.path.splitext(name)[1]}')
-      except OSError as e:
-        raise _failed(what, self.target, e) from None
-      os.close(fd)
-      os.chmod(self.path, 0o666 & ~_umask())   # as open() would make it, not mkstemp's
+    self.path = None
+    try:
+      with interrupts.deferred():
+        try:
+          fd, self.path = tempfile.mkstemp(dir=folder, prefix=f'.{name}.',
+                                           suffix=f'.partial{os.path.splitext(name)[1]}')
+        except OSError as e:
+          raise _failed(what, self.target, e) from None
+        os.close(fd)
+        os.chmod(self.path, 0o666 & ~_umask())  # as open() would make it, not mkstemp's
+    except KeyboardInterrupt:                     # held back until the file was named
+      self.discard()
+      raise
 
   def commit(self, verify=None):
     """Renames the temporary file to the target, after `verify(path)` (which raises
@@ -258,8 +259,9 @@ class Partial:
 
   def discard(self):
     """Removes the temporary file."""
-    with contextlib.suppress(FileNotFoundError):
-      os.remove(self.path)
+    if self.path is not None:
+      with contextlib.suppress(FileNotFoundError):
+        os.remove(self.path)
 
 
 @contextlib.contextmanager

@@ -3,8 +3,10 @@
 Run: python -m tasks.pool results/results.json results/seeds-10-19.json ...
 
 Each case's runs are gathered from every file that has it; a seed found twice in one case
-is refused (the files overlap), as is a file that is not a wall record or whose settings
-differ from the first file's. It prints, per case, the seeds pooled, the runs finished,
+is refused (the files overlap), as is a file that is not a wall record of this version
+(an imitation or survival record, a hand-broken one, one of no runs or an unknown case:
+one line naming the file) or whose settings differ from the first file's. It says what
+it pooled, and what it did not: an interrupted record's missing runs, failed runs. It prints, per case, the seeds pooled, the runs finished,
 the mean time to build with its 95% interval and the mean straightness, then B/A and C/A
 with their bootstrap intervals (`stats.ratio_ci`), over finished runs. Records made on
 different platforms (`provenance`: versions, CPU) are pooled as samples of one model, and
@@ -20,15 +22,78 @@ from vimaxson_mj.reporting import stats
 
 
 def load(path):
-  """The record at `path`; ValueError naming the file when it is not a wall record."""
+  """The record at `path`; ValueError naming the file when it is not a wall record of
+  this version (`check`)."""
   try:
-    with open(path) as f:
+    with open(path, encoding='utf-8') as f:
       doc = json.load(f)
-  except (OSError, json.JSONDecodeError) as e:
+  except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
     raise ValueError(f'{path}: cannot read a JSON record: {e}') from None
+  check(doc, path)
+  return doc
+
+
+#: What a record of another command holds that a wall record does not.
+OTHER_KINDS = {'spec': 'a tasks.imitate record', 'experiment': 'a tasks.survival record',
+               'generations': 'a tasks.imitate --generations record'}
+#: The settings every wall record of this version names.
+WALL_SETTINGS = ('max_steps', 'wall_length', 'arena')
+
+
+def check(doc, path):
+  """ValueError naming `path` and the problem unless `doc` is a wall record that can be
+  pooled: its kind (made by tasks.wall), its version (the settings it names), and each
+  case's runs, every one with a seed."""
   if not isinstance(doc, dict) or not isinstance(doc.get('cases'), dict):
     raise ValueError(f'{path}: not a wall record (no "cases"; made by tasks.wall --json?)')
-  return doc
+  for key, kind in OTHER_KINDS.items():
+    if key in doc:
+      raise ValueError(f'{path}: {kind}, not a wall record: only tasks.wall records pool')
+  settings = doc.get('settings')
+  if not isinstance(settings, dict) or any(k not in settings for k in WALL_SETTINGS):
+    raise ValueError(f'{path}: its settings do not name {list(WALL_SETTINGS)}: not a wall '
+                     'record of this version')
+  if not doc['cases']:
+    raise ValueError(f'{path}: the record holds no runs')
+  for case, summary in doc['cases'].items():
+    if case not in experiment.CASES:
+      raise ValueError(f'{path}: unknown case {case!r}: wall records hold cases '
+                       f'{list(experiment.CASES)}')
+    detail = summary.get('runs_detail') if isinstance(summary, dict) else None
+    if not isinstance(detail, list):
+      raise ValueError(f'{path}: case {case} has no "runs_detail" list of runs')
+    if not detail:
+      raise ValueError(f'{path}: case {case} holds no runs')
+    for k, run in enumerate(detail):
+      if not isinstance(run, dict):
+        raise ValueError(f'{path}: case {case} run {k} is not a run (got {run!r:.40})')
+      seed, steps_ = run.get('seed'), run.get('steps')
+      if isinstance(seed, bool) or not isinstance(seed, int):
+        raise ValueError(f'{path}: case {case} run {k} has no whole-number "seed"')
+      if steps_ is not None and (isinstance(steps_, bool) or not isinstance(steps_, int)):
+        raise ValueError(f'{path}: case {case} seed {seed}: "steps" must be a whole '
+                         f'number or null, got {steps_!r}')
+      straight = run.get('straightness')
+      if straight is not None and (isinstance(straight, bool)
+                                   or not isinstance(straight, (int, float))):
+        raise ValueError(f'{path}: case {case} seed {seed}: "straightness" must be a '
+                         f'number or null, got {straight!r}')
+
+
+def notes(doc, path):
+  """Lines saying what of `doc` is not pooled: the runs an interrupted record is
+  missing, and its failed runs."""
+  out = []
+  incomplete = doc.get('incomplete')
+  if incomplete is not None:
+    done = incomplete.get('runs_finished') if isinstance(incomplete, dict) else None
+    planned = incomplete.get('runs_planned') if isinstance(incomplete, dict) else None
+    out.append(f'{path}: incomplete (interrupted: {done} of {planned} runs finished); its '
+               'finished runs are pooled')
+  errors = doc.get('errors')
+  if errors:
+    out.append(f'{path}: {len(errors)} failed run(s) not pooled (its "errors")')
+  return out
 
 
 #: Settings entries that say which runs a record holds, not how they were run.
@@ -44,13 +109,12 @@ def pool(docs, paths):
   """{case: list of run details} over `docs`; ValueError on mixed settings or a seed twice."""
   runs = {}
   for doc, path in zip(docs, paths):
+    check(doc, path)
     if configuration(doc) != configuration(docs[0]):
       raise ValueError(f'{path}: its settings differ from {paths[0]}\'s; pool runs of one '
                        f'configuration only')
     for case, summary in doc['cases'].items():
-      detail = summary.get('runs_detail')
-      if detail is None:
-        raise ValueError(f'{path}: case {case} has no "runs_detail"')
+      detail = summary['runs_detail']
       seen = {r['seed'] for r in runs.get(case, [])}
       twice = sorted(seen & {r['seed'] for r in detail})
       if twice:
@@ -109,6 +173,14 @@ def main(argv=None):
     runs = pool(docs, args.records)
   except ValueError as e:
     p.exit(2, f'error: {e}\n')
+  for doc, path in zip(docs, args.records):
+    for line in notes(doc, path):
+      print(f'note: {line}', file=sys.stderr)
+  total = sum(len(v) for v in runs.values())
+  print(f'pooled {total} runs of cases {", ".join(c for c in experiment.CASES if c in runs)}'
+        f' from {len(docs)} record(s): ' + ', '.join(
+            f'{path} ({sum(len(e["runs_detail"]) for e in doc["cases"].values())} runs)'
+            for doc, path in zip(docs, args.records)))
   print('\n'.join(lines(runs)))
   mixed = platforms(docs, args.records)
   if mixed:

@@ -12,6 +12,7 @@ choice comes from ``--seed``.
 """
 
 import argparse
+import os
 import sys
 
 import vimaxson_mj  # noqa: F401  (leaves GLFW to the viewer when a display is set)
@@ -26,6 +27,19 @@ POLICIES = ('teacher', 'learner', 'random')
 TRIGGER_RATE = 0.05
 
 
+def _whole(name):
+  """An argparse type for integers >= 0."""
+  def parse(text):
+    try:
+      value = int(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f'{name} must be an integer, got {text!r}') from None
+    if value < 0:
+      raise argparse.ArgumentTypeError(f'{name} must be >= 0, got {value}')
+    return value
+  return parse
+
+
 def build_parser():
   """The command line of the viewer."""
   p = argparse.ArgumentParser(prog='python -m tasks.view', description=__doc__.split('\n\n')[0])
@@ -33,8 +47,9 @@ def build_parser():
                  choices=[t for _, t in suite.ALL_TASKS], help='the task (default: wall)')
   p.add_argument('--policy', default='learner', choices=POLICIES,
                  help='what drives the agents (default: learner)')
-  p.add_argument('--seed', type=int, default=0, help='seed of the scene and the brains')
-  p.add_argument('--print-every', type=int, default=0, metavar='K',
+  p.add_argument('--seed', type=_whole('--seed'), default=0,
+                 help='seed of the scene and the brains')
+  p.add_argument('--print-every', type=_whole('--print-every'), default=0, metavar='K',
                  help='print the step count and rewards every K control steps (0: never)')
   return p
 
@@ -90,14 +105,37 @@ class Policy:
     return self._task.in_form(b(o) for b, o in zip(self._brains, observations))
 
 
+def display_problem(environ=None):
+  """Why the viewer cannot open a window here (one line), or None: GLFW needs an X or
+  Wayland display."""
+  environ = os.environ if environ is None else environ
+  if not (environ.get('DISPLAY') or environ.get('WAYLAND_DISPLAY')):
+    return ('python -m tasks.view needs a display (a GLFW window): DISPLAY is not set; run '
+            'it in a desktop session, over ssh -X, or under xvfb-run')
+  return None
+
+
 def main(argv=None):
   """Opens the viewer on the task; returns when its window is closed."""
-  args = build_parser().parse_args(argv)
-  from dm_control.viewer import application   # imports GLFW: only when viewing
+  parser = build_parser()
+  args = parser.parse_args(argv)
+  problem = display_problem()
+  if problem:
+    parser.exit(2, f'error: {problem}\n')
+  try:
+    from dm_control.viewer import application   # imports GLFW: only when viewing
+  except Exception as e:  # noqa: BLE001 - GLFW missing or unable to start: one line
+    parser.exit(2, f'error: the viewer cannot start ({type(e).__name__}: {e}); '
+                   "install it with pip install -e '.[viewer]'\n")
 
   env = suite.load('discotech', args.task, task_kwargs={'random': args.seed})
   policy = Policy(env, args.policy, args.seed, args.print_every)
-  app = application.Application(title=f'vimaxson {args.task} ({args.policy})')
+  try:
+    app = application.Application(title=f'vimaxson {args.task} ({args.policy})')
+  except Exception as e:  # noqa: BLE001 - no window (the display refused GLFW): one line
+    parser.exit(1, f'error: the viewer cannot open a window on display '
+                   f'{os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")!r} '
+                   f'({type(e).__name__}: {str(e).splitlines()[0] if str(e) else ""})\n')
   app._pause_subject.toggle()  # pylint: disable=protected-access  (start running)
   app.launch(environment_loader=env, policy=policy)
   return 0

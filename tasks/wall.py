@@ -309,6 +309,7 @@ def render_video(args, rendered, render_runs_here, render=None):
     (render or render_runs)(args, rendered, render_runs_here)
   except outputs.OutputError as e:
     args.video_error = str(e)
+    sys.stderr.write(f'error: {e}\n')
 
 
 def error_rows(failures):
@@ -375,10 +376,7 @@ def signal_name():
 def say_done(args, start, say):
   """The last lines of a command: where the video went (or why it was not written), and
   how long it all took."""
-  error = getattr(args, 'video_error', None)
-  if error:
-    print(f'error: {error}', file=sys.stderr)
-  elif args.render:
+  if args.render and not getattr(args, 'video_error', None):
     print(f'video written to {args.render}', file=say)
   print(f'done in {time.time() - start:.1f} s', file=say)
 

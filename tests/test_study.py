@@ -266,7 +266,11 @@ def test_report_plots_and_parquet(reference_run):
 def test_prune_drops_runs_no_longer_in_the_study(tmp_path, finished_tiny):
   s = finished_tiny
   table, _ = study.run(s, workers=1)
-  table.append(dict(table.rows[0], run_id='0123456789abcdef'))   # a run of another grid
+  # A run of another grid: another seed, under its own run_id (a row whose run_id does
+  # not hash its case, seed and parameters is a corrupted one and is left out on reading).
+  other = study.Job(table.rows[0]['case'], 99,
+                    tuple((k, table.rows[0][k]) for k in study.PARAMETERS))
+  table.append(dict(table.rows[0], seed=99, run_id=other.run_id))
   table, rows = study.run(s, workers=1)
   assert len(rows) == 4 and len(table.rows) == 5
   table, rows = study.run(s, workers=1, prune=True)

@@ -35,6 +35,7 @@ to its drop in the layout (`brain.observed_pass.trace`), an entry the pass never
 """
 
 import dataclasses
+import math
 import os
 import tomllib
 
@@ -116,11 +117,16 @@ def _known(table, keys, where):
     raise SpecError(where, f'unknown key(s) {unknown}: valid are {list(keys)}')
 
 
+def _number(v):
+  """Whether `v` is a finite number (TOML's inf and nan are not)."""
+  return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
 def _box(value, key):
-  """An (x0, y0, x1, y1) tuple of floats."""
-  if (not isinstance(value, list) or len(value) != 4
-      or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
-    raise SpecError(key, f'must be [x_min, y_min, x_max, y_max], got {value!r}')
+  """An (x0, y0, x1, y1) tuple of finite floats."""
+  if not isinstance(value, list) or len(value) != 4 or not all(_number(v) for v in value):
+    raise SpecError(key, f'must be [x_min, y_min, x_max, y_max], four finite numbers, '
+                         f'got {value!r}')
   return tuple(float(v) for v in value)
 
 
@@ -130,8 +136,10 @@ def _arena(doc):
   arena = {}
   if 'half_size' in table:
     h = table['half_size']
-    if isinstance(h, bool) or not isinstance(h, (int, float)) or not h > 0:
-      raise SpecError('arena.half_size', f'must be a number > 0, got {h!r}')
+    most = layout_lib.MAX_ARENA_HALF_SIZE
+    if not _number(h) or not 0 < h <= most:
+      raise SpecError('arena.half_size', f'must be a number > 0 and at most {most:g} (m), '
+                                         f'got {h!r}')
     arena['half_size'] = float(h)
   if 'agent_region' in table:
     arena['agent_region'] = _box(table['agent_region'], 'arena.agent_region')
@@ -158,18 +166,20 @@ def _group(table, k, palette):
   positions = table.get('positions')
   if positions is not None:
     if not isinstance(positions, list) or not all(
-        isinstance(p, list) and len(p) == 2
-        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
+        isinstance(p, list) and len(p) == 2 and all(_number(v) for v in p)
         for p in positions):
-      raise SpecError(f'{key}.positions', f'must be a list of [x, y], got {positions!r}')
+      raise SpecError(f'{key}.positions', f'must be a list of [x, y], finite numbers, got '
+                                          f'{positions!r}')
     positions = tuple(tuple(float(v) for v in p) for p in positions)
   count = table.get('count', None if positions is None else len(positions))
   if kind == 'marker' and positions is None:
     raise SpecError(key, 'a marker is fixed: give its positions')
   if positions is None and 'region' not in table:
     raise SpecError(key, 'give positions, or count and region')
-  if isinstance(count, bool) or not isinstance(count, int) or count < 0:
-    raise SpecError(f'{key}.count', f'must be a whole number >= 0, got {count!r}')
+  if (isinstance(count, bool) or not isinstance(count, int)
+      or not 0 <= count <= layout_lib.MAX_DISCS):
+    raise SpecError(f'{key}.count', f'must be a whole number from 0 to '
+                                    f'{layout_lib.MAX_DISCS}, got {count!r}')
   region = _box(table['region'], f'{key}.region') if 'region' in table else None
   group = layout_lib.DiscGroup(kind, count=count, colour=colour, region=region,
                                positions=positions, fixed=kind == 'marker')
@@ -248,10 +258,15 @@ def _rule(doc, palette):
                                          f'{list(palette)}')
   if name == 'near':
     count, distance = table['count'], table['distance']
-    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-      raise SpecError('completion.count', f'must be a whole number >= 1, got {count!r}')
-    if isinstance(distance, bool) or not isinstance(distance, (int, float)) or distance <= 0:
-      raise SpecError('completion.distance', f'must be a number > 0 (m), got {distance!r}')
+    if (isinstance(count, bool) or not isinstance(count, int)
+        or not 1 <= count <= layout_lib.MAX_DISCS):
+      raise SpecError('completion.count', f'must be a whole number from 1 to '
+                                          f'{layout_lib.MAX_DISCS}, got {count!r}')
+    # Beyond the largest arena's diagonal every disc would count: no rule at all.
+    most = 2 * math.sqrt(2) * layout_lib.MAX_ARENA_HALF_SIZE
+    if not _number(distance) or not 0 < distance <= most:
+      raise SpecError('completion.distance', f'must be a number > 0 and at most {most:.4g} '
+                                             f'(m), got {distance!r}')
     return completion.Near(table['colour'], table['marker'], count, float(distance))
   return completion.Chain(table['colour'], table['from'], table['to'])
 
@@ -281,6 +296,8 @@ def parse(doc, default_name='sequence'):
   """A Spec from a parsed TOML document; SpecError naming the key and the problem."""
   _known(doc, TOP_KEYS, 'the file')
   palette = doc.get('palette', list(vocabulary_lib.DEFAULT_PALETTE))
+  if not isinstance(palette, list):
+    raise SpecError('palette', f'must be a list of colour names, got {palette!r}')
   try:
     palette = vocabulary_lib.check_palette(palette)
   except (ValueError, TypeError) as e:
@@ -328,13 +345,17 @@ def parse(doc, default_name='sequence'):
 
 def load(path):
   """A Spec from the sequence file `path`; ValueError naming the file, key and problem."""
+  if os.path.isdir(path):
+    raise ValueError(f'{path}: is a directory, not a sequence file')
   if not os.path.isfile(path):
     raise ValueError(f'{path}: no such sequence file')
-  with open(path, 'rb') as f:
-    try:
+  try:
+    with open(path, 'rb') as f:
       doc = tomllib.load(f)
-    except tomllib.TOMLDecodeError as e:
-      raise ValueError(f'{path}: not valid TOML: {e}') from None
+  except tomllib.TOMLDecodeError as e:
+    raise ValueError(f'{path}: not valid TOML: {e}') from None
+  except (OSError, UnicodeDecodeError) as e:
+    raise ValueError(f'{path}: cannot read the sequence file: {e}') from None
   try:
     return parse(doc, os.path.splitext(os.path.basename(path))[0])
   except SpecError as e:

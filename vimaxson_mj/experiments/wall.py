@@ -110,6 +110,11 @@ FIGURE8_STEPS = 1800  # learning steps of the brown goal that Figures 8 and 9 sp
 WALL_RED = 32
 
 
+#: The longest run (control steps): 500 times the paper's mean time to build, 14 hours of
+#: simulated time; a run's records grow with it.
+MAX_STEPS = 5_000_000
+
+
 @dataclasses.dataclass(frozen=True)
 class Settings:
   """Everything a run depends on besides its case and seed."""
@@ -171,8 +176,8 @@ class Settings:
     if self.wall_length is not None and self.wall_length < 1:
       raise ValueError(f'wall_length must be >= 1 (or None: a complete wall), got '
                        f'{self.wall_length}')
-    if self.max_steps < 1:
-      raise ValueError(f'max_steps must be >= 1, got {self.max_steps}')
+    if not 1 <= self.max_steps <= MAX_STEPS:
+      raise ValueError(f'max_steps must be from 1 to {MAX_STEPS}, got {self.max_steps}')
     brain.adapter.check_saturation(self.turn_saturation)
     layout_lib.check_choice('felt_walls', self.felt_walls, layout_lib.FELT_WALLS)
     derived = self.n_red is None and self.wall_length is not None
@@ -198,7 +203,10 @@ class Settings:
     if not 0 <= self.learner_noise < float('inf'):
       raise ValueError(f'learner_noise must be >= 0 and finite, got {self.learner_noise}')
     try:
-      layout_lib.check_wall(scene_layout(self, 1), self.wall_length)
+      lay = scene_layout(self, 1)
+      if self.physics_params.disc_radius is not None:     # as the scene will build it
+        lay = dataclasses.replace(lay, disc_radius=self.physics_params.disc_radius)
+      layout_lib.check_wall(lay, self.wall_length)
     except ValueError as e:
       if not derived:
         raise

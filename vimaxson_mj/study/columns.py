@@ -9,6 +9,7 @@ a `Kind`: a Python type and whether the column may be empty (None).
 
 import collections
 import dataclasses
+import math
 import typing
 from typing import Optional
 
@@ -91,6 +92,8 @@ def coerce(name, value):
     return value
   if isinstance(value, bool) or not isinstance(value, (int, float)):
     raise ValueError(f'parameter {name} must be a number, got {value!r}')
+  if not math.isfinite(value):
+    raise ValueError(f'parameter {name} must be finite, got {value!r}')
   if kind.type is int:
     if value != int(value):
       raise ValueError(f'parameter {name} must be an integer, got {value!r}')

@@ -24,6 +24,9 @@ STUDY_KEYS = ('name', 'description', 'cases', 'seeds', 'output', 'workers', 'set
 PARAMETERS = columns.PARAMETERS
 SETTINGS_FIELDS, PHYSICS_FIELDS = columns.SETTINGS_FIELDS, columns.PHYSICS_FIELDS
 coerce = columns.coerce
+#: The most seeds, and sampled points, a study lists (each is a run per case and point:
+#: a study this large would take weeks on one machine).
+MAX_SEEDS = MAX_POINTS = 100_000
 
 
 def make_settings(values):
@@ -91,8 +94,10 @@ def _seeds(spec):
     if unknown:
       raise ValueError(f'unknown key(s) {sorted(unknown)} in seeds: use start and count')
     start, count = spec.get('start', 0), spec.get('count')
-    if not isinstance(count, int) or count < 1 or not isinstance(start, int) or start < 0:
-      raise ValueError(f'seeds needs count >= 1 and start >= 0, got {spec!r}')
+    if (not isinstance(count, int) or isinstance(count, bool) or not 1 <= count <= MAX_SEEDS
+        or not isinstance(start, int) or isinstance(start, bool) or start < 0):
+      raise ValueError(f'seeds needs count from 1 to {MAX_SEEDS} and start >= 0, got '
+                       f'{spec!r}')
     return list(range(start, start + count))
   if not isinstance(spec, list) or not spec:
     raise ValueError(f'seeds must be a non-empty list, a count or {{start, count}}, '
@@ -142,8 +147,9 @@ def _sample(table):
   """The points of a [sample] table: n random draws (seeded) of its parameters."""
   table = dict(table)
   n, seed = table.pop('n', None), table.pop('seed', 0)
-  if not isinstance(n, int) or isinstance(n, bool) or n < 1:
-    raise ValueError(f'[sample] needs n, the number of points (>= 1), got {n!r}')
+  if not isinstance(n, int) or isinstance(n, bool) or not 1 <= n <= MAX_POINTS:
+    raise ValueError(f'[sample] needs n, the number of points (1 to {MAX_POINTS}), got '
+                     f'{n!r}')
   if not table:
     raise ValueError('[sample] is empty: give at least one parameter to draw')
   rng = np.random.default_rng(seed)
@@ -158,7 +164,10 @@ def _sample(table):
       unknown = set(spec) - {'low', 'high', 'log'}
       if unknown or 'low' not in spec or 'high' not in spec:
         raise ValueError(f'[sample] {name} needs {{low, high[, log]}}, got {spec!r}')
-      low, high = coerce(name, spec['low']), coerce(name, spec['high'])
+      try:
+        low, high = coerce(name, spec['low']), coerce(name, spec['high'])
+      except ValueError as e:
+        raise ValueError(f'[sample] {name}: {e}') from None
       if not low < high or (spec.get('log') and low <= 0):
         raise ValueError(f'[sample] {name}: need 0 < low < high for log, low < high '
                          f'otherwise, got {spec!r}')

@@ -1,11 +1,15 @@
 """A study's results.csv: one typed row per run, appended as runs finish.
 
 The file is written with the csv module, a cell per column of `columns.COLUMNS`, and
-read back typed by each column's `columns.Kind`. A row cut short by a kill, a row whose
-cells are not of their column's type and a second row of a run are left out on reading.
+read back typed by each column's `columns.Kind` (through the csv module's own line
+splitting, so a cell holding a form feed or a line separator reads back as it was
+written). A row cut short by a kill, a row whose cells are not of their column's type,
+a row whose case, seed and parameters do not hash to its run_id (a corrupted cell), and
+a second row of a run are left out on reading. Every error names the file.
 """
 
 import csv
+import io
 import os
 
 from vimaxson_mj.infra import outputs
@@ -19,8 +23,12 @@ def check_columns(folder):
   path = os.path.join(folder, RESULTS_CSV)
   if not os.path.exists(path):
     return
-  with open(path, newline='') as f:
-    header = next(csv.reader(f), None)
+  try:
+    with open(path, newline='', encoding='utf-8') as f:
+      header = next(csv.reader(f), None)
+  except (OSError, UnicodeDecodeError, csv.Error) as e:
+    raise ValueError(f'{path}: cannot read the study table ({e}); move it aside or choose '
+                     'another output folder') from None
   if header is not None and tuple(header) != columns.COLUMNS:
     missing = [c for c in columns.COLUMNS if c not in header]
     extra = [c for c in header if c not in columns.COLUMNS]
@@ -33,7 +41,8 @@ class Table:
   """The study's results.csv: appended one row at a time, read back typed."""
 
   def __init__(self, folder):
-    """Opens (creating) `folder`/results.csv, repairing a row cut short by a kill."""
+    """Opens (creating) `folder`/results.csv, repairing a row cut short by a kill;
+    ValueError naming the file when it cannot be read."""
     os.makedirs(folder, exist_ok=True)
     self.path = os.path.join(folder, RESULTS_CSV)
     self.rows = self._read() if os.path.exists(self.path) else []
@@ -41,25 +50,31 @@ class Table:
 
   def _read(self):
     """The complete, distinct rows in the file (first occurrence of each run_id)."""
-    with open(self.path, newline='') as f:
-      text = f.read()
-    if text and not text.endswith('\n'):
-      text = text[:text.rfind('\n') + 1]       # the last row was cut short
     check_columns(os.path.dirname(self.path))
-    lines = list(csv.reader(text.splitlines()))
+    try:
+      with open(self.path, newline='', encoding='utf-8') as f:
+        text = f.read()
+      if text and not text.endswith('\n'):
+        text = text[:text.rfind('\n') + 1]       # the last row was cut short
+      # csv splits the lines itself: str.splitlines would also split at a form feed or
+      # a line separator inside a cell.
+      lines = list(csv.reader(io.StringIO(text, newline='')))
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+      raise ValueError(f'{self.path}: cannot read the study table ({e}); move it aside or '
+                       'choose another output folder') from None
     if not lines:
       return []
     rows, seen = [], set()
     for cells in lines[1:]:
       row = _typed(cells)
-      if row is not None and row['run_id'] not in seen:
+      if row is not None and row['run_id'] not in seen and _identified(row):
         seen.add(row['run_id'])
         rows.append(row)
     return rows
 
   def _rewrite(self):
     """Writes the header and the rows afresh (atomically)."""
-    with outputs.atomic(self.path, newline='') as f:
+    with outputs.atomic(self.path, newline='', what='study table') as f:
       writer = csv.writer(f)
       writer.writerow(columns.COLUMNS)
       writer.writerows(_cells(row) for row in self.rows)
@@ -88,7 +103,7 @@ class Table:
 
   def append(self, row):
     """Adds one row and makes it durable before returning."""
-    with open(self.path, 'a', newline='') as f:
+    with open(self.path, 'a', newline='', encoding='utf-8') as f:
       csv.writer(f).writerow(_cells(row))
       f.flush()
       os.fsync(f.fileno())
@@ -109,6 +124,14 @@ def _typed(cells):
             for c, t in zip(columns.COLUMNS, cells)}
   except ValueError:
     return None
+
+
+def _identified(row):
+  """Whether the row's case, seed and parameters hash to its run_id (`spec.Job.run_id`):
+  a corrupted cell must not pass for a done run of other parameters."""
+  from vimaxson_mj.study import spec
+  job = spec.Job(row['case'], row['seed'], tuple((k, row[k]) for k in columns.PARAMETERS))
+  return job.run_id == row['run_id']
 
 
 def comparable(rows):

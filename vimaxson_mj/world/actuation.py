@@ -47,11 +47,15 @@ class Actuation:
         actions, collections.abc.Iterable):
       actions = list(actions)
     try:
-      out = np.asarray(actions, dtype=float)
+      out = np.asarray(actions)
     except (TypeError, ValueError):
+      out = None
+    if out is not None and out.dtype.kind not in 'fiub':
+      # Only real numbers act: numpy would read '1.5' or 1+2j as a float too.
       out = None
     if out is None or out.shape != (self._n_agents, self._n_actions):
       self._explain_bad_actions(actions)
+    out = out.astype(float, copy=False)
     # One sum is finite when every entry is (an overflow to inf is checked entry by entry).
     if not math.isfinite(np.add.reduce(out, axis=None)) and not np.isfinite(out).all():
       a, i = np.argwhere(~np.isfinite(out))[0]
@@ -71,7 +75,8 @@ class Actuation:
       if shape != (self._n_actions,):
         raise ValueError(f'agent {a}: action has shape {shape}, expected '
                          f'({self._n_actions},) = {list(self._vocabulary.actions)}')
-    raise ValueError(f'actions are not numeric: {actions!r}')
+    raise ValueError(f'actions must be real numbers (not strings, complex numbers or '
+                     f'objects): {actions!r:.200}')
 
   @staticmethod
   def triggers(actions):

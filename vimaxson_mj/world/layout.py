@@ -33,6 +33,12 @@ DISTANCE_SENSES = ('linear', 'apparent-size')
 CLOSEST = ('each-half', 'whole-field')
 #: Discs per square metre of a hexagonal packing, times the disc radius squared.
 HEX_DENSITY = 1 / (2 * np.sqrt(3))
+#: The largest arena (half its side, m): 25 times the default; every length of a layout
+#: (radii, distances, region corners) is finite and within this of the centre.
+MAX_ARENA_HALF_SIZE = 50.0
+#: The most discs in one group and agents in a layout: each is a MuJoCo body, and the
+#: model and the per-step sensing grow with them (the wall scene has 34 discs, 2 agents).
+MAX_DISCS, MAX_AGENTS = 2000, 16
 
 
 def check_choice(name, value, choices):
@@ -55,10 +61,18 @@ def _plain_xy(value):
 
 
 def _check_region(region, what):
-  """Raises ValueError unless `region` is a non-empty (x0, y0, x1, y1) box."""
+  """Raises ValueError unless `region` is a non-empty (x0, y0, x1, y1) box of finite
+  numbers."""
   if region is None:
     return
-  if len(region) != 4 or not region[0] < region[2] or not region[1] < region[3]:
+  try:
+    box = np.asarray(region, dtype=float)
+  except (TypeError, ValueError):
+    box = None
+  if box is None or box.shape != (4,) or not np.all(np.isfinite(box)):
+    raise ValueError(f'{what}: region must be (x_min, y_min, x_max, y_max), four finite '
+                     f'numbers, got {region}')
+  if not region[0] < region[2] or not region[1] < region[3]:
     raise ValueError(f'{what}: region must be (x_min, y_min, x_max, y_max) with '
                      f'min < max, got {region}')
 
@@ -95,6 +109,9 @@ class DiscGroup:
         or self.count < 0):
       raise ValueError(f'{self.kind} group: count must be a whole number >= 0, got '
                        f'{self.count!r}')
+    if self.count > MAX_DISCS:
+      raise ValueError(f'{self.kind} group: count must be at most {MAX_DISCS}, got '
+                       f'{self.count}')
     if self.positions is not None and len(self.positions) != self.count:
       raise ValueError(f'{self.kind} group: {len(self.positions)} positions for '
                        f'{self.count} discs')
@@ -104,8 +121,9 @@ class DiscGroup:
       xy = _plain_xy(value)
       if xy is not None and not np.all(np.isfinite(xy)):
         raise ValueError(f'{self.kind} group: position {tuple(value)} is not finite')
-    if self.radius is not None and self.radius <= 0:
-      raise ValueError(f'{self.kind} group: radius must be > 0, got {self.radius}')
+    if self.radius is not None and not 0 < self.radius <= MAX_ARENA_HALF_SIZE:
+      raise ValueError(f'{self.kind} group: radius must be > 0 and at most '
+                       f'{MAX_ARENA_HALF_SIZE:g} m, got {self.radius}')
     _check_region(self.region, f'{self.kind} group')
 
 
@@ -137,16 +155,20 @@ class Layout:
   def __post_init__(self):
     object.__setattr__(self, 'palette', vocabulary.check_palette(self.palette))
     object.__setattr__(self, 'groups', tuple(self.groups))
-    if self.n_agents < 1:
-      raise ValueError(f'n_agents must be >= 1, got {self.n_agents}')
-    for name in ('arena_half_size', 'agent_radius', 'disc_radius', 'spawn_clearance'):
-      if not getattr(self, name) > 0:
-        raise ValueError(f'{name} must be > 0, got {getattr(self, name)}')
+    if not 1 <= self.n_agents <= MAX_AGENTS:
+      raise ValueError(f'n_agents must be from 1 to {MAX_AGENTS}, got {self.n_agents}')
+    for name in ('arena_half_size', 'agent_radius', 'disc_radius', 'spawn_clearance',
+                 'sensor_range', 'follow_distance'):
+      value = getattr(self, name)
+      if value is not None and not 0 < value <= MAX_ARENA_HALF_SIZE * 4:
+        raise ValueError(f'{name} must be > 0 and finite (at most '
+                         f'{MAX_ARENA_HALF_SIZE * 4:g} m), got {value}')
+    if self.arena_half_size > MAX_ARENA_HALF_SIZE:
+      raise ValueError(f'arena_half_size must be at most {MAX_ARENA_HALF_SIZE:g} m, got '
+                       f'{self.arena_half_size}')
     if self.follow_distance is not None and not self.follow_distance > 2 * self.agent_radius:
       raise ValueError(f'follow_distance must exceed an agent diameter, got '
                        f'{self.follow_distance}')
-    if self.sensor_range is not None and not self.sensor_range > 0:
-      raise ValueError(f'sensor_range must be > 0, got {self.sensor_range}')
     check_choice('felt_walls', self.felt_walls, FELT_WALLS)
     check_choice('distance_sense', self.distance_sense, DISTANCE_SENSES)
     check_choice('closest', self.closest, CLOSEST)

@@ -10,6 +10,14 @@ import math
 
 MODES = ('dynamic', 'ideal')
 CONTROL_TIMESTEP = 0.05  # s: one paper time step
+#: The largest value each field may take: far beyond what the studies sweep (friction to
+#: 80 N, damping to 2400 N s/m, the drive 60 N), short of what MuJoCo cannot integrate in
+#: a 0.005 s step (a drive of 1e300 N, say). A disc's radius is also checked against its
+#: arena when the scene is built (`experiment.Settings`).
+UPPER = {'floor_damping': 1e5, 'floor_friction': 1e4, 'laid_friction': 1e4,
+         'disc_mass': 1e3, 'drive_force': 1e4, 'physics_timestep': CONTROL_TIMESTEP,
+         'grip_time_constant': 10.0, 'sensor_noise': 10.0, 'actuator_noise': 10.0,
+         'disc_radius': 1.0}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -42,7 +50,12 @@ class PhysicsParams:
   def __post_init__(self):
     for field in dataclasses.fields(self):
       value = getattr(self, field.name)
-      if isinstance(value, float) and not math.isfinite(value):
+      if field.name == 'mode':
+        continue
+      if value is not None and (isinstance(value, bool)
+                                or not isinstance(value, (int, float))):
+        raise ValueError(f'{field.name} must be a number, got {value!r}')
+      if value is not None and not math.isfinite(value):
         raise ValueError(f'{field.name} must be finite, got {value}')
     if self.mode not in MODES:
       raise ValueError(f'unknown mode {self.mode!r}: modes are {list(MODES)}')
@@ -55,6 +68,10 @@ class PhysicsParams:
     for name in ('floor_damping', 'floor_friction', 'laid_friction', 'sensor_noise', 'actuator_noise'):
       if not getattr(self, name) >= 0:
         raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
+    for name, most in UPPER.items():
+      value = getattr(self, name)
+      if value is not None and value > most:
+        raise ValueError(f'{name} must be at most {most:g}, got {value}')
     ratio = CONTROL_TIMESTEP / self.physics_timestep
     if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
       raise ValueError(f'physics_timestep {self.physics_timestep} s does not divide the '

@@ -333,7 +333,7 @@ def finished_only(results):
 
 def write_json(path, doc):
   """Writes `doc` as JSON to `path` (atomically; '-': standard output)."""
-  with outputs.atomic(path) as f:
+  with outputs.atomic(path, what='--json') as f:
     json.dump(doc, f, indent=1)
     f.write('\n')
 

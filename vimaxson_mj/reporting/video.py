@@ -8,6 +8,7 @@ same model, state, camera and overlay code), and on a second core the run no lon
 waits for them.
 """
 
+import contextlib
 from multiprocessing import connection
 import os
 import pickle
@@ -223,28 +224,36 @@ def serve(reading, writing, path):
       try:
         getattr(drawing, kind)(*args)
       except Exception as e:  # noqa: BLE001 - sent back to the recording process
-        failure = _message(e)
+        failure = _message(e, os.path.dirname(os.path.abspath(path)))
         conn.send_bytes(pickle.dumps(('failed', failure)))
   keep = args[0] and failure is None
   if drawing is not None:
     try:
       drawing.close(keep)
     except Exception as e:  # noqa: BLE001 - sent back, one line for a known failure
-      failure = failure or _message(e)
+      failure = failure or _message(e, os.path.dirname(os.path.abspath(path)))
   try:
     conn.send_bytes(pickle.dumps(('closed', failure)))
   except OSError:
     pass
 
 
-def _message(error):
+def _message(error, drawing_folder=None):
   """What the drawing process sends back of `error`: an output's one line, else the
-  traceback (a bug to read)."""
+  traceback (a bug to read); `drawing_folder`: where the video is written."""
   from vimaxson_mj.infra import outputs
   if isinstance(error, outputs.OutputError):
     return str(error)
   if isinstance(error, OSError):
-    return f'cannot write the video: {error.strerror or error}'
+    # imageio-ffmpeg's message is many lines (the command, ffmpeg's output): the first
+    # says what failed; a full disk is said outright.
+    first = (error.strerror or str(error)).strip().splitlines()[0]
+    full = ''
+    with contextlib.suppress(OSError, AttributeError):
+      free = os.statvfs(drawing_folder) if drawing_folder else None
+      if free is not None and free.f_bavail * free.f_frsize < 65536:
+        full = ': the disk is full'
+    return f'cannot write the video ({first}){full}'
   return traceback.format_exc()
 
 

@@ -50,7 +50,8 @@ def _main_thread():
 @contextlib.contextmanager
 def handled():
   """Within the block SIGINT and SIGTERM raise KeyboardInterrupt once, then are ignored;
-  the earlier handlers come back after it."""
+  the earlier handlers come back after it (unless it was stopped: then both stay
+  ignored while the process ends)."""
   global _received, _pending
   if not _main_thread():
     yield
@@ -61,7 +62,9 @@ def handled():
     yield
   finally:
     for s, handler in previous.items():
-      signal.signal(s, handler)
+      # After a stop the process is ending: a later signal must not kill it on its way
+      # out (with the wrong status, or mid-flush of what it saved).
+      signal.signal(s, signal.SIG_IGN if _received is not None else handler)
 
 
 def received():

@@ -1,0 +1,84 @@
+"""SIGTERM handled as SIGINT, and a second signal during the save (issue 31, items 3, 4).
+
+Real command lines in their own processes, real signals: each waits for the progress bar
+to say how many runs finished, then signals the command while its next run is going.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SEQUENCES = os.path.join(ROOT, 'tasks', 'sequences')
+WAIT = 120
+
+
+def _start(argv):
+  """The command `argv` (a tasks module and its flags) started with its progress bar."""
+  proc = subprocess.Popen([sys.executable, '-m', *argv], cwd=ROOT, stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE)
+  os.set_blocking(proc.stderr.fileno(), False)
+  proc.err = b''
+  return proc
+
+
+def _wait_for(proc, text):
+  """Reads `proc`'s stderr until it shows `text` (the progress bar's count)."""
+  deadline = time.time() + WAIT
+  while text.encode() not in proc.err:
+    assert proc.poll() is None, proc.err.decode()
+    assert time.time() < deadline, f'{text!r} not shown within {WAIT} s'
+    proc.err += proc.stderr.read() or b''
+    time.sleep(0.005)
+
+
+def _finish(proc):
+  """(exit status, stderr) once `proc` ends."""
+  try:
+    _, rest = proc.communicate(timeout=WAIT)
+  finally:
+    proc.kill()
+  return proc.returncode, (proc.err + rest).decode()
+
+
+def test_a_second_ctrl_c_during_the_save_keeps_the_finished_runs(tmp_path):
+  record = tmp_path / 'r.json'
+  proc = _start(['tasks.wall', '--arena', 'small', '--wall-length', '1', '--case', 'A',
+                 '--runs', '3', '--workers', '1', '--max-steps', '200', '--json', str(record)])
+  _wait_for(proc, ' 2/3 ')
+  proc.send_signal(signal.SIGINT)
+  # Ctrl-C pressed again and again while the two finished runs are written.
+  for _ in range(15):
+    time.sleep(0.02)
+    if proc.poll() is not None:
+      break
+    proc.send_signal(signal.SIGINT)
+  status, err = _finish(proc)
+  assert status == 130 and 'Traceback' not in err, err
+  doc = json.loads(record.read_text())
+  assert doc['incomplete']['runs_finished'] == 2
+  assert [r['seed'] for r in doc['cases']['A']['runs_detail']] == [0, 1]
+  assert [name for name in os.listdir(tmp_path)] == ['r.json']   # no partial file left
+
+
+def test_sigterm_is_handled_as_ctrl_c(tmp_path):
+  """tasks.imitate, stopped by SIGTERM (as `timeout` or a batch scheduler stops it)
+  with one of two runs finished: exit 143 and the finished run kept, marked incomplete."""
+  record = tmp_path / 'r.json'
+  proc = _start(['tasks.imitate', os.path.join(SEQUENCES, 'fetch.toml'), '--case', 'A',
+                 '--runs', '2', '--workers', '1', '--max-steps', '300', '--json',
+                 str(record)])
+  _wait_for(proc, ' 1/2 ')
+  proc.send_signal(signal.SIGTERM)
+  time.sleep(0.03)
+  if proc.poll() is None:
+    proc.send_signal(signal.SIGTERM)          # a second one, as `timeout -k` might
+  status, err = _finish(proc)
+  assert status == 143 and 'Traceback' not in err, err
+  assert 'terminated: 1 of 2 runs finished' in err
+  doc = json.loads(record.read_text())
+  assert doc['incomplete'] == {'runs_finished': 1, 'runs_planned': 2, 'missing': [['A', 1]]}
+  assert [r['seed'] for r in doc['cases']['A']['runs_detail']] == [0]

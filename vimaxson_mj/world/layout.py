@@ -204,6 +204,12 @@ class Layout:
       need = sum(g.count * np.pi * (self.disc_radius_of(g) + self.spawn_clearance / 2) ** 2
                  for g in groups)
       room = self._free_area(region, max(self.disc_radius_of(g) for g in groups))
+      if room <= 0:
+        names = ', '.join(f'{g.count} {g.colour or g.kind}' for g in groups)
+        raise ValueError(f'no room to scatter {names} discs in '
+                         f'{f"region {region}" if region else "the arena"}: discs of '
+                         f'radius {max(self.disc_radius_of(g) for g in groups)} m do not '
+                         'fit there')
       if need > MAX_FILL * room:
         names = ', '.join(f'{g.count} {g.colour or g.kind}' for g in groups)
         where = f'region {region}' if region else 'the arena'

@@ -17,6 +17,7 @@ error) and the others go on; the exit status is then 1.
 import argparse
 import json
 import os
+import signal
 import sys
 import time
 
@@ -301,12 +302,13 @@ def render_runs(args, rendered, record):
   recorder.close()
 
 
-def render_video(args, rendered, render_runs_here, render=None):
+def render_video(args, rendered, record, render=None):
   """`render(args, rendered, record)` (default `render_runs`), a video that cannot be
-  written noted in ``args.video_error`` (one line) so the other runs go on and are kept."""
+  written said in one line and noted in ``args.video_error``, so the other runs go on and
+  are kept."""
   args.video_error = None
   try:
-    (render or render_runs)(args, rendered, render_runs_here)
+    (render or render_runs)(args, rendered, record)
   except outputs.OutputError as e:
     args.video_error = str(e)
     sys.stderr.write(f'error: {e}\n')
@@ -369,7 +371,6 @@ def interrupted(args, results, start, failures=()):
 
 def signal_name():
   """How the stop is named on stderr: 'interrupted' (SIGINT) or 'terminated' (SIGTERM)."""
-  import signal
   return 'terminated' if interrupts.received() == signal.SIGTERM else 'interrupted'
 
 

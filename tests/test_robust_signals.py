@@ -82,3 +82,25 @@ def test_sigterm_is_handled_as_ctrl_c(tmp_path):
   doc = json.loads(record.read_text())
   assert doc['incomplete'] == {'runs_finished': 1, 'runs_planned': 2, 'missing': [['A', 1]]}
   assert [r['seed'] for r in doc['cases']['A']['runs_detail']] == [0]
+
+
+def test_a_study_stopped_by_ctrl_c_twice_keeps_its_rows_and_no_partial_file(tmp_path):
+  study = tmp_path / 'tiny.toml'
+  study.write_text('cases = ["A"]\nseeds = 3\nworkers = 1\n[settings]\narena = "small"\n'
+                   'n_red = 8\nwall_length = 1\nmax_steps = 200\n[grid]\n'
+                   'floor_damping = [600.0]\n')
+  proc = _start(['tasks.fidelity', str(study), '--no-report'])
+  _wait_for(proc, ' 1/3 ')
+  for _ in range(10):                       # Ctrl-C, and again and again
+    if proc.poll() is not None:
+      break
+    proc.send_signal(signal.SIGINT)
+    time.sleep(0.02)
+  status, err = _finish(proc)
+  assert status == 130 and 'Traceback' not in err, err
+  assert 'interrupted:' in err and 'start the study again to resume' in err
+  folder = tmp_path / 'tiny'
+  assert sorted(os.listdir(folder)) == ['results.csv']      # no partial file, no lock
+  with open(folder / 'results.csv') as f:
+    rows = f.read().splitlines()[1:]
+  assert 1 <= len(rows) <= 3 and all(',A,' in r for r in rows)

@@ -45,6 +45,7 @@ def build_parser():
   p.add_argument('--scheduler', metavar='tcp://HOST:PORT',
                  help='run on this Dask distributed scheduler instead of local processes')
   executor.add_timeout_flag(p)
+  executor.add_time_limit_flag(p)
   p.add_argument('--retry-failed', action='store_true',
                  help='run again the runs recorded with an error (the default)')
   p.add_argument('--keep-failed', action='store_true',
@@ -146,7 +147,8 @@ def _main(args):
   try:
     _, rows = study_lib.run(study, workers=args.workers, scheduler=args.scheduler,
                             on_row=counter(progress, skipped),
-                            scheduler_timeout=args.scheduler_timeout)
+                            scheduler_timeout=args.scheduler_timeout,
+                            time_limit=args.time_limit)
   except (KeyboardInterrupt, executor.SchedulerError) as e:
     with command.saving():
       progress.close()

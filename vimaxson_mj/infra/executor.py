@@ -136,7 +136,7 @@ def _alarm(seconds):
     return
 
   def expired(signum, frame):
-    raise TimeLimit
+    raise TimeLimit(f'{TIMED_OUT} after {seconds:g} s')
   previous = signal.signal(signal.SIGALRM, expired)
   signal.setitimer(signal.ITIMER_REAL, seconds)
   try:

@@ -77,13 +77,14 @@ def failed_row(job, message):
 
 
 def run(study, workers=1, scheduler=None, retry_failed=False, prune=False,
-        rerun_stale=False, on_row=None, scheduler_timeout=executor.SCHEDULER_TIMEOUT):
+        rerun_stale=False, on_row=None, scheduler_timeout=executor.SCHEDULER_TIMEOUT,
+        time_limit=executor.TIME_LIMIT):
   """Runs the study's jobs that have no row yet; returns (Table, rows of this study).
 
   `retry_failed` runs crashed runs again; `prune` drops rows of runs not in the study;
   `rerun_stale` runs again the runs whose rows another code version made. A run whose
   worker process died is started again (`executor.RETRIES` times) before its row records
-  the death.
+  the death; a run past `time_limit` seconds is a row recording that it timed out.
   """
   table = table_lib.Table(study.output)
   if retry_failed:
@@ -96,7 +97,8 @@ def run(study, workers=1, scheduler=None, retry_failed=False, prune=False,
   todo = [j for j in study.jobs if j.run_id not in done]
   with executor.mapped(run_job, todo, workers, scheduler, on_error=failed_row,
                        key=lambda job: f'run-{job.run_id}',
-                       scheduler_timeout=scheduler_timeout) as results:
+                       scheduler_timeout=scheduler_timeout,
+                       time_limit=time_limit) as results:
     for _, row in results:
       table.append(row)
       if on_row is not None:

@@ -103,10 +103,14 @@ class Table:
 
   def append(self, row):
     """Adds one row and makes it durable before returning."""
-    with open(self.path, 'a', newline='', encoding='utf-8') as f:
-      csv.writer(f).writerow(_cells(row))
-      f.flush()
-      os.fsync(f.fileno())
+    try:
+      with open(self.path, 'a', newline='', encoding='utf-8') as f:
+        csv.writer(f).writerow(_cells(row))
+        f.flush()
+        os.fsync(f.fileno())
+    except OSError as e:              # a full disk, say: a row cut short is left out on reading
+      raise outputs.OutputError(f'cannot write the study table {self.path}: '
+                                f'{e.strerror or e} (the rows before are kept)') from None
     self.rows.append(row)
 
 

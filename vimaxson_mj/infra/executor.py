@@ -46,8 +46,8 @@ WATCH_PERIOD = 0.5
 #: --scheduler-timeout).
 SCHEDULER_TIMEOUT = 60.0
 #: Seconds a job may run before it is stopped and recorded as timed out (the command
-#: lines' --time-limit): 6 hours, some 100 times the longest run measured (a wall run of
-#: 40000 steps on the large arena takes minutes).
+#: lines' --time-limit): 6 hours, a default no run of the default settings is meant to
+#: reach (a run of at most 40000 control steps; set it lower to catch a stuck worker soon).
 TIME_LIMIT = 6 * 3600.0
 
 

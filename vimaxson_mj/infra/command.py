@@ -24,8 +24,8 @@ def ending():
       yield
     except KeyboardInterrupt:
       name = signal.Signals(interrupts.received() or signal.SIGINT).name
-      sys.stderr.write(f'stopped by {name}: no run was in progress; what was written '
-                       'before stays\n')
+      sys.stderr.write(f'stopped by {name} (outside the runs): what was written stays as '
+                       'it is\n')
       sys.exit(interrupts.status())
     except outputs.OutputError as e:
       sys.exit(f'error: {e}')

@@ -91,8 +91,8 @@ def add_untaught_flag(p):
                       '(default %(default)s)')
 
 
-#: The most runs per case (or chain) a command takes: seeds are listed up front, and a
-#: batch this large already takes days.
+#: The most runs per case (or chains) a command takes: its seeds are listed up front
+#: (ten billion used to exhaust the memory before any run).
 MAX_RUNS = 100_000
 
 

@@ -371,8 +371,8 @@ def _main(argv):
     return chains_main(args, say, start)
   progress = executor.progress(len(args.cases) * len(args.seeds), args.quiet)
   results, stopped = run_all(args, progress)
-  progress.close()
   with command.saving():
+    progress.close()
     if stopped:
       sys.exit(interrupted(args, results, start))
     doc = summarize(args, results)
@@ -397,8 +397,8 @@ def chains_main(args, say, start):
   """Runs and reports the chains of learners (--generations)."""
   progress = executor.progress(len(args.seeds), args.quiet)
   chains, stopped = run_chains(args, progress)
-  progress.close()
   with command.saving():
+    progress.close()
     doc = summarize_chains(args, chains)
     if args.failures:
       doc['errors'] = wall_cli.error_rows(args.failures)

@@ -389,8 +389,8 @@ def _main(argv):
   start = time.time()
   progress = executor.progress(len(args.groups) * len(args.seeds), args.quiet)
   results, stopped = run_all(args, progress)
-  progress.close()
   with command.saving():
+    progress.close()
     doc = summarize(args, results)
     if args.failures:
       doc['errors'] = wall_cli.error_rows(args.failures)

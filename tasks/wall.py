@@ -400,8 +400,8 @@ def _main(argv):
   except executor.SchedulerError as e:
     progress.close()
     sys.exit(f'error: {e}')
-  progress.close()
   with command.saving():
+    progress.close()
     if stopped:
       sys.exit(interrupted(args, results, start, failures))
     doc, traces = wall_report.summarize(finished_only(results) if failures else results,

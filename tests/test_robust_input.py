@@ -70,7 +70,7 @@ def test_a_sequence_file_out_of_range_is_one_line(tmp_path, capsys, old, new, sa
 def test_huge_counts_and_an_infinite_sample_are_one_line(tmp_path, capsys):
   assert '--runs must be <=' in _one_line(capsys, wall.parse_args, ['--runs', '10000000000'])
   path = _study(tmp_path, '[grid]\nfloor_damping = [600.0]\n', top='seeds = 10000000000\n')
-  assert 'seeds needs count from 1 to' in _one_line(capsys, fidelity.parse_args, [path])
+  assert 'seeds needs count >= 1 (at most 100000)' in _one_line(capsys, fidelity.parse_args, [path])
   path = _study(tmp_path, '[sample]\nn = 2\nfloor_damping = {low = 1.0, high = inf}\n')
   assert '[sample] floor_damping: parameter floor_damping must be finite' in \
       _one_line(capsys, fidelity.parse_args, [path])

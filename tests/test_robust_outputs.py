@@ -146,7 +146,7 @@ def test_a_second_writer_of_one_json_is_refused_and_ctrl_c_keeps_the_earlier_fil
     proc.kill()
   err = (err + rest).decode()
   assert proc.returncode == 130 and 'Traceback' not in err, err
-  assert 'left as it was' in err
+  assert 'left as it was' in err or 'left as they were' in err    # in a run, or before
   assert record.read_text() == '{"complete": true}\n'
 
 

@@ -16,16 +16,23 @@ from vimaxson_mj.infra import interrupts
 from vimaxson_mj.infra import outputs
 
 
+_saved = False      # whether the command's `saving` block has ended
+
+
 @contextlib.contextmanager
 def ending():
   """The block is a command's main: signals, output failures and claims handled."""
+  global _saved
+  _saved = False
   with interrupts.handled():
     try:
       yield
     except KeyboardInterrupt:
       name = signal.Signals(interrupts.received() or signal.SIGINT).name
-      sys.stderr.write(f'stopped by {name} (outside the runs): what was written stays as '
-                       'it is\n')
+      when = ('after the results were saved' if _saved else
+              'before any run finished: the files at its output paths are left as they '
+              'were')
+      sys.stderr.write(f'stopped by {name} {when}\n')
       sys.exit(interrupts.status())
     except outputs.OutputError as e:
       sys.exit(f'error: {e}')
@@ -36,5 +43,7 @@ def ending():
 @contextlib.contextmanager
 def saving():
   """The block saves results: a first stop within it is held back until it is done."""
+  global _saved
   with interrupts.deferred():
     yield
+    _saved = True

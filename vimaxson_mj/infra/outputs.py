@@ -56,6 +56,8 @@ def resolve(path, what='output'):
   A rename over `path` itself would replace a device, a FIFO or a symlink with a regular
   file (and leave a symlink's target unwritten), so the rename goes to what it names.
   """
+  if isinstance(path, os.PathLike):
+    path = os.fspath(path)
   if not isinstance(path, str) or not path:
     raise OutputError(f'{what} path must be a file name, got {path!r}')
   full = os.path.abspath(path)

@@ -96,7 +96,7 @@ def _seeds(spec):
     start, count = spec.get('start', 0), spec.get('count')
     if (not isinstance(count, int) or isinstance(count, bool) or not 1 <= count <= MAX_SEEDS
         or not isinstance(start, int) or isinstance(start, bool) or start < 0):
-      raise ValueError(f'seeds needs count from 1 to {MAX_SEEDS} and start >= 0, got '
+      raise ValueError(f'seeds needs count >= 1 (at most {MAX_SEEDS}) and start >= 0, got '
                        f'{spec!r}')
     return list(range(start, start + count))
   if not isinstance(spec, list) or not spec:

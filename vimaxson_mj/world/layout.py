@@ -109,9 +109,6 @@ class DiscGroup:
         or self.count < 0):
       raise ValueError(f'{self.kind} group: count must be a whole number >= 0, got '
                        f'{self.count!r}')
-    if self.count > MAX_DISCS:
-      raise ValueError(f'{self.kind} group: count must be at most {MAX_DISCS}, got '
-                       f'{self.count}')
     if self.positions is not None and len(self.positions) != self.count:
       raise ValueError(f'{self.kind} group: {len(self.positions)} positions for '
                        f'{self.count} discs')
@@ -181,6 +178,10 @@ class Layout:
       _check_region(region, 'keep_out')
     self._check_positions()
     self._check_room()
+    for group in self.groups:       # after the room check, which says how many would fit
+      if group.count > MAX_DISCS:
+        raise ValueError(f'{group.kind} group: count must be at most {MAX_DISCS}, got '
+                         f'{group.count}')
 
   def _check_positions(self):
     """ValueError for a disc given a position outside the arena."""

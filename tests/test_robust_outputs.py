@@ -127,11 +127,11 @@ def test_a_second_writer_of_one_json_is_refused_and_ctrl_c_keeps_the_earlier_fil
   (the earlier complete record must stay as it was)."""
   record = tmp_path / 'same.json'
   record.write_text('{"complete": true}\n')
-  # A run long enough (a wall of 3, up to 100000 steps) that it is still going when the
-  # second writer is refused and Ctrl-C comes, however loaded the machine.
-  proc = subprocess.Popen([sys.executable, '-m', 'tasks.wall', '--arena', 'small',
-                           '--wall-length', '3', '--max-steps', '100000', '--case', 'A',
-                           '--runs', '1', '--workers', '1', '--json', str(record)], cwd=ROOT,
+  # A run long enough (a complete wall of the default arena, thousands of steps) that it
+  # is still going when the second writer is refused and Ctrl-C comes, however loaded the
+  # machine; it costs only the second or so until the Ctrl-C.
+  proc = subprocess.Popen([sys.executable, '-m', 'tasks.wall', '--case', 'A', '--runs', '1',
+                           '--workers', '1', '--json', str(record)], cwd=ROOT,
                           stdout=subprocess.PIPE, stderr=subprocess.PIPE)
   err = b''
   try:

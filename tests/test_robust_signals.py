@@ -46,9 +46,11 @@ def _finish(proc):
 
 def test_a_second_ctrl_c_during_the_save_keeps_the_finished_runs(tmp_path):
   record = tmp_path / 'r.json'
+  # Five runs, stopped once one has finished: the rest are still to come however
+  # loaded the machine is (and only the next is paid for).
   proc = _start(['tasks.wall', '--arena', 'small', '--wall-length', '1', '--case', 'A',
-                 '--runs', '3', '--workers', '1', '--max-steps', '200', '--json', str(record)])
-  _wait_for(proc, ' 2/3 ')
+                 '--runs', '5', '--workers', '1', '--max-steps', '200', '--json', str(record)])
+  _wait_for(proc, ' 1/5 ')
   proc.send_signal(signal.SIGINT)
   # Ctrl-C pressed again and again while the two finished runs are written.
   for _ in range(15):
@@ -59,38 +61,42 @@ def test_a_second_ctrl_c_during_the_save_keeps_the_finished_runs(tmp_path):
   status, err = _finish(proc)
   assert status == 130 and 'Traceback' not in err, err
   doc = json.loads(record.read_text())
-  assert doc['incomplete']['runs_finished'] == 2
-  assert [r['seed'] for r in doc['cases']['A']['runs_detail']] == [0, 1]
+  finished = doc['incomplete']['runs_finished']
+  assert 1 <= finished < 5 and f'interrupted: {finished} of 5 runs finished' in err
+  assert [r['seed'] for r in doc['cases']['A']['runs_detail']] == list(range(finished))
   assert [name for name in os.listdir(tmp_path)] == ['r.json']   # no partial file left
 
 
 def test_sigterm_is_handled_as_ctrl_c(tmp_path):
   """tasks.imitate, stopped by SIGTERM (as `timeout` or a batch scheduler stops it)
-  with one of two runs finished: exit 143 and the finished run kept, marked incomplete."""
+  once a run of four has finished: exit 143 and the finished runs kept, marked
+  incomplete."""
   record = tmp_path / 'r.json'
   proc = _start(['tasks.imitate', os.path.join(SEQUENCES, 'fetch.toml'), '--case', 'A',
-                 '--runs', '2', '--workers', '1', '--max-steps', '300', '--json',
+                 '--runs', '4', '--workers', '1', '--max-steps', '300', '--json',
                  str(record)])
-  _wait_for(proc, ' 1/2 ')
+  _wait_for(proc, ' 1/4 ')
   proc.send_signal(signal.SIGTERM)
   time.sleep(0.03)
   if proc.poll() is None:
     proc.send_signal(signal.SIGTERM)          # a second one, as `timeout -k` might
   status, err = _finish(proc)
   assert status == 143 and 'Traceback' not in err, err
-  assert 'terminated: 1 of 2 runs finished' in err
   doc = json.loads(record.read_text())
-  assert doc['incomplete'] == {'runs_finished': 1, 'runs_planned': 2, 'missing': [['A', 1]]}
-  assert [r['seed'] for r in doc['cases']['A']['runs_detail']] == [0]
+  finished = doc['incomplete']['runs_finished']
+  assert 1 <= finished < 4 and f'terminated: {finished} of 4 runs finished' in err
+  assert doc['incomplete'] == {'runs_finished': finished, 'runs_planned': 4,
+                               'missing': [['A', s] for s in range(finished, 4)]}
+  assert [r['seed'] for r in doc['cases']['A']['runs_detail']] == list(range(finished))
 
 
 def test_a_study_stopped_by_ctrl_c_twice_keeps_its_rows_and_no_partial_file(tmp_path):
   study = tmp_path / 'tiny.toml'
-  study.write_text('cases = ["A"]\nseeds = 3\nworkers = 1\n[settings]\narena = "small"\n'
+  study.write_text('cases = ["A"]\nseeds = 6\nworkers = 1\n[settings]\narena = "small"\n'
                    'n_red = 8\nwall_length = 1\nmax_steps = 200\n[grid]\n'
                    'floor_damping = [600.0]\n')
   proc = _start(['tasks.fidelity', str(study), '--no-report'])
-  _wait_for(proc, ' 1/3 ')
+  _wait_for(proc, ' 1/6 ')
   for _ in range(10):                       # Ctrl-C, and again and again
     if proc.poll() is not None:
       break
@@ -103,4 +109,4 @@ def test_a_study_stopped_by_ctrl_c_twice_keeps_its_rows_and_no_partial_file(tmp_
   assert sorted(os.listdir(folder)) == ['results.csv']      # no partial file, no lock
   with open(folder / 'results.csv') as f:
     rows = f.read().splitlines()[1:]
-  assert 1 <= len(rows) <= 3 and all(',A,' in r for r in rows)
+  assert 1 <= len(rows) < 6 and all(',A,' in r for r in rows)

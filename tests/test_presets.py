@@ -52,7 +52,7 @@ BAD_SETS = [
     (['--set', 'bilateral=maybe'], "bilateral must be true or false, got 'maybe'"),
     (['--set', 'max_steps=many'], "max_steps must be an integer, got 'many'"),
     (['--set', 'learner_noise=inf'], 'learner_noise must be finite'),
-    (['--set', 'max_steps=0'], 'max_steps must be >= 1, got 0'),
+    (['--set', 'max_steps=0'], 'max_steps must be from 1 to 5000000, got 0'),
     (['--set', 'closest=nearest'], "unknown closest 'nearest': valid values are ["),
     (['--set', 'floor_friction=-1'], 'floor_friction must be >= 0, got -1.0'),
     (['--set', 'closest'], "--set takes FIELD=VALUE, got 'closest'"),

@@ -31,7 +31,7 @@ def _error(capsys, argv):
     (['--case', 'D'], "invalid choice: 'D'"),
     (['--runs', '-2'], '--runs must be >= 1, got -2'),
     (['--runs', 'many'], "--runs must be an integer, got 'many'"),
-    (['--max-steps', '0'], '--max-steps must be >= 1'),
+    (['--set', 'max_steps=0'], 'max_steps must be from 1 to 5000000, got 0'),
     (['--seed', '-1'], '--seed must be >= 0'),
     (['--render', 'out.avi'], '--render must end in .mp4'),
     (['--render', '/no/such/dir/out.mp4'], 'folder /no/such/dir does not exist'),

@@ -16,7 +16,9 @@ and the world share.
 
 from vimaxson_mj.infra import gl as _gl
 
-_gl.choose_backend()  # before dm_control or mujoco pick an OpenGL backend themselves.
+# Before dm_control or MuJoCo pick an OpenGL backend (and load its library) themselves:
+# without a display, none is loaded until the first frame (`infra.gl`).
+_gl.choose_backend()
 
 
 def __getattr__(name):

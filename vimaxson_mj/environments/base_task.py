@@ -72,6 +72,15 @@ class DiscoTechTask(composer.Task):
     """Each agent's reward for the last control step (a task defines it)."""
     raise NotImplementedError
 
+  def reward_terms(self, physics):
+    """Each agent's reward for the last control step as named terms summing to it (a
+    dict per agent; a task names its own terms)."""
+    return [{'reward': float(r)} for r in self.agent_rewards(physics)]
+
+  def agent_success(self, physics):
+    """Per agent, whether the task counts the current state a success (none by default)."""
+    return [False for _ in self.scene.agents]
+
   def _single_action(self, action):
     """A single agent's `action`, its shape checked (ValueError says what was expected)."""
     shape = np.shape(action)

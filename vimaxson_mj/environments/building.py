@@ -140,6 +140,13 @@ class WallBuilding(base_task.DiscoTechTask):
   def agent_rewards(self, physics):
     return [np.float64(self._new) for _ in self.scene.agents]
 
+  def reward_terms(self, physics):
+    return [{'laid': float(self._new)} for _ in self.scene.agents]
+
+  def agent_success(self, physics):
+    """Every agent succeeds when the wall is finished (`done`)."""
+    return [self.done() for _ in self.scene.agents]
+
   def done(self):
     """Whether the wall is finished: complete, or (`wall_length` set) that long."""
     if self.wall_length is None:

@@ -11,7 +11,10 @@ Reward, per agent and control step, after the step's interactions and drift:
 
 so an agent whose drives stay at 0 earns 1 a step. Nothing ends the episode but the
 environment's time limit; a drive may saturate at 1 (starvation is allowed, and
-reported by the drives, not hidden).
+reported by the drives, not hidden). An agent succeeds (`agent_success`, the
+environments' ``is_success``) while every drive is below ``SATED``. For learning, the
+level is a poor signal (it moves little whatever the agent does): `dense.DenseForage`
+pays what meals and drinks change.
 """
 
 import numpy as np
@@ -20,6 +23,10 @@ from vimaxson_mj.environments import base_task
 from vimaxson_mj.world import drives
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.world import physics_params as physics_params_lib
+
+
+#: A forage agent succeeds while hunger, thirst and pain are all below this.
+SATED = 0.5
 
 
 def reward(drive_state):
@@ -38,3 +45,10 @@ class Forage(base_task.DiscoTechTask):
 
   def agent_rewards(self, physics):
     return reward(self.world.drives)
+
+  def reward_terms(self, physics):
+    return [{'comfort': float(r)} for r in self.agent_rewards(physics)]
+
+  def agent_success(self, physics):
+    """Per agent, whether every drive is below `SATED`."""
+    return [bool(np.all(row < SATED)) for row in self.world.drives]

@@ -17,6 +17,7 @@ from dm_control import composer
 from dm_control.rl import control
 
 from vimaxson_mj.environments import building
+from vimaxson_mj.environments import dense
 from vimaxson_mj.world import drives
 from vimaxson_mj.environments import forage
 from vimaxson_mj.world import layout as layout_lib
@@ -55,8 +56,30 @@ def _forage(n_agents=1, **kwargs):
   return forage.Forage(**kwargs)
 
 
+def _wall_dense(n_agents=2, **kwargs):
+  """The wall, rewarded densely for reinforcement learning (`dense.DenseWall`)."""
+  kwargs.setdefault('layout', layout_lib.wall_layout(n_agents=n_agents))
+  return dense.DenseWall(**kwargs)
+
+
+def _wall_solo_dense(**kwargs):
+  """The dense wall with a single agent."""
+  return _wall_dense(n_agents=1, **kwargs)
+
+
+def _forage_dense(n_agents=1, **kwargs):
+  """Forage paid for what meals, drinks and sharp objects change (`dense.DenseForage`)."""
+  kwargs.setdefault('layout', layout_lib.forage_layout(n_agents=n_agents))
+  return dense.DenseForage(**kwargs)
+
+
 _TASKS = {('discotech', 'wall'): _wall, ('discotech', 'wall_solo'): _wall_solo,
-          ('discotech', 'wall_survival'): _wall_survival, ('discotech', 'forage'): _forage}
+          ('discotech', 'wall_survival'): _wall_survival, ('discotech', 'forage'): _forage,
+          # Dense-reward variants for reinforcement learning, as dm_control names its
+          # sparse and dense tasks apart (the sparse ones above are unchanged).
+          ('discotech', 'wall_dense'): _wall_dense,
+          ('discotech', 'wall_solo_dense'): _wall_solo_dense,
+          ('discotech', 'forage_dense'): _forage_dense}
 ALL_TASKS = tuple(sorted(_TASKS))
 
 

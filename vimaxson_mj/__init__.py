@@ -14,11 +14,19 @@ action), `motion` (what a motion command means) and `ufuncs` are the language th
 and the world share.
 """
 
+import importlib.util as _util
+
 from vimaxson_mj.infra import gl as _gl
 
 # Before dm_control or MuJoCo pick an OpenGL backend (and load its library) themselves:
 # without a display, none is loaded until the first frame (`infra.gl`).
 _gl.choose_backend()
+
+if _util.find_spec('gymnasium') is not None:
+  # Gymnasium's documented way for a package of environments (it reads no entry points
+  # since 1.0): the ids registered on import (`environments.adapters.registration`).
+  from vimaxson_mj.environments.adapters import registration as _registration
+  _registration.register()
 
 
 def __getattr__(name):

@@ -1,0 +1,5 @@
+"""PettingZoo environment: forage with two agents, paid for what meals and drinks change (``forage_dense``)."""
+
+from vimaxson_mj.environments.adapters import discotech
+
+env, parallel_env = discotech.factories('forage_dense', n_agents=2)

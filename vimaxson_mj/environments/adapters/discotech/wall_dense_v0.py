@@ -1,0 +1,5 @@
+"""PettingZoo environment: the two-agent wall, densely rewarded (suite task ``wall_dense``, `dense.DenseWall`)."""
+
+from vimaxson_mj.environments.adapters import discotech
+
+env, parallel_env = discotech.factories('wall_dense')

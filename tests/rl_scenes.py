@@ -17,3 +17,9 @@ def finished_wall(n_agents):
   lay = small_wall(n_agents, n_red=4)
   laid = layout_lib.DiscGroup('material', colour='green', positions=((0.0, 0.43),))
   return {'layout': dataclasses.replace(lay, groups=lay.groups + (laid,)), 'wall_length': 1}
+
+
+def small_forage(n_agents=1):
+  """A forage layout in the small arena (2.4 m square), a few of each kind."""
+  return layout_lib.forage_layout(n_food=3, n_water=3, n_sharp=2, n_agents=n_agents,
+                                  arena_half_size=1.2)

@@ -150,10 +150,12 @@ class Rebuilt:
     self._arguments = arguments
 
   def __getstate__(self):
-    return {'arguments': self._arguments}
+    return {'arguments': self._arguments, 'spec': getattr(self, 'spec', None)}
 
   def __setstate__(self, state):
     self.__init__(**state['arguments'])
+    if state.get('spec') is not None:         # set by gymnasium.make, not an argument
+      self.spec = state['spec']
 
 
 class Frames:

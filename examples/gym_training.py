@@ -2,8 +2,8 @@
 
     python examples/gym_training.py --iterations 20 --steps 200
 
-The policy is linear in the flattened observation (motion: a sigmoid scaled to the
-action bounds; triggers: above 0.5) and is trained by random search: each iteration
+The policy is linear in the flat observation, squashed by tanh onto the normalised
+action Box(-1, 1) (a trigger fires above 0), and is trained by random search: each iteration
 tries a perturbation of its weights on every sub-environment and keeps it when its mean
 return beats the current one. The wall's reward is sparse (1 per disc joining the
 wall), so short runs mostly earn 0: the loop shows the plumbing, not a solved task.
@@ -11,33 +11,33 @@ wall), so short runs mostly earn 0: the loop shows the plumbing, not a solved ta
 
 import argparse
 
-import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
+import sys
 
-import gymnasium
+import vimaxson_mj  # noqa: F401  (registers the ids; loads no GL library)
+
+try:
+  import gymnasium
+except ImportError:
+  sys.exit("examples/gym_training.py needs Gymnasium: pip install -e '.[gym]'")
 import numpy as np
-from gymnasium.wrappers import FlattenObservation
-
-from vimaxson_mj.environments.adapters import gym_env
 
 
 def make_env():
-  """One WallSolo env with its observation dict flattened to a vector."""
-  return FlattenObservation(gymnasium.make('vimaxson/WallSolo-v0'))
+  """One WallSolo env (a flat float32 observation, a normalised action)."""
+  return gymnasium.make('vimaxson/WallSolo-v0')
 
 
-def act(weights, obs, high):
+def act(weights, obs):
   """Actions of the linear policy for a batch of flat observations."""
-  out = obs @ weights
-  return np.clip(high / (1 + np.exp(-out)), 0.0, high)
+  return np.tanh(obs @ weights).astype(np.float32)
 
 
 def rollout(envs, weights, steps, seed):
   """Mean return over the sub-environments of `steps` steps from reset(seed)."""
   obs, _ = envs.reset(seed=seed)
-  high = envs.single_action_space.high
   total = np.zeros(envs.num_envs)
   for _ in range(steps):
-    obs, reward, terminated, truncated, _ = envs.step(act(weights, obs, high))
+    obs, reward, terminated, truncated, _ = envs.step(act(weights, obs))
     total += reward
   return total.mean()
 
@@ -50,7 +50,6 @@ def main(argv=None):
   p.add_argument('--envs', type=int, default=2, help='sub-environments')
   p.add_argument('--seed', type=int, default=0)
   args = p.parse_args(argv)
-  gym_env.register()
   envs = gymnasium.vector.SyncVectorEnv([make_env] * args.envs)
   rng = np.random.default_rng(args.seed)
   shape = (envs.single_observation_space.shape[0], envs.single_action_space.shape[0])

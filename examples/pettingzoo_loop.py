@@ -1,13 +1,18 @@
-"""A PettingZoo parallel loop on the two-agent wall, random actions for each agent.
+"""A PettingZoo parallel loop on the two-agent wall (`discotech.wall_v0`), random actions.
 
     python examples/pettingzoo_loop.py --steps 200
 """
 
 import argparse
 
-import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
+import sys
 
-from vimaxson_mj.environments.adapters import pettingzoo_env
+import vimaxson_mj  # noqa: F401  (loads no GL library until a frame)
+
+try:
+  from vimaxson_mj.environments.adapters.discotech import wall_v0
+except ImportError:
+  sys.exit("examples/pettingzoo_loop.py needs PettingZoo: pip install -e '.[pettingzoo]'")
 
 
 def main(argv=None):
@@ -16,7 +21,7 @@ def main(argv=None):
   p.add_argument('--steps', type=int, default=1000)
   p.add_argument('--seed', type=int, default=0)
   args = p.parse_args(argv)
-  env = pettingzoo_env.DiscoTechParallelEnv('wall', task_kwargs={'random': args.seed})
+  env = wall_v0.parallel_env(task_kwargs={'random': args.seed})
   observations, _ = env.reset()
   for agent in env.possible_agents:
     env.action_space(agent).seed(args.seed)

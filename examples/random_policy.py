@@ -5,7 +5,7 @@
 
 import argparse
 
-import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
+import vimaxson_mj  # noqa: F401  (loads no GL library until a frame)
 
 import numpy as np
 

@@ -32,3 +32,14 @@ def test_pettingzoo_loop():
   out = _run('pettingzoo_loop.py', '--steps', '25')
   assert re.fullmatch(r"wall: 25 steps, returns \{'agent_0': [\d.]+, 'agent_1': [\d.]+\}\n",
                       out), out
+
+
+def test_the_sb3_example_names_its_extra_in_one_line_when_it_is_missing():
+  """Stable-Baselines3 made unimportable (as where the [rl] extra is not installed)."""
+  code = ("import runpy, sys; sys.modules['stable_baselines3'] = None; "
+          "runpy.run_path('examples/sb3_ppo.py', run_name='__main__')")
+  out = subprocess.run([sys.executable, '-c', code], cwd=ROOT, capture_output=True,
+                       text=True, timeout=120)
+  assert (out.returncode, out.stdout) == (1, '')
+  assert out.stderr == ("examples/sb3_ppo.py needs Stable-Baselines3 and PyTorch: "
+                        "pip install -e '.[rl]'\n")

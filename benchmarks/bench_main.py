@@ -56,7 +56,9 @@ def _compare(trees, reps, extra, folder):
 def _floor_seconds(steps, video, folder):
   """Seconds of the floor of a command that ran `steps` and wrote `video`: bare physics,
   bare renderer and encoding (and the frame count)."""
-  import vimaxson_mj  # noqa: F401  (GL backend before dm_control)
+  import vimaxson_mj  # noqa: F401
+  from vimaxson_mj.infra import gl
+  gl.load_now()  # a bare mujoco.Renderer below: its GL chosen before MuJoCo loads
   import imageio
   import mujoco
   import numpy as np

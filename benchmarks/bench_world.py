@@ -31,8 +31,10 @@ import sys
 import tempfile
 import time
 
-import vimaxson_mj  # noqa: F401  (GL backend before dm_control)
-import mujoco
+import vimaxson_mj  # noqa: F401
+from vimaxson_mj.infra import gl
+gl.load_now()  # bench_render times a bare mujoco.Renderer too: its GL before MuJoCo loads
+import mujoco  # noqa: E402
 import numpy as np
 
 from vimaxson_mj.world import layout

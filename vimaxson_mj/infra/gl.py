@@ -21,6 +21,7 @@ that left ``MUJOCO_GL`` unset without a display; this package's renderers
 import ctypes.util
 import importlib
 import os
+import sys
 
 BACKENDS = ('egl', 'osmesa')
 #: What MuJoCo and dm_control use under an X display when MUJOCO_GL is unset.
@@ -62,6 +63,26 @@ def choose_backend():
   if chosen in BACKENDS:
     os.environ.setdefault('PYOPENGL_PLATFORM', chosen)
   return None if deferred() else chosen
+
+
+def load_now():
+  """For a program that renders with MuJoCo's or dm_control's own renderers: when the
+  backend is deferred, sets MUJOCO_GL to `offscreen_backend` now, before MuJoCo is
+  imported (which then loads its library); returns the backend.
+
+  Raises:
+    RuntimeError: MuJoCo was imported already (it has read MUJOCO_GL).
+  """
+  if not deferred():
+    return offscreen_backend()
+  if 'mujoco' in sys.modules:
+    raise RuntimeError('gl.load_now() must come before MuJoCo is imported: it reads '
+                       'MUJOCO_GL once, at import')
+  backend = offscreen_backend()
+  if backend is not None:
+    os.environ['MUJOCO_GL'] = backend
+    os.environ.setdefault('PYOPENGL_PLATFORM', backend)
+  return backend
 
 
 def deferred():

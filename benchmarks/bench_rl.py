@@ -20,8 +20,9 @@ a wall of 2), one observed pass of the teacher (which lays the first disc), then
 learner alone; measured: control steps from the end of its observation to its first
 disc joining the wall (None when none joined within ``--vimaxson-steps``).
 
-Writes ``record.json`` (command, platform, date, every number) and
-``learning-curves.png`` to ``--out``.
+Writes ``record.json`` (command, platform, date, every number), ``learning-curves.png``
+and ``report.md`` (the tables, from the record; ``--report record.json`` writes it and
+the figure again) to ``--out``.
 """
 
 import argparse
@@ -179,6 +180,44 @@ def figure(record, path):
   fig.savefig(path, dpi=100)
 
 
+def _fmt(stat):
+  """'mean [low, high]' of an interval dict."""
+  if stat['low'] is None:
+    return f"{stat['mean']:.3f}"
+  return f"{stat['mean']:.3f} [{stat['low']:.3f}, {stat['high']:.3f}]"
+
+
+def report(record):
+  """The benchmark's tables in markdown, every number from `record`."""
+  p = record['platform']
+  lines = [f"Measured {record['date']} by `{record['command']}` on {p['cpu']} (Python "
+           f"{p['python']}, MuJoCo {p['mujoco']}, torch {p['torch']}, SB3 "
+           f"{p['stable_baselines3']}); PPO {record['timesteps']} steps per run, seeds "
+           f"{record['seeds']}, {record['eval_episodes']} evaluation episodes of "
+           f"{record['episode_steps']} steps per policy and seed; PPO's CPU time "
+           f"{record['ppo_cpu_seconds'] / 60:.1f} min in all.", '',
+           '| task | PPO (final, deterministic) | random | zero action | PPO - random '
+           '(paired by seed) | PPO above random? |', '|---|---|---|---|---|---|']
+  for task, s in record['summary'].items():
+    lines.append(f"| `{TASKS[task]}` | {_fmt(s['ppo'])} | {_fmt(s['random'])} | "
+                 f"{_fmt(s['zero'])} | {_fmt(s['ppo_minus_random'])} | "
+                 f"{'yes' if s['ppo_beats_random'] else 'no'} |")
+  lines += ['', 'Means over seeds of each seed\'s mean episode return, with 95% '
+            'Student-t intervals; "PPO above random" means the interval of the paired '
+            'difference lies above 0.', '']
+  runs = record['vimaxson']['runs']
+  first = [r['first_laid_after'] for r in runs]
+  laid = [f for f in first if f is not None]
+  lines.append(f"VI-MAXSON's learner, case C, {record['vimaxson']['settings']}, seeds "
+               f"{[r['seed'] for r in runs]}: observed the teacher's pass for "
+               f"{[r['observe_steps'] for r in runs]} steps, then laid its first disc "
+               f"{first} control steps later ({len(laid)} of {len(runs)} within the "
+               f"run's budget).")
+  if len(laid) >= 2:
+    lines[-1] += f' Mean {_fmt(dict(zip(("mean", "low", "high"), interval(laid))))}.'
+  return '\n'.join(lines) + '\n'
+
+
 def main(argv=None):
   p = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
   p.add_argument('--timesteps', type=int, default=40 * N_STEPS)
@@ -188,7 +227,17 @@ def main(argv=None):
   p.add_argument('--vimaxson-steps', type=int, default=12000)
   p.add_argument('--workers', type=int, default=2)
   p.add_argument('--out', default=os.path.join(ROOT, 'results', 'rl-benchmark'))
+  p.add_argument('--report', metavar='RECORD',
+                 help='only write report.md and the figure again from this record.json')
   args = p.parse_args(argv)
+  if args.report:
+    with open(args.report) as f:
+      record = json.load(f)
+    folder = os.path.dirname(os.path.abspath(args.report))
+    figure(record, os.path.join(folder, 'learning-curves.png'))
+    with open(os.path.join(folder, 'report.md'), 'w') as f:
+      f.write(report(record))
+    return
   for name in ('timesteps', 'eval_episodes', 'vimaxson_steps', 'workers'):
     if getattr(args, name) < 1:
       p.error(f'--{name.replace("_", "-")} must be >= 1, got {getattr(args, name)}')
@@ -225,6 +274,8 @@ def main(argv=None):
   with open(os.path.join(args.out, 'record.json'), 'w') as f:
     json.dump(record, f, indent=1)
   figure(record, os.path.join(args.out, 'learning-curves.png'))
+  with open(os.path.join(args.out, 'report.md'), 'w') as f:
+    f.write(report(record))
   for task, s in record['summary'].items():
     print(task, {k: (round(v['mean'], 3) if isinstance(v, dict) else v)
                  for k, v in s.items()})

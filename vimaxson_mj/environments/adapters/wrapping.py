@@ -127,7 +127,8 @@ def load(task, task_kwargs, environment_kwargs, multi_agent):
                    environment_kwargs=environment_kwargs)
   n_agents = env.task.layout.n_agents
   if multi_agent and n_agents == 1:
-    raise ValueError(f'task {task!r} has one agent: use vimaxson_mj.environments.adapters.gym_env for it')
+    raise ValueError(f'task {task!r} has one agent: use '
+                     'vimaxson_mj.environments.adapters.gym_env for it')
   if not multi_agent and n_agents > 1:
     raise ValueError(f'task {task!r} has {n_agents} agents: use '
                      f'vimaxson_mj.environments.adapters.pettingzoo_env for several agents')

@@ -1,4 +1,4 @@
-"""PettingZoo environment: forage with two agents, paid for what meals and drinks change (``forage_dense``)."""
+"""PettingZoo environment: forage with two agents, paid for what meals and drinks change."""
 
 from vimaxson_mj.environments.adapters import discotech
 

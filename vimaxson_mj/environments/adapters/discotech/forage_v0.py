@@ -1,4 +1,4 @@
-"""PettingZoo environment: forage with two agents (suite task ``forage``; rewarded for low drives)."""
+"""Forage with two agents (suite task ``forage``; rewarded for low drives)."""
 
 from vimaxson_mj.environments.adapters import discotech
 

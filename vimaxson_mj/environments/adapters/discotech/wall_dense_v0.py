@@ -1,4 +1,4 @@
-"""PettingZoo environment: the two-agent wall, densely rewarded (suite task ``wall_dense``, `dense.DenseWall`)."""
+"""PettingZoo environment: the two-agent wall, densely rewarded (suite task ``wall_dense``)."""
 
 from vimaxson_mj.environments.adapters import discotech
 

@@ -1,4 +1,4 @@
-"""PettingZoo environment: the two-agent wall with food, water and drives (suite task ``wall_survival``)."""
+"""PettingZoo environment: the two-agent wall with food, water and drives (``wall_survival``)."""
 
 from vimaxson_mj.environments.adapters import discotech
 

@@ -1,4 +1,4 @@
-"""PettingZoo environment: the two-agent wall of section 5 (suite task ``wall``; sparse: 1 per disc joining the wall)."""
+"""The two-agent wall of section 5 (suite task ``wall``; 1 per disc joining the wall)."""
 
 from vimaxson_mj.environments.adapters import discotech
 

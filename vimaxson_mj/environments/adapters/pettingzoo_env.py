@@ -25,7 +25,6 @@ import functools
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
-from pettingzoo.utils import conversions
 
 from vimaxson_mj.world.mjcf import names
 from vimaxson_mj.environments.adapters import wrapping
@@ -132,12 +131,3 @@ class DiscoTechParallelEnv(wrapping.Rebuilt, ParallelEnv):
   def close(self):
     self._frames.close()
 
-
-def parallel_env(task, **kwargs):
-  """The `DiscoTechParallelEnv` of `task`."""
-  return DiscoTechParallelEnv(task, **kwargs)
-
-
-def aec_env(task, **kwargs):
-  """The `DiscoTechParallelEnv` of `task` as a PettingZoo AEC environment."""
-  return conversions.parallel_to_aec(parallel_env(task, **kwargs))

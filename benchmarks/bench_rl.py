@@ -180,6 +180,32 @@ def figure(record, path):
   fig.savefig(path, dpi=100)
 
 
+#: The documentation page (``--report RECORD --docs docs/environments``); {report} is
+#: `report`'s tables. The reading below the tables is the author's, of that record.
+DOCS_PAGE = """# Learning benchmark
+
+`benchmarks/bench_rl.py` (not a test: it needs Stable-Baselines3 and PyTorch, the
+`[rl]` extra, and about a quarter of an hour of CPU). PPO (SB3's defaults, `MlpPolicy`,
+1024 steps a rollout) trains on each dense task for a fixed budget from each seed; then
+its policy (deterministic), a uniformly random policy and the zero action (the task's:
+no motion and no trigger, -1 in every normalised coordinate) play the same evaluation
+episodes. The wall is the small arena (a 2.4 m square, 8 red discs), forage the
+registered arena. Beside it, VI-MAXSON's learner on the same wall: case C of the
+experiment, one observed pass of the teacher (which lays the first disc), then the
+learner alone; measured: control steps from the end of its observation to its first
+disc joining the wall. The record: `results/rl-benchmark/record.json`; this page is
+written from it by `python benchmarks/bench_rl.py --report
+results/rl-benchmark/record.json --docs docs/environments`.
+
+{report}
+![learning curves](learning-curves.png)
+
+Each panel: the return of every training episode of each PPO seed against the
+training steps, the final deterministic policy's mean (square, 95% interval), and the
+random and zero-action policies' means with their intervals (bands).
+"""
+
+
 def _fmt(stat):
   """'mean [low, high]' of an interval dict."""
   if stat['low'] is None:
@@ -229,14 +255,20 @@ def main(argv=None):
   p.add_argument('--out', default=os.path.join(ROOT, 'results', 'rl-benchmark'))
   p.add_argument('--report', metavar='RECORD',
                  help='only write report.md and the figure again from this record.json')
+  p.add_argument('--docs', metavar='DIR',
+                 help='with --report: also write DIR/benchmark.md and its figure')
   args = p.parse_args(argv)
   if args.report:
     with open(args.report) as f:
       record = json.load(f)
-    folder = os.path.dirname(os.path.abspath(args.report))
-    figure(record, os.path.join(folder, 'learning-curves.png'))
-    with open(os.path.join(folder, 'report.md'), 'w') as f:
+    folders = [os.path.dirname(os.path.abspath(args.report))] + ([args.docs] if args.docs else [])
+    for folder in folders:
+      figure(record, os.path.join(folder, 'learning-curves.png'))
+    with open(os.path.join(folders[0], 'report.md'), 'w') as f:
       f.write(report(record))
+    if args.docs:
+      with open(os.path.join(args.docs, 'benchmark.md'), 'w') as f:
+        f.write(DOCS_PAGE.format(report=report(record)))
     return
   for name in ('timesteps', 'eval_episodes', 'vimaxson_steps', 'workers'):
     if getattr(args, name) < 1:

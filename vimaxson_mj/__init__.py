@@ -4,7 +4,8 @@ The package reads as the design:
 
 * `brain`: the seven networks and their learning rules (pure numpy, no physics);
 * `world`: the physical DiscoTech (MJCF scene, layout, senses, motion, drives);
-* `environments`: the dm_control tasks, their `suite` registry, Gymnasium and PettingZoo;
+* `environments`: the dm_control tasks, their `suite` registry, Gymnasium and PettingZoo
+  (importing the package registers the Gymnasium ids when Gymnasium is installed);
 * `experiments`: the paper's protocol (cases A, B and C), runs, observers and records;
 * `reporting`: tables, figures, plots and video;
 * `study`: physics-fidelity studies; `infra`: executor, outputs, provenance, GL.

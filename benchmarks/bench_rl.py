@@ -203,6 +203,30 @@ results/rl-benchmark/record.json --docs docs/environments`.
 Each panel: the return of every training episode of each PPO seed against the
 training steps, the final deterministic policy's mean (square, 95% interval), and the
 random and zero-action policies' means with their intervals (bands).
+
+## What it shows
+
+On neither dense task does PPO end above the random policy with an interval that
+excludes it, at this budget: the paired differences' intervals contain 0, and the
+learning curves do not rise. Why, as far as the record says:
+
+- The budget is small for these tasks: 40 episodes a seed. No episode of PPO or of the
+  random policy laid a disc (the wall's `laid` term never paid), so on the wall PPO
+  learned from the shaping alone.
+- Potential-based shaping telescopes: an episode's shaping sums to `phi(last) -
+  phi(first)`, so the dense wall's return measures only where the episode ended
+  (holding a disc, how near its target), within about +-0.5, whatever happened on the
+  way; it guides each step, but a return near 0 is what every policy that lays nothing
+  earns on average.
+- On forage, returns swing with picking up sharp objects (-0.5 pain each): PPO's
+  training episodes fall far below the random policy's when its pick-up trigger stays
+  on near sharp discs, and meals are rare in 1000 steps.
+- VI-MAXSON's learner, after one observed pass, lays a disc in every seed within about
+  as many control steps as one RL episode: one demonstration does there what 40k steps
+  of PPO do not.
+
+A longer budget (and vectorised environments) is the next thing to try; this machine
+(2 cores shared with other work) could not afford it.
 """
 
 

@@ -210,9 +210,9 @@ On neither dense task does PPO end above the random policy with an interval that
 excludes it, at this budget: the paired differences' intervals contain 0, and the
 learning curves do not rise. Why, as far as the record says:
 
-- The budget is small for these tasks: 40 episodes a seed. No episode of PPO or of the
-  random policy laid a disc (the wall's `laid` term never paid), so on the wall PPO
-  learned from the shaping alone.
+- The budget is small for these tasks: 40 episodes a seed. On the wall, every return
+  stays within the range the shaping alone can give (the record does not count laid
+  discs per episode, so whether one ever joined the wall is not known from it).
 - Potential-based shaping telescopes: an episode's shaping sums to `phi(last) -
   phi(first)`, so the dense wall's return measures only where the episode ended
   (holding a disc, how near its target), within about +-0.5, whatever happened on the

@@ -200,7 +200,8 @@ def _assert_restore_state_with_warmstart_is_bit_identical(env, rng):
 def test_unknown_names_raise_with_valid_ones():
   with pytest.raises(ValueError, match="valid domains are \\['discotech'\\]"):
     suite.load('nope', 'wall')
-  valid = "valid tasks are \\['forage', 'wall', 'wall_solo', 'wall_survival'\\]"
+  valid = ("valid tasks are \\['forage', 'forage_dense', 'wall', 'wall_dense', 'wall_solo', "
+           "'wall_solo_dense', 'wall_survival'\\]")
   with pytest.raises(ValueError, match=valid):
     suite.load('discotech', 'nope')
 

@@ -6,7 +6,7 @@ Run: python benchmarks/bench_instructions.py [--first 20] [--last 620] [--split]
 Each side runs twice under ``valgrind --tool=cachegrind --cache-sim=no`` (to step
 `--first`, then to step `--last`); its instructions per control step are the difference
 over the steps between. The bare side steps a copy of the run's data after `--first`
-steps (README "Benchmarks"); the replay side steps copies of the run's model and data
+steps (docs/benchmarks.md); the replay side steps copies of the run's model and data
 after `--first` steps through the same substeps as the run (its controls, welds and the
 model entries the world switches, recorded beforehand by a run outside valgrind and
 checked by the final `qpos`: `bench_world.Replay`). With `--split`, each side's

@@ -13,7 +13,7 @@ half-fields' nearest green discs pulling equally). It prints one line per case: 
 mean absolute contact angle and heading, the share of drops whose contact angle has the
 opposite sign of the agent's previous wall drop (1 for a strict zigzag, 0 for a steady
 drift to one side), the share of capped steps and the walls' straightness. A diagnostic
-of the README's "Straight walls" section.
+of the replication report's Figure 10 row (docs/replication.md).
 """
 
 import collections

@@ -11,7 +11,7 @@ case and half of the wall (near green, near brown): the RMS offset of the droppe
 the share more than half a diameter off the line, the share dropped against a disc other
 than the tip, the share following a tip already half a diameter off, the mean forward
 move over the last 20 steps and the share of the brown-to-drop path spent wandering.
-A diagnostic of the README's "Straight walls" section.
+A diagnostic of the replication report's Figure 10 row (docs/replication.md).
 """
 
 import collections

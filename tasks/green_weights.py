@@ -7,7 +7,7 @@ For each seed, runs case C to its end and prints the learner's Policy weights fr
 green sensors through the goal that learned to approach green (Figure 8's order), the
 crossed distance weights (GDR->TL, GDL->TR: a disc on one side driving the other turn)
 and the mean signed offset of the learner's drops from the end-to-end line (agent
-diameters). A diagnostic of the README's "Straight walls" section.
+diameters). A diagnostic of the replication report's Figure 10 row (docs/replication.md).
 """
 
 import numpy as np

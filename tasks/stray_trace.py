@@ -20,7 +20,7 @@ what each disc coloured green was before (held red: the red carrier's bump of se
 motion source) and the eyes' and colourings' counts of each case; ``--json`` also keeps
 the eyes' readings in order, the agent's bearing from brown at each brown bump (degrees
 off the wall's axis past brown) and where each misplaced drop lay. A diagnostic of the
-README's "Conjunctive detection" section.
+conjunctive study (docs/studies/conjunctive.md).
 """
 
 import collections

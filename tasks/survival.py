@@ -68,14 +68,14 @@ COUNTS = {'interrupted': (('figure7', 'networks equal Figure 7'),
                           ('out_of_order', 'saw the sequence out of order'),
                           ('observe_steps', 'ended observation itself'))}
 #: The wall experiment's learning, vision and exploration, which build and interrupted
-#: take (each measured against the earlier ones, README "Survival"); vicarious its vision
+#: take (each measured against the earlier ones, docs/experiments/survival.md); vicarious its vision
 #: and exploration.
 WALL_LEARNING = experiment.LEARNING_FIELDS
 VICARIOUS_LEARNING = tuple(experiment.PREVIOUS_VISION_AND_NOISE)
 #: Per experiment, the defaults of the flags the experiments share (None: argparse's).
 DEFAULTS = {
     # The build's agents cross the arena for food and water, their wall in the way: the
-    # body feels the discs it cannot push as walls (measured both ways, README "Survival").
+    # body feels the discs it cannot push as walls (measured both ways, docs/experiments/survival.md).
     'build': dict(arena=experiment.Settings.arena, max_steps=experiment.Settings.max_steps,
                   felt_walls='immovable', value_gated=experiment.Settings.value_gated,
                   **{k: getattr(experiment.Settings, k) for k in WALL_LEARNING}),

@@ -1,5 +1,5 @@
 """The observation and action contract: the world fills it, the brain reads it, the
-README's table names it."""
+docs' tables name it."""
 
 import vimaxson_mj  # noqa: F401
 
@@ -38,9 +38,14 @@ def test_the_adapter_reads_the_contracts_keys():
   np.testing.assert_array_equal(full, contract.action_maximum(vocab))
 
 
-def test_the_readme_table_names_every_key():
-  path = os.path.join(os.path.dirname(__file__), '..', 'README.md')
-  with open(path) as f:
-    table = [line for line in f if line.startswith('| `')]
+def test_the_docs_table_names_every_key():
+  root = os.path.join(os.path.dirname(__file__), '..')
+  pages = [os.path.join(root, 'README.md')] + [
+      os.path.join(folder, name) for folder, _, names in os.walk(os.path.join(root, 'docs'))
+      for name in names if name.endswith('.md')]
+  table = []
+  for path in pages:
+    with open(path) as f:
+      table += [line for line in f if line.startswith('| `')]
   for key in contract.OBSERVATION_KEYS:
     assert any(f'`{key}`' in line for line in table), key

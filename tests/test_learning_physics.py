@@ -1,7 +1,7 @@
 """Learning where it happens: VI-MAXSON agents in the physical world, small arena, fixed seeds.
 
 The paper's claims tested here: one observed pass of the teacher gives the learner the
-Sequence and Interaction networks of Figure 7 (the table of docs/readings.md), and a
+Sequence and Interaction networks of Figure 7 (the table of docs/model.md), and a
 learner that then builds alone (case C) lays discs into the wall with the Policy it
 learns itself, bilaterally (each weight as its mirror image).
 """
@@ -90,7 +90,7 @@ def test_a_conjunctive_learner_learns_the_conjunctive_figure7_in_one_pass():
 
 @pytest.mark.parametrize('closest', ['each-half', 'whole-field'])
 def test_seeing_two_discs_at_once_raises_the_crossed_distance_weights(closest):
-  """README "Vision: the closest in each half": a learner that sees the closest green disc
+  """docs/studies/closest.md: a learner that sees the closest green disc
   in each half (the releases before) is credited for a disc on the other side whenever a turn
   carries it forward, so its crossed distance weight GDR->TL rises with GDL->TL; one
   that sees the one closest disc in the whole field keeps it near its random start."""
@@ -105,7 +105,7 @@ def test_seeing_two_discs_at_once_raises_the_crossed_distance_weights(closest):
 
 
 def test_uncentred_noise_pushes_the_learner_past_the_green_end():
-  """README "The paper's results, reproduced": noise drawn from U(0, 1) adds on average
+  """docs/replication.md: noise drawn from U(0, 1) adds on average
   half of itself to every output, on Move_Forward 2 units a step. Measured both ways:
   the learner of seed 0 that completes the small wall with centred noise (above) lays
   none of its discs into it with uncentred noise; it overshoots the green end and its

@@ -11,7 +11,7 @@ paper's claims (section 5) and what holds under 'all' in this world:
   angle and distance weights are often learned before the other side's angle weight).
 * Figure 9, "the distance weights also rise to 1, but more slowly" (by 1800): holds in
   most seeds: both BDL->TL and BDR->TR above 0.9 in 16 of 20 (medians 1.0, lowest 0.50;
-  14 of 20 on a CPU without AVX-512, README "Reproducing the figures"),
+  14 of 20 on a CPU without AVX-512, docs/getting-started.md, "Reproducing the records"),
   and at 250 a distance weight is below the same side's angle weight in 35 of 40 sides.
 * Figure 9, "the weights to Move_Forward did not rise": does NOT hold. A Move_Forward
   weight (mostly BDL->MF or BDR->MF) exceeds 0.5 by 1800 in 11 of 20 seeds (10 there;
@@ -60,7 +60,7 @@ def test_figure_8_an_angle_weight_rises_first(summary):
   hold under 'all': 7 of 20 seeds (both above 0.5: 9 of 20). With 'turns' it is 20 of 20.
   """
   assert summary['largest_is_angle_250'] == len(SEEDS)
-  # The paper's claim, measured: it fails in most seeds (update README if this changes).
+  # The paper's claim, measured: it fails in most seeds (update docs/replication.md if this changes).
   assert summary['angle_first_250'] <= 10
   assert summary['both_angle_above_0.5_250'] <= 12
 
@@ -69,7 +69,7 @@ def test_figure_8_an_angle_weight_rises_first(summary):
 def test_figure_9_distance_weights_rise_to_1_more_slowly(runs, summary):
   """Holds in most seeds: BDL->TL and BDR->TR near 1 by 1800, below the angle weights at 250.
 
-  The counts depend on the CPU's floating point (README "Reproducing the figures"): a
+  The counts depend on the CPU's floating point (docs/getting-started.md, "Reproducing the records"): a
   learner's path diverges with the last bit of an arctan2. On the machine the records
   were made on, both distance weights above 0.9 in 16 of 20 seeds (lowest 0.50 and 0.62)
   and every angle weight above 0.6 at 1800; on an AMD EPYC without AVX-512 (numpy

@@ -1,4 +1,4 @@
-"""Goal-sequence learning from one observed pass (Algorithm 1, docs/readings.md)."""
+"""Goal-sequence learning from one observed pass (Algorithm 1, docs/model.md)."""
 
 import numpy as np
 

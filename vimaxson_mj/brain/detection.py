@@ -3,7 +3,7 @@
 Inputs are the three tactile vectors of the observation contract (one entry per sense
 type): ``touching`` (the body touches a disc of that type), ``holding`` (one-hot of the
 held disc's type) and ``carry_bump`` (the held disc touches a disc of that type). Exactly
-one detection node is active, by the rule of docs/readings.md:
+one detection node is active, by the rule of docs/model.md:
 
 1. ``Carry_Bump_X`` if the agent holds a disc whose type is not X and that disc touches
    a disc of type X; else

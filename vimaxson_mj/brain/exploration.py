@@ -5,7 +5,7 @@ The paper describes no exploration. Before the maximally responding output is ch
 action, ``noise`` x U(0, 1) is added to the motion outputs that ``Params.exploration``
 names: ``'all'`` (the brain's default) Turn_Left, Turn_Right and Move_Forward alike, so
 any of the three can win the credit and learning, not the noise, decides which rise
-(docs/readings.md); ``'turns'`` Turn_Left and Turn_Right only (the experiment's choice:
+(docs/model.md); ``'turns'`` Turn_Left and Turn_Right only (the experiment's choice:
 Move_Forward then wins the credit only if its own output beats both noisy turns, which
 with small weights it almost never does, so its weights cannot rise and Figure 9's
 finding is built in); ``'none'`` no noise. Amplitude: learner 1.0 (up to 4 degrees or 4

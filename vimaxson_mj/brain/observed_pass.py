@@ -10,7 +10,7 @@ as sense types (``present``: any disc of that type; ``movable``: material that c
 picked up or coloured).
 
 `predicted` turns the pass into the networks Algorithm 1 builds from it
-(docs/readings.md): each event's goal gets the Sequence weight from the state before the
+(docs/model.md): each event's goal gets the Sequence weight from the state before the
 last change (D^{t-1}), the Interaction row of the state at the event (D^t) is the
 event's interaction (a later event in that state would overwrite it), and the goal's Value
 weights point at the disc's type *after* the event. For the wall sequence this is the

@@ -13,7 +13,7 @@ Algorithm 1 (one event at time t, vectors over the goal and detection banks):
 * steps 1 and 5: a goal node is selected at random from the pool of un-used goal nodes
   and set to 1.
 
-Reading of D (docs/readings.md): D^t is the detection state at the moment of the event,
+Reading of D (docs/model.md): D^t is the detection state at the moment of the event,
 before the interaction changes it (the state last seen before the event's observation);
 D^{t-1} is the state before the last *change* of detection state. ``DetectionHistory`` tracks both.
 

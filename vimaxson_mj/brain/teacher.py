@@ -1,4 +1,4 @@
-"""Teachers built from a goal sequence given as data (paper section 5, docs/readings.md).
+"""Teachers built from a goal sequence given as data (paper section 5, docs/model.md).
 
 A ``GoalSequence`` is two tables over detection-node names: detection state -> the sense
 type to approach (a goal), and detection state -> the interaction to perform (vocabulary
@@ -95,7 +95,7 @@ def check_learnable_colouring(state, action):
             'held disc in a Holding_ state')
 
 
-#: The wall sequence of section 5 (docs/readings.md).
+#: The wall sequence of section 5 (docs/model.md).
 WALL_SEQUENCE = GoalSequence(
     goals=(('Null', 'red'), ('Holding_Red', 'brown'), ('Holding_Brown', 'green')),
     interactions=(('Touching_Red', 'pick_up'), ('Carry_Bump_Brown', 'colour_brown'),

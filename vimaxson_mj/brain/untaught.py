@@ -1,6 +1,6 @@
 """What an agent acts on in a conjunctive state that nothing was taught to (model choice).
 
-Conjunctive detection (section 6.2, docs/readings.md) replaces ``Carry_Bump_X`` by
+Conjunctive detection (section 6.2, docs/model.md) replaces ``Carry_Bump_X`` by
 ``Carry_Bump_X_Holding_Y``. A conjunction the agent never saw used (the wall teaches
 ``Carry_Bump_Brown_Holding_Red`` and ``Carry_Bump_Green_Holding_Brown``) has no Sequence
 and no Interaction weight, so in it no goal is active and nothing is done: the agent

@@ -20,7 +20,7 @@ from vimaxson_mj.brain import weights as weights_lib
 
 LARGE_CHANGE = 0.1
 #: Which Value rows reinforce the Policy (`Params.reinforcement`). 'in-control': the row
-#: of the goal in control, the goal Policy learning credits (docs/readings.md's reading of
+#: of the goal in control, the goal Policy learning credits (docs/model.md's reading of
 #: section 3). 'all-goals': the Value Network read as the first-order network of
 #: section 2.2 and Figure 3, "fully connected from the goal nodes to the reinforcement
 #: nodes": R_i = sum_g G_g V[g, i], so an active goal that values an object (the

@@ -16,8 +16,8 @@ among resting discs), the reflex habituates: the agent moves as it otherwise wou
 until it no longer feels the wall, and the next bout starts afresh. What the body feels
 as a wall is the world's choice (`Layout.felt_walls`): the reach walls, or also the
 discs it cannot push, such as the wall it has built.
-``Params.wall_reflex`` switches it off (measured both ways in README "The paper's
-results, reproduced", "What changed from the previous release").
+``Params.wall_reflex`` switches it off (measured both ways in an earlier
+release; docs/model.md, "Goal learning").
 """
 
 WALL_TURN = 1.0

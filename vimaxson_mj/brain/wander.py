@@ -1,4 +1,4 @@
-"""The innate wander behaviour of an agent with no active goal (docs/readings.md).
+"""The innate wander behaviour of an agent with no active goal (docs/model.md).
 
 Model choice: the agent *scans*: it creeps forward at ``WANDER_FORWARD`` (0.25 = 1 unit a
 step) while turning by ``WANDER_SCAN`` (0.75 = 3 degrees) plus uniform noise in [0,

@@ -4,7 +4,7 @@ The paper's claim: "If the learner misses some part of a sequence, it can pick i
 by observing that part out of order", for instance when "it becomes hungry or thirsty and
 stops for food or drink".
 
-Protocol (model choices, README "Survival"):
+Protocol (model choices, docs/experiments/survival.md):
 
 * **Scene**: case B of the survival wall (`experiment.Settings(drives=...)`: the drives
   on, a teacher with `teacher.SURVIVAL_NEEDS`), by default on the small arena with 10 red
@@ -78,7 +78,7 @@ class Settings:
   forager: bool = True
   #: The learning, vision and exploration of the wall run (experiment.Settings' fields):
   #: by default the wall experiment's (measured against the earlier
-  #: experiment.PREVIOUS_LEARNING and PREVIOUS_VISION_AND_NOISE, README "Survival").
+  #: experiment.PREVIOUS_LEARNING and PREVIOUS_VISION_AND_NOISE, docs/experiments/survival.md).
   bilateral: bool = experiment.Settings.bilateral
   turn_saturation: str = experiment.Settings.turn_saturation
   closest: str = experiment.Settings.closest

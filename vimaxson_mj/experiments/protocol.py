@@ -1,4 +1,4 @@
-"""The experimenter's protocol of cases B and C as a phase machine (docs/readings.md).
+"""The experimenter's protocol of cases B and C as a phase machine (docs/model.md).
 
 The learner observes the teacher's pass (`Phase.OBSERVE`) until the teacher's drop
 (`Signal.DROP`). The pass is judged one step later (`Phase.DROPPED`), once the learner

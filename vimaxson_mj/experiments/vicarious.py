@@ -4,7 +4,7 @@ The paper's claim: an observer that sees another agent grin after eating and gri
 after touching a sharp object learns, through its Vicarious node and Value Network, to
 approach food and avoid sharp objects without having eaten or been hurt itself.
 
-Protocol (model choices, README "Survival"):
+Protocol (model choices, docs/experiments/survival.md):
 
 * **Watch** (conditions ``vicarious`` and ``observed``): a forage arena with the teacher
   and the learner, the learner starting ``experiment.LEARNER_START_BEHIND`` behind the
@@ -77,7 +77,7 @@ class Settings:
   reinforcement: str = 'in-control'
   #: The vision and exploration of both agents (experiment.Settings' fields): by default
   #: the wall experiment's (measured against experiment.PREVIOUS_VISION_AND_NOISE,
-  #: README "Survival").
+  #: docs/experiments/survival.md).
   closest: str = experiment.Settings.closest
   exploration: str = experiment.Settings.exploration
   noise_centred: bool = experiment.Settings.noise_centred

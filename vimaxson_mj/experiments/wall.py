@@ -1,6 +1,6 @@
 """The wall-building experiment of section 5: cases A, B and C, one run at a time.
 
-Protocol (docs/readings.md, "The experiment"):
+Protocol (docs/model.md, "The experiment"):
 
 * **A** - the teacher alone builds the wall with its hand-set networks.
 * **B** - the learner follows the teacher and observes one pass (until the teacher's
@@ -13,7 +13,7 @@ A physical follower cannot always keep the teacher in view; with
 ``Settings.repeat_demonstration`` (an experimenter's oracle, off by default) a pass the
 learner did not see whole is shown again (`protocol`: the phase machine and its reading of "seen whole").
 ``RunResult.demonstrations`` counts the passes shown; ``figure7_first_pass`` says
-whether the first pass alone gave the Figure 7 table of docs/readings.md.
+whether the first pass alone gave the Figure 7 table of docs/model.md.
 
 Time to build counts control steps from the episode's start until the wall is complete:
 its discs join the green end to the brown one (`chain.Wall`), or, with
@@ -25,13 +25,13 @@ each agent, through `observers`. A `Run` owns one environment and the brains;
 `Run.step` advances one control step, so a recorder (``tasks.wall``'s video) can watch
 between steps without taking part in them.
 
-Model choices recorded in `Settings` (README "Model choices"): the arena (``ARENAS``);
+Model choices recorded in `Settings` (docs/model.md): the arena (``ARENAS``);
 the eyes reading the one closest object of a colour in the whole field
 (``closest='whole-field'``) and exploration noise on all three motion outputs alike,
 centred on zero (``exploration='all'``, ``noise_centred``), chosen over the closest in
 each half with uncentred turn-only noise (``PREVIOUS_VISION_AND_NOISE``, the releases
 before) because it builds in the fewest of the paper's findings, measured both ways
-(README "The paper's results, reproduced"); the teacher without
+(docs/replication.md); the teacher without
 forward drive (``teacher_forward``), measured both ways in ``tasks/studies/teacher.toml``;
 the learner's bilateral Policy learning with scaled turns (``bilateral``,
 ``turn_saturation``), measured both ways over 30 seeds of case C. ``PREVIOUS_LEARNING``
@@ -97,7 +97,7 @@ TEACHER, LEARNER = 0, 1
 #: watches the teacher's first pass from the first step (Figure 7's opening shot).
 LEARNER_START_BEHIND = 0.6
 
-#: docs/readings.md's table: event -> (Sequence row, Interaction pair, valued colour).
+#: docs/model.md's table: event -> (Sequence row, Interaction pair, valued colour).
 FIGURE7 = (
     ('pick_up', 'Null', ('Touching_Red', 'Pick_Up'), 'red'),
     ('colour_brown', 'Holding_Red', ('Carry_Bump_Brown', 'Colour_Brown'), 'brown'),
@@ -136,14 +136,14 @@ class Settings:
   wall_reflex: bool = True
   #: How turn activations above 1 meet the 4-degree cap (brain.adapter), both agents:
   #: scaled by the larger (default), or each clipped (the releases before bilateral
-  #: learning; README "Bilateral learning").
+  #: learning; docs/model.md, "Goal learning").
   turn_saturation: str = 'scale'
   #: Bilateral Policy learning for the learner (brain.agent.Params.bilateral): measured
-  #: both ways, README "Bilateral learning".
+  #: both ways, docs/model.md, "Goal learning".
   bilateral: bool = True
   #: The learner's value-gated Policy (brain.agent.Params.value_gated): a goal's
-  #: connections carry only from the sensors it values. Measured both ways, README
-  #: "Survival".
+  #: connections carry only from the sensors it values. Measured both ways in earlier
+  #: releases (their records are in git's history).
   value_gated: bool = False
   #: What the body feels as a wall (layout.FELT_WALLS): the reach walls only ('reach') or
   #: also the discs it cannot push ('immovable'); the wall reflex turns away from both.
@@ -216,7 +216,7 @@ def band_stray_xy(lay):
   """Where 'stray-green-band' lays its stray: on the wall's axis (green end to brown, past
   brown) at the middle of the stretch of it inside the red band.
 
-  Chosen from geometry (README "Conjunctive detection"): a holder of brown bumps brown
+  Chosen from geometry (docs/studies/conjunctive.md): a holder of brown bumps brown
   with its agent's centre about d = 0.36 m from it (the carried disc between), facing it,
   so a disc D behind brown on the axis is in its 180-degree field only when it came from
   more than acos(d / D) off the axis. From the default band the widest bearing is 63
@@ -319,7 +319,7 @@ def canonical_networks(learner):
 
 
 def figure7_networks(nodes=None):
-  """docs/readings.md's table in the form of `canonical_networks`; for `nodes` with
+  """docs/model.md's table in the form of `canonical_networks`; for `nodes` with
   conjunctive detection its carry-bump states are the conjunctions (teacher.conjoin)."""
   rename = {}
   if nodes is not None and nodes.conjunctive:

@@ -1,7 +1,7 @@
 """What a record was made with: the versions and the CPU that decide its last bits.
 
 A run's trajectory diverges with the last bit of a floating-point result, and numpy's and
-MuJoCo's results depend on the CPU's vector extensions (README "Reproducing the figures"),
+MuJoCo's results depend on the CPU's vector extensions (docs/getting-started.md, "Reproducing the records"),
 so a record names them; records of different platforms are samples of the same model, not
 the same runs.
 """

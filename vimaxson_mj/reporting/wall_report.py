@@ -236,7 +236,7 @@ def write_figure7(out, result, record):
               'steps\n')
       return
     f.write(head + f"after {record['demonstrations']} observed pass(es), "
-            f"{record['steps']} steps; matches docs/readings.md: {result['figure7']}\n\n"
+            f"{record['steps']} steps; matches docs/model.md: {result['figure7']}\n\n"
             f"{result['networks']}\n")
   with outputs.atomic(os.path.join(out, 'figure7.png'), 'wb') as f:
     imageio.imwrite(f, plots.network_panel(

@@ -229,7 +229,7 @@ class Layout:
     return group.radius or self.disc_radius
 
 
-#: The default wall (model choice, README "The experiment"): ends 1.8 m apart on a
+#: The default wall (model choice, docs/model.md, "The experiment"): ends 1.8 m apart on a
 #: north-south line, the brown end towards the south where the red material lies, so an
 #: agent carrying red meets the brown end from beyond it and then heads along the line.
 WALL_BROWN, WALL_GREEN = (0.0, -0.2), (0.0, 1.6)
@@ -237,7 +237,7 @@ WALL_BROWN, WALL_GREEN = (0.0, -0.2), (0.0, 1.6)
 WALL_ENDS = ('brown', 'green')
 #: Where the red discs lie: a band 1.6 m wide behind the brown end (model choice,
 #: measured both ways in tasks/studies/arena.toml: with red across the whole south a
-#: learner beside the teacher slows it down, B/A 1.25 against 0.79; README "The arena").
+#: learner beside the teacher slows it down, B/A 1.25 against 0.79; docs/studies/arena.md).
 WALL_MATERIAL_REGION = (-0.8, -1.9, 0.8, -0.6)
 #: Where the agents start: the arena's southern part.
 WALL_AGENT_REGION = (-1.9, -1.9, 1.9, -0.6)

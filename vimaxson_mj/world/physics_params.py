@@ -28,7 +28,7 @@ class PhysicsParams:
   #: N, dry floor friction on each slide axis of a disc once an agent has laid it
   #: (dropped it; the larger of this and floor_friction), until it is picked up again:
   #: above the drive force a laid disc is set in place, so agents do not push a wall
-  #: apart (model choice, measured both ways: README "Laid discs"). 0 lays discs as
+  #: apart (model choice, measured both ways: docs/studies/laid-friction.md). 0 lays discs as
   #: loose as the rest.
   laid_friction: float = 80.0
   disc_mass: float = 0.5            # kg

@@ -1,6 +1,6 @@
 """The agents' senses, synthesised from the MuJoCo state with numpy, for all agents at once.
 
-Vision (paper section 2; docs/readings.md "Senses"). For an agent at heading h and an object
+Vision (paper section 2; docs/model.md "Senses"). For an agent at heading h and an object
 whose centre lies at bearing b (radians, counter-clockwise from the heading, wrapped to
 (-pi, pi]) and surface-to-surface gap g (metres):
 

@@ -1,4 +1,5 @@
-"""Video overlays in PIL: agent name tags, a status text box, the side panel.
+"""Video overlays in PIL: agent name tags placed clear of the scene, end-marker rings,
+node highlights, a status text box, the side panel.
 
 Frames are uint8 RGB arrays of shape (H, W, 3). Every function returns a new
 frame and leaves its input alone; a tag or box is blended into its own region
@@ -7,6 +8,7 @@ Text uses PIL's scalable default font (Pillow >= 10.1).
 """
 
 import functools
+import math
 import numbers
 
 import numpy as np
@@ -93,10 +95,11 @@ def _blend(frame, xy, size, paint):
 
 
 def text_block(frame, lines, xy=(8, 8), size=14, colour=(255, 255, 255),
-               background=(0, 0, 0, 160)):
+               background=(0, 0, 0, 160), width=None):
   """A copy of `frame` with `lines` of text on a semi-transparent box at `xy`.
 
-  `lines` is a string (split on newlines) or a sequence of values.
+  `lines` is a string (split on newlines) or a sequence of values. With `width`, the
+  box is at least that many pixels wide, so a box whose lines change keeps its size.
   """
   frame = _check_frame(frame)
   _check_font_size(size)
@@ -109,7 +112,7 @@ def text_block(frame, lines, xy=(8, 8), size=14, colour=(255, 255, 255),
   ascent, line_height = _line_metrics(_font(size))
   inks = [_ink(line, size, fill) for line in lines if line]
   rows = [i * (line_height + spacing) for i, line in enumerate(lines) if line]
-  box_width = max(strip.width for strip, _ in inks) + 2 * pad
+  box_width = max(max(strip.width for strip, _ in inks) + 2 * pad, int(width or 0))
   box_height = len(lines) * line_height + (len(lines) - 1) * spacing + 2 * pad
 
   def paint(layer):
@@ -120,11 +123,16 @@ def text_block(frame, lines, xy=(8, 8), size=14, colour=(255, 255, 255),
   return _blend(frame, (int(xy[0]), int(xy[1])), (box_width, box_height), paint)
 
 
-def label(frame, text, xy, size=13, colour=(0, 0, 0), background=(255, 255, 255, 200)):
-  """A copy of `frame` with a small text tag centred just above pixel `xy`.
+def tag_size(text, size=13):
+  """(width, height) in pixels of the name tag `tag` draws for `text`."""
+  _check_font_size(size)
+  pad = max(2, int(round(size * 0.25)))
+  strip, _ = _ink(str(text), size, (0, 0, 0, 255))
+  return strip.width + 2 * pad, _line_metrics(_font(size))[1] + 2 * pad
 
-  The tag is moved inside the frame where it would stick out.
-  """
+
+def tag(frame, text, top_left, size=13, colour=(0, 0, 0), background=(255, 255, 255, 200)):
+  """A copy of `frame` with a name tag (text on a rounded box) whose corner is `top_left`."""
   frame = _check_frame(frame)
   _check_font_size(size)
   fill, back = _rgba(colour, 'colour'), _rgba(background, 'background')
@@ -133,21 +141,127 @@ def label(frame, text, xy, size=13, colour=(0, 0, 0), background=(255, 255, 255,
     return frame.copy()
   pad = max(2, int(round(size * 0.25)))
   strip, _ = _ink(text, size, fill)
-  box_width = strip.width + 2 * pad
-  box_height = _line_metrics(_font(size))[1] + 2 * pad
-  height, width = frame.shape[:2]
-  gap = max(2, int(round(size * 0.3)))
-  left = int(round(xy[0] - box_width / 2))
-  top = int(round(xy[1])) - gap - box_height
-  left = min(max(left, 0), max(width - box_width, 0))
-  top = min(max(top, 0), max(height - box_height, 0))
+  box_width, box_height = tag_size(text, size)
 
   def paint(layer):
     ImageDraw.Draw(layer).rounded_rectangle(
         [0, 0, box_width - 1, box_height - 1], radius=max(1, pad), fill=back)
     layer.alpha_composite(strip, (pad, pad))
 
-  return _blend(frame, (left, top), (box_width, box_height), paint)
+  return _blend(frame, (int(top_left[0]), int(top_left[1])), (box_width, box_height), paint)
+
+
+def label(frame, text, xy, size=13, colour=(0, 0, 0), background=(255, 255, 255, 200)):
+  """A copy of `frame` with a small text tag centred just above pixel `xy`.
+
+  The tag is moved inside the frame where it would stick out.
+  """
+  frame = _check_frame(frame)
+  _check_font_size(size)
+  if not str(text):
+    return frame.copy()
+  box_width, box_height = tag_size(text, size)
+  height, width = frame.shape[:2]
+  gap = max(2, int(round(size * 0.3)))
+  left = int(round(xy[0] - box_width / 2))
+  top = int(round(xy[1])) - gap - box_height
+  left = min(max(left, 0), max(width - box_width, 0))
+  top = min(max(top, 0), max(height - box_height, 0))
+  return tag(frame, text, (left, top), size, colour, background)
+
+
+#: Where a tag may sit around its agent, tried in this order: right, left, above, below,
+#: then the four diagonals (unit vectors, image rows grow downwards).
+TAG_DIRECTIONS = ((1, 0), (-1, 0), (0, -1), (0, 1), (1, -1), (-1, -1), (1, 1), (-1, 1))
+
+
+def _overlap(box, circle):
+  """Area (pixels) shared by `box` (left, top, right, bottom) and a circle's bounding box."""
+  cx, cy, r = circle
+  w = min(box[2], cx + r) - max(box[0], cx - r)
+  h = min(box[3], cy + r) - max(box[1], cy - r)
+  return w * h if w > 0 and h > 0 else 0.0
+
+
+def _shared(a, b):
+  """Area (pixels) shared by two boxes."""
+  w, h = min(a[2], b[2]) - max(a[0], b[0]), min(a[3], b[3]) - max(a[1], b[1])
+  return w * h if w > 0 and h > 0 else 0.0
+
+
+def place_tag(size, centre, clearance, obstacles, taken=(), frame_size=None, prefer=None,
+              rivals=()):
+  """Where a tag of `size` (w, h) goes beside the agent at pixel `centre`.
+
+  The tag sits `clearance` pixels from the centre (the agent's radius and a gap) in one
+  of `TAG_DIRECTIONS`, the one whose box covers the least of `obstacles` ((x, y, r)
+  circles: agents, discs, rings), of the boxes in `taken` (tags placed already) and of
+  what lies outside `frame_size` (w, h), and whose middle is nearer its own agent than
+  any of `rivals` (the other agents' centres), so a tag is read as its own agent's;
+  `prefer` (a direction index) wins ties, so a tag does not hop from side to side while
+  its agent moves.
+
+  Returns:
+    (left, top, direction index).
+  """
+  w, h = size
+  cx, cy = centre
+  best = None
+  order = list(range(len(TAG_DIRECTIONS)))
+  if prefer is not None:
+    order.remove(prefer)
+    order.insert(0, prefer)
+  for k in order:
+    dx, dy = TAG_DIRECTIONS[k]
+    # The box's nearest edge `clearance` away from the centre along the direction.
+    left = cx + dx * clearance - (w if dx < 0 else 0 if dx > 0 else w / 2)
+    top = cy + dy * clearance - (h if dy < 0 else 0 if dy > 0 else h / 2)
+    if dx and dy:                                    # a diagonal: corner at the circle
+      left = cx + dx * clearance * 0.71 - (w if dx < 0 else 0)
+      top = cy + dy * clearance * 0.71 - (h if dy < 0 else 0)
+    box = (left, top, left + w, top + h)
+    cost = sum(_overlap(box, c) for c in obstacles)
+    cost += 4 * sum(_shared(box, t) for t in taken)
+    mx, my = left + w / 2, top + h / 2
+    own = math.hypot(mx - cx, my - cy)
+    cost += w * h * sum(math.hypot(mx - x, my - y) < own for x, y in rivals)
+    if frame_size is not None:
+      inside = _shared(box, (0, 0, frame_size[0], frame_size[1]))
+      cost += 8 * (w * h - inside)
+    if best is None or cost < best[0] - 1e-9:
+      best = (cost, int(round(left)), int(round(top)), k)
+  return best[1], best[2], best[3]
+
+
+def ring(frame, centre, radius, colour, width=3):
+  """A copy of `frame` with a circle outline of `radius` pixels around `centre`
+  (an end marker's ring, as in Figure 10)."""
+  frame = _check_frame(frame)
+  outline = _rgba(colour, 'colour')
+  r = float(radius) + width
+  x, y = int(np.floor(centre[0] - r)), int(np.floor(centre[1] - r))
+  side = int(np.ceil(2 * r)) + 2
+
+  def paint(layer):
+    cx, cy = centre[0] - x, centre[1] - y
+    ImageDraw.Draw(layer).ellipse([cx - radius, cy - radius, cx + radius, cy + radius],
+                                  outline=outline, width=int(width))
+
+  return _blend(frame, (x, y), (side, side), paint)
+
+
+def highlight(frame, box, colour=(255, 196, 0), alpha=0.45):
+  """A copy of `frame` with `box` (left, top, right, bottom) tinted by `colour`."""
+  frame = _check_frame(frame)
+  out = frame.copy()
+  left, top = max(int(box[0]), 0), max(int(box[1]), 0)
+  right, bottom = min(int(np.ceil(box[2])), frame.shape[1]), min(int(np.ceil(box[3])),
+                                                                 frame.shape[0])
+  if right > left and bottom > top:
+    region = out[top:bottom, left:right].astype(np.float32)
+    out[top:bottom, left:right] = (region * (1 - alpha) +
+                                   np.asarray(colour[:3], np.float32) * alpha).astype(np.uint8)
+  return out
 
 
 def hstack_panel(frame, panel):

@@ -125,6 +125,8 @@ def _title(ax, title, width, height, margin):
 def network_panel(sequence, interaction, width, height, title='Learner networks'):
   """The Sequence (detection -> goal) and Interaction (detection -> interaction) nets.
 
+  The image of `network_panel_boxes`, without its node boxes.
+
   Args:
     sequence: (detection_name, goal_name, weight) connections.
     interaction: (detection_name, interaction_name, weight) connections.
@@ -136,6 +138,17 @@ def network_panel(sequence, interaction, width, height, title='Learner networks'
     A (height, width, 3) uint8 array: goal nodes on the left, detection nodes in the
     middle, interaction nodes on the right, one line per non-zero weight (thicker and
     more opaque for larger |weight|; blue positive, red negative).
+  """
+  return network_panel_boxes(sequence, interaction, width, height, title)[0]
+
+
+def network_panel_boxes(sequence, interaction, width, height, title='Learner networks'):
+  """`network_panel`'s image and where each node is drawn, so a video can mark nodes.
+
+  Returns:
+    (image, boxes): the (height, width, 3) uint8 panel and {(column, name): (left, top,
+    right, bottom)} in pixels, column 'goal', 'detection' or 'interaction', each box
+    around the node's name and dots.
   """
   _check_size(width, height)
   sequence = _check_connections(sequence, 'sequence')
@@ -149,7 +162,7 @@ def network_panel(sequence, interaction, width, height, title='Learner networks'
   if not pairs:
     ax.text(width / 2, (top + height) / 2, 'no connections yet', color='#6e6e6e',
             size=float(np.clip(width / 22, 8, 16)), ha='center', va='center')
-    return _pixels(fig)
+    return _pixels(fig), {}
   header_size = float(np.clip(min(width / 24, height / 30), 7, 13))
   headers_y, top = top, top + LINE_SPACING * header_size + margin
   bottom = height - margin
@@ -183,7 +196,14 @@ def network_panel(sequence, interaction, width, height, title='Learner networks'
       ax.text(x, y, name, size=size, color=DARK, ha=align, va='center')
       dots += [(dot_x, y) for dot_x in xs]
   ax.scatter(*zip(*dots), s=(2 * DOT) ** 2, c=DARK, linewidths=0, zorder=3)
-  return _pixels(fig)
+  half = 0.75 * size                                  # half a name's line, pixels
+  spans = {'goal': (margin, goal_dot + 2 * DOT), 'detection': (det_left - 2 * DOT,
+                                                               det_right + 2 * DOT),
+           'interaction': (out_dot - 2 * DOT, width - margin)}
+  boxes = {(column, name): (spans[column][0], y - half, spans[column][1], y + half)
+           for column, names in (('goal', goal_y), ('detection', det_y),
+                                 ('interaction', out_y)) for name, y in names.items()}
+  return _pixels(fig), boxes
 
 
 # ---- study bar charts ---------------------------------------------------------------

@@ -1,6 +1,12 @@
 """The experiment's video: top-down frames of runs with name tags, the networks panel
 and a status box, written to one mp4 (``python -m tasks.wall --render``).
 
+Drawn to be read at a glance: each agent's name tag sits beside it on the side that
+covers the least of the agents, discs and rings; the wall's end markers are ringed as in
+Figure 10, so they are told apart from laid discs; the networks panel marks, each frame,
+the shown agent's active detection node, its goal and the last interaction it
+performed; the status box keeps one width.
+
 A `Recorder` sends a copy of each frame's MuJoCo state (the arrays the picture reads),
 with the frame's text, to a drawing process, which renders, overlays and encodes it
 while the run goes on: the pictures are the ones the run's own process would draw (the
@@ -24,6 +30,12 @@ PANEL_WIDTH = 320
 STATUS_HEIGHT = 84
 FPS = 25
 AGENT_NAMES = ('teacher', 'learner')
+TAG_SIZE = 13
+#: An end marker's ring radius in disc radii (as `figures.MARKER_RING`) and its width.
+RING = 1.6
+RING_WIDTH = 3
+#: The networks panel's mark of an active node (RGB) and how strongly it tints.
+HIGHLIGHT, HIGHLIGHT_ALPHA = (255, 196, 0), 0.5
 #: The model arrays the picture reads that a run may change (a disc painted), sent with
 #: each frame.
 MODEL_FIELDS = ('geom_rgba', 'geom_size', 'geom_matid', 'geom_group', 'mat_rgba')
@@ -49,6 +61,7 @@ class Recorder:
     self.frames = 0
     self._lines = lines or overlay_lines
     self._panel_key = None
+    self._who = self._names = self._last = None
     self._failure = None
     self._process, self._conn = _start_drawing(self.path)
     self._outbox = queue.Queue(QUEUED_FRAMES)
@@ -57,22 +70,41 @@ class Recorder:
 
   def watch(self, run):
     """Starts recording `run` (a new renderer for its physics)."""
-    self._post('watch', run.env.physics.model.ptr)
+    world = run.world
+    markers = np.zeros(world.n_objects, bool)
+    markers[:world.n_discs] = world.objects.of_kind('marker')
+    from vimaxson_mj.experiments import wall as experiment
+    self._who = experiment.LEARNER if run.learner is not None else experiment.TEACHER
+    self._names, self._last = world.vocabulary.interactions, None
+    self._post('watch', run.env.physics.model.ptr, np.array(world.radius, float), markers,
+               world.n_discs)
     self.frame(run)
 
   def __call__(self, run):
-    """The on_step hook: a frame every `every` steps and at the end."""
+    """The on_step hook: notes the shown agent's interactions; a frame every `every`
+    steps and at the end."""
+    for event in run.world.events:
+      if event.actor == self._who:
+        self._last = self._names[event.interaction]
     if run.step_count % self.every == 0 or run.done:
       self.frame(run)
 
   def frame(self, run):
     """Sends one annotated frame of `run` to be drawn: its state, tags, panel, text."""
     physics, world = run.env.physics, run.world
-    xy = np.array(world.positions(physics)[world.n_discs:])
+    xy = np.array(world.positions(physics))
     self._post('frame', _arrays(physics.model.ptr, MODEL_FIELDS),
                _arrays(physics.data.ptr, DATA_FIELDS), xy, np.array(world.active),
-               list(self._lines(run)), self._panel(run))
+               list(self._lines(run)), self._panel(run), self._marks(run))
     self.frames += 1
+
+  def _marks(self, run):
+    """(detection node, goal, interaction) the panel marks: the shown agent's."""
+    brain = run.learner or run.teacher
+    s = brain.state_summary()
+    if s['mode'] == 'observe':         # what it sees the teacher in, the goal it learns
+      return s['detection'], s['learning_goal'], self._last
+    return s['own_detection'], s['goal'], self._last
 
   def _panel(self, run):
     """The networks panel's arguments when what it shows changed, else None."""
@@ -242,19 +274,24 @@ class _Drawing:
     self._overlay, self._plots, self._render = overlay, plots, render
     self._writer = render.VideoWriter(path, fps=FPS)
     self._renderer = self._state = self._panel = None
+    self._boxes, self._sides = {}, {}
 
-  def watch(self, model):
-    """A renderer for `model`, the compiled model of the run now recorded."""
+  def watch(self, model, radius, markers, n_discs):
+    """A renderer for `model`, the compiled model of the run now recorded; `radius` and
+    `markers` per object (discs, then agents), `n_discs` of them discs."""
     if self._renderer is not None:
       self._renderer.close()
     import mujoco
     self._state = _State(model, mujoco.MjData(model))
     self._renderer = self._render.Renderer(self._state, VIDEO_SIZE, VIDEO_SIZE)
+    self._radius, self._markers, self._n_discs = radius, markers, n_discs
+    self._sides = {}
 
-  def frame(self, model_arrays, data_arrays, xy, active, lines, panel):
-    """Draws and writes one frame: the state of `MODEL_FIELDS` and `DATA_FIELDS`, agents
-    at `xy` tagged where `active`, the status `lines`, the panel drawn again from `panel`
-    unless None."""
+  def frame(self, model_arrays, data_arrays, xy, active, lines, panel, marks):
+    """Draws and writes one frame: the state of `MODEL_FIELDS` and `DATA_FIELDS`, the
+    objects at `xy` (agents tagged where `active`, end markers ringed), the status
+    `lines`, the panel drawn again from `panel` unless None, with `marks` (detection,
+    goal, interaction names) marked."""
     overlay = self._overlay
     state = self._state
     for struct, fields, arrays in ((state.model, MODEL_FIELDS, model_arrays),
@@ -262,17 +299,51 @@ class _Drawing:
       for name, array in zip(fields, arrays):
         getattr(struct, name)[...] = array
     image = self._renderer.render(state)
-    for a, (col, row) in enumerate(self._renderer.pixels(state, xy)):
-      if active[a]:
-        image = overlay.label(image, AGENT_NAMES[a], (int(col), int(row) - 16))
+    image = self._annotate(image, xy, active)
     if panel is not None:
       sequence, interaction, title = panel
-      self._panel = self._plots.network_panel(sequence, interaction, PANEL_WIDTH,
-                                        VIDEO_SIZE - STATUS_HEIGHT, title=title)
+      self._panel, boxes = self._plots.network_panel_boxes(
+          sequence, interaction, PANEL_WIDTH, VIDEO_SIZE - STATUS_HEIGHT, title=title)
+      self._boxes = {(column, name.lower()): box for (column, name), box in boxes.items()}
+    shown = self._panel
+    for column, name in zip(('detection', 'goal', 'interaction'), marks):
+      box = self._boxes.get((column, str(name).lower())) if name else None
+      if box is not None:
+        shown = overlay.highlight(shown, box, HIGHLIGHT, HIGHLIGHT_ALPHA)
     status = np.full((STATUS_HEIGHT, PANEL_WIDTH, 3), 255, np.uint8)
     status = overlay.text_block(status, lines, xy=(4, 4), size=12,
-                                colour=(255, 255, 255), background=(40, 40, 60, 255))
-    self._writer.add(overlay.hstack_panel(image, np.concatenate([self._panel, status])))
+                                colour=(255, 255, 255), background=(40, 40, 60, 255),
+                                width=PANEL_WIDTH - 8)
+    self._writer.add(overlay.hstack_panel(image, np.concatenate([shown, status])))
+
+  def _annotate(self, image, xy, active):
+    """`image` with the end markers ringed and each active agent's tag beside it."""
+    overlay, n = self._overlay, self._n_discs
+    pixels = self._renderer.pixels(self._state, np.vstack([xy, xy[:1] + (1.0, 0.0)]))
+    per_metre = float(np.hypot(*(pixels[-1] - pixels[0])))
+    pixels, radius = pixels[:-1], self._radius * per_metre
+    shown = np.ones(len(xy), bool)
+    shown[n:] = active
+    obstacles = [(x, y, r) for (x, y), r, s in zip(pixels, radius, shown) if s]
+    for i in np.flatnonzero(self._markers):
+      x, y = pixels[i]
+      colour = tuple(int(c) for c in image[int(np.clip(y, 0, VIDEO_SIZE - 1)),
+                                           int(np.clip(x, 0, VIDEO_SIZE - 1))])
+      image = overlay.ring(image, (x, y), RING * radius[i], colour, RING_WIDTH)
+      obstacles.append((x, y, RING * radius[i] + RING_WIDTH))
+    taken = []
+    for a in range(len(xy) - n):
+      if not active[a]:
+        continue
+      size = overlay.tag_size(AGENT_NAMES[a], TAG_SIZE)
+      rivals = [pixels[n + b] for b in range(len(xy) - n) if b != a and active[b]]
+      left, top, side = overlay.place_tag(size, pixels[n + a], radius[n + a] + 3, obstacles,
+                                          taken, (VIDEO_SIZE, VIDEO_SIZE),
+                                          self._sides.get(a), rivals)
+      self._sides[a] = side
+      taken.append((left, top, left + size[0], top + size[1]))
+      image = overlay.tag(image, AGENT_NAMES[a], (left, top), TAG_SIZE)
+    return image
 
   def close(self, keep):
     """Frees the renderer and finishes the video (kept or removed)."""

@@ -78,3 +78,11 @@ def test_every_results_file_is_in_the_index():
   for line in index.splitlines():
     if line.startswith('| `'):
       assert line.count('|') == 6, line     # file, command, code, platform, date
+
+
+def test_every_committed_study_table_resumes_under_todays_columns():
+  from vimaxson_mj.study import table
+  folders = sorted(p.parent for p in (ROOT / 'results').rglob('results.csv'))
+  assert folders
+  for folder in folders:
+    table.check_columns(str(folder))        # raises ValueError on other columns

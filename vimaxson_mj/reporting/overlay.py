@@ -8,7 +8,6 @@ Text uses PIL's scalable default font (Pillow >= 10.1).
 """
 
 import functools
-import math
 import numbers
 
 import numpy as np
@@ -175,18 +174,14 @@ def label(frame, text, xy, size=13, colour=(0, 0, 0), background=(255, 255, 255,
 TAG_DIRECTIONS = ((1, 0), (-1, 0), (0, -1), (0, 1), (1, -1), (-1, -1), (1, 1), (-1, 1))
 
 
-def _overlap(box, circle):
-  """Area (pixels) shared by `box` (left, top, right, bottom) and a circle's bounding box."""
-  cx, cy, r = circle
-  w = min(box[2], cx + r) - max(box[0], cx - r)
-  h = min(box[3], cy + r) - max(box[1], cy - r)
-  return w * h if w > 0 and h > 0 else 0.0
-
-
-def _shared(a, b):
-  """Area (pixels) shared by two boxes."""
-  w, h = min(a[2], b[2]) - max(a[0], b[0]), min(a[3], b[3]) - max(a[1], b[1])
-  return w * h if w > 0 and h > 0 else 0.0
+def _shared(boxes, others):
+  """(n, m) areas (pixels) shared by n boxes and m boxes, each (left, top, right, bottom)."""
+  boxes, others = np.asarray(boxes, float).reshape(-1, 4), np.asarray(others, float).reshape(-1, 4)
+  w = (np.minimum(boxes[:, None, 2], others[None, :, 2]) -
+       np.maximum(boxes[:, None, 0], others[None, :, 0]))
+  h = (np.minimum(boxes[:, None, 3], others[None, :, 3]) -
+       np.maximum(boxes[:, None, 1], others[None, :, 1]))
+  return np.clip(w, 0, None) * np.clip(h, 0, None)
 
 
 def place_tag(size, centre, clearance, obstacles, taken=(), frame_size=None, prefer=None,
@@ -195,59 +190,67 @@ def place_tag(size, centre, clearance, obstacles, taken=(), frame_size=None, pre
 
   The tag sits `clearance` pixels from the centre (the agent's radius and a gap) in one
   of `TAG_DIRECTIONS`, the one whose box covers the least of `obstacles` ((x, y, r)
-  circles: agents, discs, rings), of the boxes in `taken` (tags placed already) and of
-  what lies outside `frame_size` (w, h), and whose middle is nearer its own agent than
-  any of `rivals` (the other agents' centres), so a tag is read as its own agent's;
-  `prefer` (a direction index) wins ties, so a tag does not hop from side to side while
-  its agent moves.
+  circles, by their bounding boxes: agents, discs, rings), of the boxes in `taken` (tags
+  placed already) and of what lies outside `frame_size` (w, h), and whose middle is
+  nearer its own agent than any of `rivals` (the other agents' centres), so a tag is read
+  as its own agent's; `prefer` (a direction index) wins ties, so a tag does not hop from
+  side to side while its agent moves.
 
   Returns:
     (left, top, direction index).
   """
   w, h = size
   cx, cy = centre
-  best = None
-  order = list(range(len(TAG_DIRECTIONS)))
-  if prefer is not None:
-    order.remove(prefer)
-    order.insert(0, prefer)
-  for k in order:
-    dx, dy = TAG_DIRECTIONS[k]
-    # The box's nearest edge `clearance` away from the centre along the direction.
-    left = cx + dx * clearance - (w if dx < 0 else 0 if dx > 0 else w / 2)
-    top = cy + dy * clearance - (h if dy < 0 else 0 if dy > 0 else h / 2)
-    if dx and dy:                                    # a diagonal: corner at the circle
-      left = cx + dx * clearance * 0.71 - (w if dx < 0 else 0)
-      top = cy + dy * clearance * 0.71 - (h if dy < 0 else 0)
-    box = (left, top, left + w, top + h)
-    cost = sum(_overlap(box, c) for c in obstacles)
-    cost += 4 * sum(_shared(box, t) for t in taken)
-    mx, my = left + w / 2, top + h / 2
-    own = math.hypot(mx - cx, my - cy)
-    cost += w * h * sum(math.hypot(mx - x, my - y) < own for x, y in rivals)
-    if frame_size is not None:
-      inside = _shared(box, (0, 0, frame_size[0], frame_size[1]))
-      cost += 8 * (w * h - inside)
-    if best is None or cost < best[0] - 1e-9:
-      best = (cost, int(round(left)), int(round(top)), k)
-  return best[1], best[2], best[3]
+  d = np.array(TAG_DIRECTIONS, float)
+  diagonal = (d[:, 0] != 0) & (d[:, 1] != 0)
+  reach = np.where(diagonal, 0.71, 1.0) * clearance    # a diagonal's corner at the circle
+  # The box's nearest edge (or corner) `clearance` away from the centre along d.
+  left = cx + d[:, 0] * reach - np.where(d[:, 0] < 0, w, np.where(d[:, 0] > 0, 0, w / 2))
+  top = cy + d[:, 1] * reach - np.where(d[:, 1] < 0, h, np.where(d[:, 1] > 0, 0, h / 2))
+  boxes = np.column_stack([left, top, left + w, top + h])
+  cost = np.zeros(len(d))
+  if len(obstacles):
+    c = np.asarray(obstacles, float).reshape(-1, 3)
+    circles = np.column_stack([c[:, 0] - c[:, 2], c[:, 1] - c[:, 2], c[:, 0] + c[:, 2],
+                               c[:, 1] + c[:, 2]])
+    cost += _shared(boxes, circles).sum(axis=1)
+  if len(taken):
+    cost += 4 * _shared(boxes, taken).sum(axis=1)
+  if frame_size is not None:
+    cost += 8 * (w * h - _shared(boxes, (0, 0, frame_size[0], frame_size[1]))[:, 0])
+  if len(rivals):
+    middle = boxes[:, :2] + (w / 2, h / 2)
+    own = np.hypot(middle[:, 0] - cx, middle[:, 1] - cy)
+    r = np.asarray(rivals, float).reshape(-1, 2)
+    nearer = np.hypot(middle[:, None, 0] - r[None, :, 0], middle[:, None, 1] - r[None, :, 1])
+    cost += w * h * (nearer < own[:, None]).sum(axis=1)
+  best = int(np.argmin(cost))                          # the first of equals in order
+  if prefer is not None and cost[prefer] <= cost[best] + 1e-9:
+    best = int(prefer)
+  return int(round(left[best])), int(round(top[best])), best
+
+
+def ring_pixels(shape, centre, radius, width=3):
+  """(rows, columns) of the pixels of a circle outline `width` wide whose inner edge is
+  `radius` pixels from `centre`, within a frame of `shape` (an end marker's ring)."""
+  outer = float(radius) + width
+  top, left = max(int(centre[1] - outer) - 1, 0), max(int(centre[0] - outer) - 1, 0)
+  bottom = min(int(np.ceil(centre[1] + outer)) + 2, shape[0])
+  right = min(int(np.ceil(centre[0] + outer)) + 2, shape[1])
+  rows, cols = np.mgrid[top:bottom, left:right]
+  d = np.hypot(cols + 0.5 - centre[0], rows + 0.5 - centre[1])
+  inside = (d >= radius) & (d <= outer)
+  return rows[inside], cols[inside]
 
 
 def ring(frame, centre, radius, colour, width=3):
-  """A copy of `frame` with a circle outline of `radius` pixels around `centre`
-  (an end marker's ring, as in Figure 10)."""
+  """A copy of `frame` with a circle outline `width` wide just outside `radius` pixels
+  from `centre` (an end marker's ring, as in Figure 10)."""
   frame = _check_frame(frame)
-  outline = _rgba(colour, 'colour')
-  r = float(radius) + width
-  x, y = int(np.floor(centre[0] - r)), int(np.floor(centre[1] - r))
-  side = int(np.ceil(2 * r)) + 2
-
-  def paint(layer):
-    cx, cy = centre[0] - x, centre[1] - y
-    ImageDraw.Draw(layer).ellipse([cx - radius, cy - radius, cx + radius, cy + radius],
-                                  outline=outline, width=int(width))
-
-  return _blend(frame, (x, y), (side, side), paint)
+  out = frame.copy()
+  rows, cols = ring_pixels(frame.shape, centre, radius, width)
+  out[rows, cols] = _rgba(colour, 'colour')[:3]
+  return out
 
 
 def highlight(frame, box, colour=(255, 196, 0), alpha=0.45):

@@ -274,7 +274,7 @@ class _Drawing:
     self._overlay, self._plots, self._render = overlay, plots, render
     self._writer = render.VideoWriter(path, fps=FPS)
     self._renderer = self._state = self._panel = None
-    self._boxes, self._sides = {}, {}
+    self._boxes, self._sides, self._rings = {}, {}, {}
 
   def watch(self, model, radius, markers, n_discs):
     """A renderer for `model`, the compiled model of the run now recorded; `radius` and
@@ -285,7 +285,7 @@ class _Drawing:
     self._state = _State(model, mujoco.MjData(model))
     self._renderer = self._render.Renderer(self._state, VIDEO_SIZE, VIDEO_SIZE)
     self._radius, self._markers, self._n_discs = radius, markers, n_discs
-    self._sides = {}
+    self._sides, self._rings = {}, {}
 
   def frame(self, model_arrays, data_arrays, xy, active, lines, panel, marks):
     """Draws and writes one frame: the state of `MODEL_FIELDS` and `DATA_FIELDS`, the
@@ -325,11 +325,16 @@ class _Drawing:
     shown = np.ones(len(xy), bool)
     shown[n:] = active
     obstacles = [(x, y, r) for (x, y), r, s in zip(pixels, radius, shown) if s]
+    image = image.copy()
     for i in np.flatnonzero(self._markers):
       x, y = pixels[i]
-      colour = tuple(int(c) for c in image[int(np.clip(y, 0, VIDEO_SIZE - 1)),
-                                           int(np.clip(x, 0, VIDEO_SIZE - 1))])
-      image = overlay.ring(image, (x, y), RING * radius[i], colour, RING_WIDTH)
+      key = (i, int(round(x)), int(round(y)))
+      if key not in self._rings:          # a marker does not move: its ring is kept
+        colour = image[int(np.clip(y, 0, VIDEO_SIZE - 1)), int(np.clip(x, 0, VIDEO_SIZE - 1))]
+        self._rings[key] = overlay.ring_pixels(image.shape, (x, y), RING * radius[i],
+                                               RING_WIDTH) + (colour.copy(),)
+      rows, cols, colour = self._rings[key]
+      image[rows, cols] = colour
       obstacles.append((x, y, RING * radius[i] + RING_WIDTH))
     taken = []
     for a in range(len(xy) - n):

@@ -11,6 +11,8 @@ theme:
     - content.code.copy
 hooks:
   - docs/hooks.py
+exclude_docs: |
+  hooks.py
 validation:
   nav:
     omitted_files: warn

@@ -73,8 +73,7 @@ class Recorder:
     world = run.world
     markers = np.zeros(world.n_objects, bool)
     markers[:world.n_discs] = world.objects.of_kind('marker')
-    from vimaxson_mj.experiments import wall as experiment
-    self._who = experiment.LEARNER if run.learner is not None else experiment.TEACHER
+    self._who = (run.learner or run.teacher).index      # the agent the panel shows
     self._names, self._last = world.vocabulary.interactions, None
     self._post('watch', run.env.physics.model.ptr, np.array(world.radius, float), markers,
                world.n_discs)

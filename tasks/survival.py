@@ -37,8 +37,8 @@ from vimaxson_mj.reporting import stats
 from vimaxson_mj.experiments import survival
 from vimaxson_mj.experiments import vicarious as vicarious_experiment
 from vimaxson_mj.brain import adapter as brain_adapter
-from vimaxson_mj.brain import exploration as brain_exploration
-from vimaxson_mj.brain import value as brain_value
+from vimaxson_mj.brain.innate import exploration as brain_exploration
+from vimaxson_mj.brain.networks import value as brain_value
 from tasks import wall as wall_cli
 
 EXPERIMENTS = ('vicarious', 'build', 'interrupted')
@@ -250,8 +250,8 @@ def run_job(job, on_step=None):
 def _render(args, job):
   """`job` here, into the video at --render (written only once complete)."""
   from vimaxson_mj.reporting import video
-  lines = {'vicarious': vicarious_experiment.Run.overlay_lines,
-           'interrupted': interrupted_experiment.Run.overlay_lines}.get(args.experiment)
+  lines = {'vicarious': video.vicarious_lines,
+           'interrupted': video.interrupted_lines}.get(args.experiment)
   recorder = video.Recorder(args.render, args.frame_every, lines)
   watched = [None]
 

@@ -2,7 +2,10 @@
 first command, not an editable install) ships all of them."""
 
 import pathlib
-import tomllib
+
+import pytest
+
+tomllib = pytest.importorskip('tomllib')     # Python 3.11+
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

@@ -4,7 +4,7 @@ The paper's claim: "If the learner misses some part of a sequence, it can pick i
 by observing that part out of order", for instance when "it becomes hungry or thirsty and
 stops for food or drink".
 
-Protocol (model choices, README "Survival"):
+Protocol (model choices, docs/experiments/survival.md):
 
 * **Scene**: case B of the survival wall (`experiment.Settings(drives=...)`: the drives
   on, a teacher with `teacher.SURVIVAL_NEEDS`), by default on the small arena with 10 red

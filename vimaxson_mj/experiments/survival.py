@@ -21,7 +21,7 @@ AGENT_NAMES = ('teacher', 'learner')
 def build_settings(drives, **changes):
   """The survival wall's `experiment.Settings` (the model, drives on with `drives`): the
   agents cross the arena for food and water with their wall in the way, so the body
-  feels the discs it cannot push as walls (measured both ways, README "Survival")."""
+  feels the discs it cannot push as walls (measured both ways, docs/experiments/survival.md)."""
   from vimaxson_mj.experiments import wall as experiment
   return experiment.Settings(felt_walls='immovable', drives=drives, **changes)
 

@@ -4,7 +4,7 @@ The paper's claim: an observer that sees another agent grin after eating and gri
 after touching a sharp object learns, through its Vicarious node and Value Network, to
 approach food and avoid sharp objects without having eaten or been hurt itself.
 
-Protocol (model choices, README "Survival"):
+Protocol (model choices, docs/experiments/survival.md):
 
 * **Watch** (conditions ``vicarious`` and ``observed``): a forage arena with the teacher
   and the learner, the learner starting ``experiment.LEARNER_START_BEHIND`` behind the
@@ -64,7 +64,7 @@ WATCH_DRIVES = drives_lib.DriveParams(initial=((0.65, 0.2, 0.0), (0.2, 0.2, 0.0)
 
 
 #: This experiment's model: the project's, with the one-sided, clipped Policy learning it
-#: was measured with (preset 'earlier-learning'; README "Survival").
+#: was measured with (preset 'earlier-learning'; docs/experiments/survival.md).
 WALL = presets.build(experiment.Settings(), 'earlier-learning')
 
 

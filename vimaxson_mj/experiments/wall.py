@@ -1,6 +1,6 @@
 """The wall-building experiment of section 5: cases A, B and C, one run at a time.
 
-Protocol (docs/readings.md, "The experiment"):
+Protocol (docs/model.md, "The experiment"):
 
 * **A** - the teacher alone builds the wall with its hand-set networks.
 * **B** - the learner follows the teacher and observes one pass (until the teacher's
@@ -13,7 +13,7 @@ A physical follower cannot always keep the teacher in view; with
 ``Settings.repeat_demonstration`` (an experimenter's oracle, off by default) a pass the
 learner did not see whole is shown again (`protocol`: the phase machine and its reading of "seen whole").
 ``RunResult.demonstrations`` counts the passes shown; ``figure7_first_pass`` says
-whether the first pass alone gave the Figure 7 table of docs/readings.md.
+whether the first pass alone gave the Figure 7 table of docs/model.md.
 
 Time to build counts control steps from the episode's start until the wall is complete:
 its discs join the green end to the brown one (`chain.Wall`), or, with
@@ -29,8 +29,8 @@ Model choices: every field of `Settings` that a lower layer also has takes that 
 default (`brain.agent.Params`, `layout.Layout`, `PhysicsParams`), so each is written once
 and the model is the default everywhere: the eyes read the one closest object of a colour
 in the whole field, exploration noise goes on all three motion outputs alike, centred on
-zero, the learner's Policy learns bilaterally with scaled turns (README "The paper's
-results, reproduced", "Bilateral learning"), the teacher has no forward drive
+zero, the learner's Policy learns bilaterally with scaled turns (docs/replication.md,
+docs/model.md "Goal learning"), the teacher has no forward drive
 (``teacher_forward``, measured both ways in ``tasks/studies/teacher.toml``). The earlier
 choices are named presets (`presets.PRESETS`: 'earlier-learning', 'earlier-vision',
 'earlier'), not flags.
@@ -83,7 +83,7 @@ TEACHER, LEARNER = 0, 1
 #: watches the teacher's first pass from the first step (Figure 7's opening shot).
 LEARNER_START_BEHIND = 0.6
 
-#: docs/readings.md's table: event -> (Sequence row, Interaction pair, valued colour).
+#: docs/model.md's table: event -> (Sequence row, Interaction pair, valued colour).
 FIGURE7 = (
     ('pick_up', 'Null', ('Touching_Red', 'Pick_Up'), 'red'),
     ('colour_brown', 'Holding_Red', ('Carry_Bump_Brown', 'Colour_Brown'), 'brown'),
@@ -127,14 +127,14 @@ class Settings:
   wall_reflex: bool = brain.agent.Params.wall_reflex
   #: How turn activations above 1 meet the 4-degree cap (brain.adapter), both agents:
   #: scaled by the larger (the model), or each clipped (preset 'earlier-learning';
-  #: README "Bilateral learning").
+  #: docs/model.md, "Goal learning").
   turn_saturation: str = brain.agent.Params.turn_saturation
   #: Bilateral Policy learning for the learner (brain.agent.Params.bilateral): measured
-  #: both ways, README "Bilateral learning".
+  #: both ways, docs/model.md, "Goal learning".
   bilateral: bool = brain.agent.Params.bilateral
   #: The learner's value-gated Policy (brain.agent.Params.value_gated): a goal's
-  #: connections carry only from the sensors it values. Measured both ways, README
-  #: "Survival".
+  #: connections carry only from the sensors it values. Measured both ways in earlier
+  #: releases (their records are in git's history).
   value_gated: bool = brain.agent.Params.value_gated
   #: What the body feels as a wall (layout.FELT_WALLS): the reach walls only ('reach') or
   #: also the discs it cannot push ('immovable'); the wall reflex turns away from both.
@@ -221,7 +221,7 @@ def band_stray_xy(lay):
   """Where 'stray-green-band' lays its stray: on the wall's axis (green end to brown, past
   brown) at the middle of the stretch of it inside the red band.
 
-  Chosen from geometry (README "Conjunctive detection"): a holder of brown bumps brown
+  Chosen from geometry (docs/studies/conjunctive.md): a holder of brown bumps brown
   with its agent's centre about d = 0.36 m from it (the carried disc between), facing it,
   so a disc D behind brown on the axis is in its 180-degree field only when it came from
   more than acos(d / D) off the axis. From the default band the widest bearing is 63
@@ -324,7 +324,7 @@ def canonical_networks(learner):
 
 
 def figure7_networks(nodes=None):
-  """docs/readings.md's table in the form of `canonical_networks`; for `nodes` with
+  """docs/model.md's table in the form of `canonical_networks`; for `nodes` with
   conjunctive detection its carry-bump states are the conjunctions (teacher.conjoin)."""
   rename = {}
   if nodes is not None and nodes.conjunctive:

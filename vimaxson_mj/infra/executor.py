@@ -4,7 +4,7 @@
 `progress` is the command lines' progress bar (tqdm, on stderr). Used by
 ``python -m tasks.wall`` (runs of cases and seeds) and by `study.run` (study rows).
 
-Faults (README "Faults and interrupts"): local workers ignore SIGINT (the parent decides
+Faults (docs/getting-started.md, "Faults and interrupts"): local workers ignore SIGINT (the parent decides
 what Ctrl-C keeps) and end themselves when the parent is gone, even if it was killed
 with SIGKILL (`watch_parent`). A worker that dies takes the process pool down with it
 (concurrent.futures cannot tell which job killed it): the pool is rebuilt and every job

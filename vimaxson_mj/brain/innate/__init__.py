@@ -1,5 +1,5 @@
 """What an agent does without learning: the innate behaviours and the model choices that
-shape them (each documented in its module and in docs/readings.md).
+shape them (each documented in its module and in docs/model.md).
 
 * `follow`: the hard-coded follow-the-teacher network (paper section 5);
 * `wander`: the wander behaviour of an agent with no active goal;

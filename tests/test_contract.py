@@ -30,7 +30,9 @@ def test_the_environment_observes_exactly_the_contract(domain, task):
 def test_the_adapter_reads_the_contracts_keys():
   vocab = layout_lib.wall_layout().vocabulary
   adapter = brain.adapter.Adapter(vocab, 0)
-  assert brain.adapter.Percept._fields == contract.PERCEPT_KEYS
+  # A Percept takes exactly the contract's keys, by name, and keeps them in its order.
+  named = brain.adapter.Percept(**{k: k for k in contract.PERCEPT_KEYS})
+  assert tuple(named) == tuple(contract.PERCEPT_KEYS)
   assert list(adapter.shapes) == list(contract.PERCEPT_KEYS)
   empty = brain.adapter.empty_observation(vocab, 0)
   assert list(empty) == list(contract.OBSERVATION_KEYS)

@@ -153,10 +153,10 @@ class _Walls:
     node_xy, node_radius = np.asarray(xy, dtype=float)[nodes], np.asarray(radius)[nodes]
     where = node_xy.tobytes() + node_radius.tobytes()
     last = self._last
-    if last is not None and where == self._where and _same(last._nodes, nodes):
+    if last is not None and where == self._where and _same(last.nodes, nodes):
       return last
     linked = chain.links(node_xy, node_radius, self._tolerance)
-    if last is None or not (_same(last._nodes, nodes) and _same(last._linked, linked)):
+    if last is None or not (_same(last.nodes, nodes) and _same(last.linked, linked)):
       self._last = chain.Wall.of_links(nodes, linked)
     self._where = where
     return self._last
@@ -188,7 +188,7 @@ def test_walls_kept_while_settled_as_before():
       got, want = ours.find(candidates, xy, radius, [0, 1]), theirs.find(
           candidates, xy, radius, [0, 1])
       assert _same(got.discs, want.discs) and got.complete == want.complete
-      assert _same(got._linked, want._linked) and got.chain == want.chain
+      assert _same(got.linked, want.linked) and got.chain == want.chain
       assert (got is last_ours) == (want is last_theirs)
       last_ours, last_theirs = got, want
 
@@ -205,7 +205,7 @@ def test_others_tactile_as_each_product():
 
 
 def test_free_material_follows_colours_and_grasps():
-  """`WallBuilding._free_material` as the list it keeps, found from the state each time."""
+  """`WallBuilding.free_material` as the list it keeps, found from the state each time."""
   env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
   env.reset()
   task, world = env.task, env.task.world
@@ -216,7 +216,7 @@ def test_free_material_follows_colours_and_grasps():
     if rng.random() < 0.3:
       world.held[rng.integers(world.n_agents)] = rng.integers(-1, world.n_discs)
     types, held = world.types.tolist(), world.held.tolist()
-    want = [d for d in task._material_discs
-            if types[d] == task._wall_type and d not in held]
-    assert task._free_material() == want
+    want = [d for d in task.material_discs
+            if types[d] == task.wall_type and d not in held]
+    assert task.free_material() == want
 

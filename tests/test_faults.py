@@ -19,6 +19,7 @@ import time
 
 import pytest
 
+import results_csv
 from tasks import fidelity
 from tasks import wall
 from vimaxson_mj.infra import executor
@@ -149,12 +150,10 @@ def test_failed_rows_are_retried_by_a_plain_rerun(tmp_path):
   path = _study(tmp_path)
   s = study.load(path)
   table, _ = study.run(s, workers=1)
-  table.rows[0]['error'] = 'worker died 3 times running it'
-  table._rewrite()
+  results_csv.set_cell(table.path, 0, 'error', 'worker died 3 times running it')
   rows = fidelity.main([path, '--quiet', '--no-report', '--workers', '1'])
   assert len(rows) == 2 and not any(r['error'] for r in rows)
-  table.rows[0]['error'] = 'worker died 3 times running it'
-  table._rewrite()
+  results_csv.set_cell(table.path, 0, 'error', 'worker died 3 times running it')
   rows = fidelity.main([path, '--quiet', '--no-report', '--workers', '1', '--keep-failed'])
   assert sum(bool(r['error']) for r in rows) == 1
 
@@ -171,10 +170,10 @@ def test_a_pool_found_broken_at_a_submit_is_rebuilt():
   """A worker that dies between two waits leaves the pool broken before the next
   submit (the race a killed worker can hit); the job is run again in a rebuilt pool."""
   import concurrent.futures
-  with executor._Pool(1) as pool:
+  with executor.Pool(1) as pool:
     dead = pool.submit(_square_or_die, 3)         # kills its worker: the pool breaks
     concurrent.futures.wait([dead])
-    rows = dict(executor._local(pool, _square_or_die, [1, 2], None, executor.RETRIES))
+    rows = dict(executor.run_in_pool(pool, _square_or_die, [1, 2], None, executor.RETRIES))
   assert rows == {1: 1, 2: 4}
 
 

@@ -186,8 +186,8 @@ def test_figures8_9_write_both_pngs(tmp_path):
 
 def test_figures8_9_titles_spans_and_medians(tmp_path):
   traces = _traces([1800, 1200, 200])
-  fig8 = weight_figures._weights_figure(traces, 1, 250, 'Figure 8', '')
-  fig9 = weight_figures._weights_figure(traces, 251, 1800, 'Figure 9', '')
+  fig8 = weight_figures.weights_figure(traces, 1, 250, 'Figure 8', '')
+  fig9 = weight_figures.weights_figure(traces, 251, 1800, 'Figure 9', '')
   texts8 = '\n'.join(t.get_text() for t in fig8.texts)
   texts9 = '\n'.join(t.get_text() for t in fig9.texts)
   assert 'Figure 8: learning steps 1-250' in texts8

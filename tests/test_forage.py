@@ -93,7 +93,7 @@ def test_forage_defaults_one_agent_and_takes_more():
 
 def test_forage_runs_to_the_suite_time_limit():
   env = suite.load('discotech', 'forage', task_kwargs={'random': 0})
-  assert env._time_limit == suite.DEFAULT_TIME_LIMIT  # pylint: disable=protected-access
+  assert env.time_limit == suite.DEFAULT_TIME_LIMIT
   assert not env.task.should_terminate_episode(env.physics)
 
 

@@ -10,6 +10,7 @@ import time
 
 import pytest
 
+import results_csv
 from tasks import fidelity
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.study import metrics
@@ -278,8 +279,7 @@ def test_rows_of_other_code_are_seen_and_rerun(tmp_path, finished_tiny):
   s = finished_tiny
   table, _ = study.run(s, workers=1)
   assert {r['code_version'] for r in table.rows} == {study.code_version()}
-  table.rows[0]['code_version'] = 'old'
-  table._rewrite()
+  results_csv.set_cell(table.path, 0, 'code_version', 'old')
   _, rows = study.run(s, workers=1)
   assert sum(r['code_version'] == 'old' for r in rows) == 1    # kept unless asked
   _, rows = study.run(s, workers=1, rerun_stale=True)

@@ -324,7 +324,7 @@ def _composer_rollout(env, steps, seed):
   """Observations and final qpos of `steps` random steps by composer's own `step` and
   observation updater."""
   ts = env.reset()
-  env._observation_updater = env._observation_updater._composer
+  env.observe_as_composer()
   rng = np.random.default_rng(seed)
   trace = [_flat(env.task, ts.observation)]
   for _ in range(steps):
@@ -338,7 +338,7 @@ def test_control_step_is_bit_identical_to_composers(mode):
   kwargs = {'random': 2, 'physics_params': physics_params.PhysicsParams(
       mode=mode, sensor_noise=0.1, actuator_noise=0.1)}
   ours = suite.load('discotech', 'wall', task_kwargs=kwargs)
-  assert ours._per_substep == (mode == 'ideal')
+  assert ours.per_substep == (mode == 'ideal')
   ts = ours.reset()
   rng = np.random.default_rng(9)
   trace = [_flat(ours.task, ts.observation)]
@@ -356,7 +356,7 @@ def test_observables_read_in_one_batch_are_their_own_values():
   value is the observable's own, a fresh array."""
   env = suite.load('discotech', 'wall', task_kwargs={'random': 0})
   ts = env.reset()
-  assert env._observation_updater.plain
+  assert env.observation_updater.plain
   rng = np.random.default_rng(0)
   for _ in range(30):
     last, ts = ts, env.step(_random_actions(env, rng))
@@ -397,7 +397,7 @@ def test_buffered_observables_and_substep_hooks_take_composers_path():
   calls = []
   env.add_extra_hook('after_substep', lambda physics, random_state: calls.append(1))
   env.reset()
-  assert env._per_substep and not env._observation_updater.plain
+  assert env.per_substep and not env.observation_updater.plain
   ts = env.step(_random_actions(env, np.random.default_rng(0)))
   assert len(calls) == env.task.physics_steps_per_control_step
   assert ts.observation[0]['vision'].shape[0] == 3
@@ -412,7 +412,7 @@ def test_a_task_with_its_own_substep_hook_steps_substep_by_substep():
 
   env = suite.Environment(Counting(), time_limit=float('inf'))
   env.reset()
-  assert env._per_substep
+  assert env.per_substep
   env.step([np.zeros(s.shape) for s in env.action_spec()])
   assert len(calls) == env.task.physics_steps_per_control_step
 

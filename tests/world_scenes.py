@@ -2,6 +2,7 @@
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
+import dm_env
 import numpy as np
 from dm_control import composer
 
@@ -80,8 +81,8 @@ class Stage:
   def _lists(self, timestep):
     """`timestep` with per-agent lists of observations and rewards."""
     reward = None if timestep.reward is None else self.task.per_agent(timestep.reward)
-    return timestep._replace(observation=self.task.per_agent(timestep.observation),
-                             reward=reward)
+    return dm_env.TimeStep(timestep.step_type, reward, timestep.discount,
+                           self.task.per_agent(timestep.observation))
 
   def obs(self, agent=0):
     return self.timestep.observation[agent]

@@ -319,7 +319,7 @@ def test_any_explored_output_can_win_the_credit(exploration, credited):
   seen = set()
   for _ in range(60):
     learner.act(obs_for(vision=[(V.vision_slice('red'), 0.5)]))
-    seen.add(learner._credit[1])
+    seen.add(learner.credit[1])
   assert seen == credited
 
 

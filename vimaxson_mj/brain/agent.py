@@ -168,6 +168,12 @@ class Agent:
     self._mode = None
     self.mode = mode
 
+  @property
+  def credit(self):
+    """(goal, output) of the last policy-driven movement, which the next reinforcement
+    credits; None when the last step moved no output by the Policy."""
+    return self._credit
+
   # -- modes ---------------------------------------------------------------------------
 
   @property

@@ -61,7 +61,7 @@ class WallBuilding(base_task.DiscoTechTask):
     self._material = self.world.objects.of_kind('material')
     self._material_discs = np.flatnonzero(self._material).tolist()
     self._ends = [self._marker_index(c) for c in ends]
-    self._free_key = self._free = None       # `_free_material` and what it was found of
+    self._free_key = self._free = None       # `free_material` and what it was found of
     self._radius = self.world.radius[:self.world.n_discs]
 
   def _marker_index(self, colour):
@@ -73,6 +73,16 @@ class WallBuilding(base_task.DiscoTechTask):
   def ends(self):
     """Disc indices of the (far, start) end markers: brown and green in section 5."""
     return list(self._ends)
+
+  @property
+  def material_discs(self):
+    """Disc indices of the material discs (a new list)."""
+    return list(self._material_discs)
+
+  @property
+  def wall_type(self):
+    """Sense-type index of the colour a laid disc must have, or None (any colour)."""
+    return self._wall_type
 
   def initialize_episode(self, physics, random_state):
     super().initialize_episode(physics, random_state)
@@ -115,7 +125,7 @@ class WallBuilding(base_task.DiscoTechTask):
   def _laid(self, xy):
     """Indices of the discs laid in the wall, the discs being at (N, 2) `xy`."""
     # Material of the wall's colour, not held, first: often none, and then no geometry.
-    ok = self._free_material()
+    ok = self.free_material()
     if not ok:
       return np.zeros(0, dtype=np.intp)
     # The corridor's frame: unit axis from brown to green, and its normal.
@@ -124,7 +134,7 @@ class WallBuilding(base_task.DiscoTechTask):
     return np.array([d for d in ok if 0 < local[d][0] < length
                      and abs(local[d][1]) <= half_width], dtype=np.intp)
 
-  def _free_material(self):
+  def free_material(self):
     """The material discs of the wall's colour that no agent holds (a list), found again
     only when a disc's colour or a grasp has changed."""
     world = self.world

@@ -126,6 +126,16 @@ class Wall:
     self.discs = nodes[order].astype(int)
 
   @property
+  def nodes(self):
+    """The `wall_nodes` the wall is found among (the two ends first)."""
+    return self._nodes
+
+  @property
+  def linked(self):
+    """The (K, K) `node_links` matrix of `nodes`: which pairs touch."""
+    return self._linked
+
+  @property
   def chain(self):
     """The discs of a fewest-hop chain that joins the ends (end markers excluded); [] if
     the wall is not complete."""

@@ -92,6 +92,11 @@ class Updater:
     self._physics, self._readers = None, []
 
   @property
+  def composer(self):
+    """composer's own updater, which this one falls back on."""
+    return self._composer
+
+  @property
   def plain(self):
     """Whether the observables are read once per control step, without composer's updater."""
     return self._callables is not None

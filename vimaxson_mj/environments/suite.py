@@ -125,6 +125,27 @@ class Environment(composer.Environment):
     self._step_count = 0
     self._diverged = None
 
+  @property
+  def time_limit(self):
+    """Seconds an episode lasts (inf: until the task ends it)."""
+    return self._time_limit
+
+  @property
+  def per_substep(self):
+    """Whether a control step runs its substeps one by one (something acts between
+    them), rather than as one `physics.step(n)`."""
+    return self._per_substep
+
+  @property
+  def observation_updater(self):
+    """The `stepping.Updater` that reads the observables."""
+    return self._observation_updater
+
+  def observe_as_composer(self):
+    """Reads the observables with composer's own updater from now on (until the physics
+    is recompiled): the reference the batched reads are checked against."""
+    self._observation_updater = self._observation_updater.composer
+
   def reset(self):
     self._step_count = 0
     self._diverged = None

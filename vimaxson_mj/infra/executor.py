@@ -60,8 +60,8 @@ def mapped(fn, jobs, workers=1, scheduler=None, on_error=None, key=None,
     with _dask(fn, jobs, scheduler, on_error, key, scheduler_timeout) as finished:
       yield finished
   elif workers > 1:
-    with _Pool(workers) as pool:
-      yield _local(pool, fn, jobs, on_error, retries)
+    with Pool(workers) as pool:
+      yield run_in_pool(pool, fn, jobs, on_error, retries)
   else:
     yield ((job, fn(job)) for job in jobs)
 
@@ -109,7 +109,7 @@ def _sigint_ignored():
     signal.signal(signal.SIGINT, previous)
 
 
-class _Pool:
+class Pool:
   """A process pool whose workers die with this process; rebuilt after a worker dies."""
 
   def __init__(self, workers):
@@ -142,7 +142,7 @@ class _Pool:
     self.close(kill=kind is not None)
 
 
-def _local(pool, fn, jobs, on_error, retries):
+def run_in_pool(pool, fn, jobs, on_error, retries):
   """(job, result) of each job as it finishes in `pool`, a job whose worker died
   started again in a rebuilt pool up to `retries` times."""
   pending = collections.deque(range(len(jobs)))

@@ -65,8 +65,18 @@ def _percentiles(values, qs):
   return out
 
 
-def _weights_figure(arrays, first, last, figure_name, who):
-  """One of Figures 8-9: learning steps `first`..`last` in three panels."""
+def weights_figure(arrays, first, last, figure_name, who):
+  """One of Figures 8-9: learning steps `first`..`last` in three panels.
+
+  Args:
+    arrays: the checked traces, one (n, 12) array of Figure 8 weights per seed.
+    first, last: the learning steps the figure spans (1-based, inclusive).
+    figure_name: the title's name ('Figure 8').
+    who: what the traces are of, for the subtitle.
+
+  Returns:
+    The matplotlib Figure (not saved).
+  """
   width, height = 10.0, 4.2
   fig = Figure(figsize=(width, height), dpi=DPI)
   FigureCanvasAgg(fig)
@@ -145,8 +155,8 @@ def figures8_9(path8, path9, traces, goal_names=None, seeds=None, split=250):
     who = ', '.join(parts or ['one seed']) + f', {longest} learning steps recorded'
   else:
     who = ''
-  figures.save(_weights_figure(arrays, 1, split, 'Figure 8', who), out8)
+  figures.save(weights_figure(arrays, 1, split, 'Figure 8', who), out8)
   if out9 is None:
     return path8, None
-  figures.save(_weights_figure(arrays, split + 1, longest, 'Figure 9', who), out9)
+  figures.save(weights_figure(arrays, split + 1, longest, 'Figure 9', who), out9)
   return path8, path9

@@ -1,4 +1,5 @@
-"""Shared fixtures: world scenes, and a real Dask cluster on loopback."""
+"""Shared fixtures: the seeds of the statistical tests, world scenes, and a real Dask
+cluster on loopback."""
 
 import vimaxson_mj  # noqa: F401  (chooses the GL backend before dm_control loads)
 
@@ -12,6 +13,55 @@ import time
 import pytest
 
 from world_scenes import Stage
+
+
+#: Where the statistical tests' seeds start: `VIMAXSON_TEST_SEED_BASE=1000 pytest` runs
+#: every claim on a second, disjoint set of seeds (0 unless set).
+SEED_BASE_VARIABLE = 'VIMAXSON_TEST_SEED_BASE'
+
+
+def _seed_base():
+  """The seed base from the environment, refused in one line unless an int >= 0."""
+  text = os.environ.get(SEED_BASE_VARIABLE, '0')
+  try:
+    base = int(text)
+  except ValueError:
+    base = -1
+  if base < 0:
+    raise pytest.UsageError(f'{SEED_BASE_VARIABLE}={text!r}: must be an integer >= 0')
+  return base
+
+
+class Seeds:
+  """The seeds of the statistical tests: `seeds(n)` is [base, ..., base + n - 1].
+
+  Every test that asserts a property over seeds takes them from here, so that one
+  variable moves the whole suite onto another seed set. Tests of plumbing (a file is
+  written, an error is refused) keep their one seed: they assert nothing about learning.
+  """
+
+  def __init__(self, base):
+    self.base = base
+
+  def __call__(self, n):
+    """The first `n` seeds of the set."""
+    return list(range(self.base, self.base + n))
+
+  def fails_from(self, request, base, reason):
+    """Marks the running test a strict xfail when the set starts at `base`: a claim
+    measured not to hold on that set (`reason` says what was measured), kept as it is."""
+    if self.base == base:
+      request.applymarker(pytest.mark.xfail(reason=reason, strict=True))
+
+
+def pytest_report_header(config):
+  return f'statistical tests on seeds from {_seed_base()} ({SEED_BASE_VARIABLE})'
+
+
+@pytest.fixture(scope='session')
+def seeds():
+  """The session's `Seeds`."""
+  return Seeds(_seed_base())
 
 
 @pytest.fixture

@@ -46,10 +46,11 @@ def test_an_exhausted_run_stops_unfinished_and_says_when():
   result = run.run()
   assert result.steps is None and not result.complete
   assert result.exhausted_at == 6 == result.steps_run
-  # Without it the run would have gone on to its step budget.
-  budget = experiment.Run('A', 0, SMALL)
+  # Without it the run would have gone on to its step budget (a short one: any will do).
+  short = dataclasses.replace(SMALL, max_steps=200)
+  budget = experiment.Run('A', 0, short)
   _recolour_material(budget, 'green')
-  assert budget.run(stop_at_wall=False).steps_run == SMALL.max_steps
+  assert budget.run(stop_at_wall=False).steps_run == short.max_steps
 
 
 def test_a_run_that_builds_is_not_stopped_by_it():

@@ -153,9 +153,11 @@ def test_the_command_fails_before_simulating(tmp_path, capsys):
 
 # ---- in the physical world -----------------------------------------------------------
 
-def test_a_new_sequence_is_learned_from_one_pass():
+def test_a_new_sequence_is_learned_from_one_pass(seeds):
+  """In every one of 2 seeds (conftest's `seeds`) the learner learns the fetch sequence's
+  networks from the teacher's first pass."""
   spec = sequence_spec.load(FETCH)
-  for seed in (0, 1):
+  for seed in seeds(2):
     run = experiment.Run('C', seed, spec.settings, imitation.Construction(spec))
     while run.phase is not protocol.Phase.BUILD and run.step_count < 3000:
       run.step()

@@ -4,9 +4,9 @@
 Figure 8 weights at marks of *learning time*: steps on which brown was in view (the goal
 is always active). ``measure`` summarises many seeds for one exploration rule; run
 
-    python tests/brain/figures89.py [n_seeds]
+    python tests/brain/figures89.py [n_seeds [first_seed]]
 
-to print the table quoted in vimaxson_mj/brain/README.md (20 seeds, about a minute).
+to print the table quoted in vimaxson_mj/brain/README.md (seeds 0-19, about a minute).
 """
 
 import pathlib
@@ -105,13 +105,13 @@ def summarise(runs, exploration='all'):
   }
 
 
-def main(n_seeds=20):
-  """Prints one row per exploration rule."""
+def main(n_seeds=20, first=0):
+  """Prints one row per exploration rule, over seeds `first`.. `first + n_seeds - 1`."""
   for exploration in EXPLORATIONS:
-    m = measure(range(n_seeds), exploration)
+    m = measure(range(first, first + n_seeds), exploration)
     print(' '.join(f'{k}={v:.3f}' if isinstance(v, float) else f'{k}={v}'
                    for k, v in m.items()))
 
 
 if __name__ == '__main__':
-  main(int(sys.argv[1]) if len(sys.argv) > 1 else 20)
+  main(*(int(a) for a in sys.argv[1:3]))

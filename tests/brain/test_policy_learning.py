@@ -1,22 +1,29 @@
 """Policy learning in the kinematic test world (Figures 8 and 9) and the teacher's approach.
 
 The Figures 8-9 tests run the default exploration ('all': U(0, 1) on each of the three
-motion outputs) on seeds 0-19, the measurement of ``figures89.py`` (which prints the same
-figures for 'all', 'turns' and 'none'; vimaxson_mj/brain/README.md quotes them). The
-paper's claims (section 5) and what holds under 'all' in this world:
+motion outputs) on 20 seeds (conftest's `seeds`: 0-19, or 1000-1019 with
+VIMAXSON_TEST_SEED_BASE=1000), the measurement of ``figures89.py``, which prints the
+same figures (vimaxson_mj/brain/README.md quotes them). A learner's path diverges with
+the last bit of a floating-point result, so each claim is a count or a median over the
+20 seeds; each test's docstring states its thresholds beside the figures measured on
+seeds 0-19 / 1000-1019, and a claim that does not hold on the second set is kept as it
+is and marked a strict xfail there. The paper's claims (section 5) and what holds under
+'all' in this world:
 
-* Figure 8, "BAL->TL and BAR->TR both rise quickly" (the two largest by 250 steps):
-  does NOT hold as stated. The largest weight at 250 is one of the two in 20 of 20 seeds,
-  but both are above 0.5 in only 9 and they are the two largest in only 7 (one side's
-  angle and distance weights are often learned before the other side's angle weight).
+* Figure 8, "BAL->TL and BAR->TR both rise quickly" (the two largest by 250 steps): the
+  largest weight at 250 is one of the two in 20 / 19 of 20 seeds ("every seed" holds on
+  seeds 0-19 only), but they are the two
+  largest in only 7 / 11 and both above 0.5 in 9 / 15 (one side's angle and distance
+  weights are often learned before the other side's angle weight). That the paper's
+  form fails in most seeds holds on seeds 0-19 only (strict xfail on 1000-1019).
 * Figure 9, "the distance weights also rise to 1, but more slowly" (by 1800): holds in
-  most seeds: both BDL->TL and BDR->TR above 0.9 in 16 of 20 (medians 1.0, lowest 0.50;
-  14 of 20 on a CPU without AVX-512, README "Reproducing the figures"),
-  and at 250 a distance weight is below the same side's angle weight in 35 of 40 sides.
-* Figure 9, "the weights to Move_Forward did not rise": does NOT hold. A Move_Forward
-  weight (mostly BDL->MF or BDR->MF) exceeds 0.5 by 1800 in 11 of 20 seeds (10 there;
-  largest rise 0.99). With turn-only noise ('turns') it holds, but only because Move_Forward then never
-  wins the credit (test_turn_only_exploration_keeps_move_forward_flat).
+  most seeds: both BDL->TL and BDR->TR above 0.9 in 14 / 17 of 20 (medians 1.0), and at
+  250 a distance weight is below the same side's angle weight in 35 / 37 of 40 sides.
+* Figure 9, "the weights to Move_Forward did not rise": does NOT hold. The distance ->
+  Move_Forward weights rise (median rise 0.31 / 0.22, largest 0.99 / 0.94); one exceeds
+  0.5 by 1800 in 10 / 6 of 20 seeds (at least 8 holds on seeds 0-19 only). With
+  turn-only noise ('turns') it holds, but only because Move_Forward then never wins the
+  credit (test_turn_only_exploration_keeps_move_forward_flat).
 """
 
 import numpy as np
@@ -29,15 +36,17 @@ from figures89 import brown_learner, learn
 from vimaxson_mj import vocabulary
 from vimaxson_mj import brain
 
-SEEDS = range(20)
+N_SEEDS = 20
+#: The second seed set the claims were measured on (VIMAXSON_TEST_SEED_BASE=1000).
+SECOND = 1000
 #: The tests of the 20 runs share one worker under pytest-xdist (the runs are built once).
 RUNS = pytest.mark.xdist_group('policy-learning-runs')
 
 
 @pytest.fixture(scope='module')
-def runs():
+def runs(seeds):
   """The 20 default-exploration runs of figures89.learn (weights at 250 and 1800)."""
-  return [learn(seed) for seed in SEEDS]
+  return [learn(seed) for seed in seeds(N_SEEDS)]
 
 
 @pytest.fixture(scope='module')
@@ -53,48 +62,53 @@ def test_runs_start_from_small_random_weights(runs):
 
 
 @RUNS
-def test_figure_8_an_angle_weight_rises_first(summary):
-  """Holds: the largest of the 12 weights at 250 is BAL->TL or BAR->TR in every seed.
+def test_figure_8_an_angle_weight_rises_first(request, seeds, summary):
+  """The largest of the 12 weights at 250 is BAL->TL or BAR->TR in every seed (20 of 20
+  on seeds 0-19)."""
+  seeds.fails_from(request, SECOND, 'seeds 1000-1019: in 19 of 20')
+  assert summary['largest_is_angle_250'] == N_SEEDS, summary
 
-  The paper's "BAL->TL and BAR->TR both rise quickly" (the two largest at 250) does not
-  hold under 'all': 7 of 20 seeds (both above 0.5: 9 of 20). With 'turns' it is 20 of 20.
-  """
-  assert summary['largest_is_angle_250'] == len(SEEDS)
-  # The paper's claim, measured: it fails in most seeds (update README if this changes).
-  assert summary['angle_first_250'] <= 10
-  assert summary['both_angle_above_0.5_250'] <= 12
+
+@RUNS
+def test_figure_8_both_angle_weights_first_fails_in_most_seeds(request, seeds, summary):
+  """The paper's "BAL->TL and BAR->TR both rise quickly" (the two largest at 250) holds
+  in at most half the seeds, and both are above 0.5 in at most 12 of 20 (measured 7
+  and 9 on seeds 0-19). With 'turns' it is 20 of 20."""
+  seeds.fails_from(request, SECOND, 'seeds 1000-1019: the two largest in 11 of 20, both '
+                   'above 0.5 in 15 (the paper\'s form holds in a small majority)')
+  assert summary['angle_first_250'] <= N_SEEDS // 2, summary
+  assert summary['both_angle_above_0.5_250'] <= 12, summary
 
 
 @RUNS
 def test_figure_9_distance_weights_rise_to_1_more_slowly(runs, summary):
   """Holds in most seeds: BDL->TL and BDR->TR near 1 by 1800, below the angle weights at 250.
 
-  The counts depend on the CPU's floating point (README "Reproducing the figures"): a
-  learner's path diverges with the last bit of an arctan2. On the machine the records
-  were made on, both distance weights above 0.9 in 16 of 20 seeds (lowest 0.50 and 0.62)
-  and every angle weight above 0.6 at 1800; on an AMD EPYC without AVX-512 (numpy
-  2.3.5-2.4.6 alike) 14 of 20 (lowest 0.52 and 0.59), and one angle weight (seed 5,
-  BAL->TL) has fallen to 0.33 in 1 of 20. "Most seeds" is asserted, as the paper's
-  claim; the thresholds were 15 and "all 20" before this was seen.
+  Asserted over the 20 seeds (measured on seeds 0-19 / 1000-1019): both distance weights
+  above 0.9 in more than half of them, the paper's "most" (14 / 17: a margin of 3 / 6
+  seeds); their medians above 0.95 (1.0 / 1.0); the lowest of each above 0.4 (0.52 and
+  0.59 / 0.45 and 0.82); at 250, a distance weight below the same side's angle weight in
+  at least 32 of 40 sides (35 / 37); at 1800 both angle weights still above 0.6 in at
+  least 19 (19 / 19).
   """
-  assert summary['dist_both_above_0.9'] >= 14
-  assert summary['bdl_tl_median'] > 0.95 and summary['bdr_tr_median'] > 0.95
-  assert summary['bdl_tl_min'] > 0.4 and summary['bdr_tr_min'] > 0.4
-  assert summary['dist_below_angle_250'] >= 32               # of 40 sides: more slowly
+  assert summary['dist_both_above_0.9'] > N_SEEDS // 2, summary
+  assert summary['bdl_tl_median'] > 0.95 and summary['bdr_tr_median'] > 0.95, summary
+  assert summary['bdl_tl_min'] > 0.4 and summary['bdr_tr_min'] > 0.4, summary
+  assert summary['dist_below_angle_250'] >= 32, summary          # of 40 sides: more slowly
   late = np.array([w[1800] for _, w, _ in runs])[:, list(ANGLE_TURN)]
-  assert (late.min(axis=1) > 0.6).sum() >= 19                # the angle weights stay high
+  assert (late.min(axis=1) > 0.6).sum() >= 19                    # the angle weights stay high
 
 
 @RUNS
 def test_figure_9_move_forward_weights_rise_under_honest_exploration(runs, summary):
   """Does NOT hold: the paper's "Move_Forward did not rise".
 
-  With noise on all three outputs a Move_Forward weight exceeds 0.5 by 1800 in 11 of 20
-  seeds (largest rise 0.99); the ones that rise are the distance -> Move_Forward weights
-  (moving forward brings the disc nearer), the angle -> Move_Forward weights fall.
+  With noise on all three outputs the distance -> Move_Forward weights rise (moving
+  forward brings the disc nearer): their median rise over the 20 seeds is above 0.1
+  (0.31 / 0.22), and the largest rise above 0.8 (0.99 / 0.94); the angle ->
+  Move_Forward weights fall (median rise below 0.1: -0.44 / -0.52).
   """
-  assert summary['mf_above_0.5'] >= 8
-  assert summary['mf_max_rise'] > 0.8
+  assert summary['mf_max_rise'] > 0.8, summary
   late = np.array([w[1800] for _, w, _ in runs])
   start = np.array([s for s, _, _ in runs])
   rise = (late - start)[:, MOVE_FORWARD]                     # BAL, BDL, BAR, BDR -> MF
@@ -102,32 +116,60 @@ def test_figure_9_move_forward_weights_rise_under_honest_exploration(runs, summa
 
 
 @RUNS
+def test_figure_9_a_move_forward_weight_ends_above_half_in_many_seeds(request, seeds,
+                                                                      summary):
+  """A Move_Forward weight exceeds 0.5 by 1800 in at least 8 of 20 seeds (10 on seeds
+  0-19)."""
+  seeds.fails_from(request, SECOND, 'seeds 1000-1019: in 6 of 20')
+  assert summary['mf_above_0.5'] >= 8, summary
+
+
+@RUNS
 def test_learners_reach_brown_discs(runs):
+  """Every learner reaches a brown disc at least 5 times in its run (fewest 8 / 7)."""
   assert min(t for _, _, t in runs) >= 5
 
 
-@pytest.mark.xdist_group('policy-learning-centred')
-def test_centred_noise_gives_figure_8_and_9s_move_forward_finding():
-  """'all' with the noise centred (the wall experiment's): the same credit draw for draw,
-  no push forward. Over the 20 seeds BAL->TL and BAR->TR are the two largest at 250 in
-  20, a Move_Forward weight ends above 0.5 in 2 (uncentred: 7 and 11); the distance
-  weights rise more slowly (both above 0.9 at 1800 in 2 of 20; uncentred 16)."""
-  m = figures89.measure(SEEDS, 'all-centred')
-  assert m['angle_first_250'] >= 18 and m['mf_above_0.5'] <= 4
-  assert m['dist_both_above_0.9'] <= 5
+CENTRED = pytest.mark.xdist_group('policy-learning-centred')
 
 
-@pytest.mark.parametrize('seed', range(3))
-def test_turn_only_exploration_keeps_move_forward_flat(seed):
-  """'turns' (the earlier rule): Figure 8's order and a flat Move_Forward, built in."""
-  start, w, _ = learn(seed, exploration='turns')
-  assert figures89.angle_first(w[250])
-  assert np.abs(w[1800][MOVE_FORWARD] - start[MOVE_FORWARD]).max() < 0.01
+@pytest.fixture(scope='module')
+def centred(seeds):
+  """figures89.measure of the 20 seeds under 'all' with the noise centred (the wall
+  experiment's): the same credit draw for draw, no push forward."""
+  return figures89.measure(seeds(N_SEEDS), 'all-centred')
 
 
-def test_without_exploration_learning_is_slow():
-  """'none': 1800 steps leave the distance weights low (20-seed median 0.15 and 0.26)."""
-  late = np.array([learn(seed, exploration='none')[1][1800] for seed in range(3)])
+@CENTRED
+def test_centred_noise_gives_figure_8(centred):
+  """BAL->TL and BAR->TR are the two largest at 250 in at least 18 of 20 seeds (20 /
+  18; uncentred 7 / 11); the distance weights rise more slowly (both above 0.9 at 1800
+  in at most 5: 2 / 4; uncentred 14 / 17)."""
+  assert centred['angle_first_250'] >= 18, centred
+  assert centred['dist_both_above_0.9'] <= 5, centred
+
+
+@CENTRED
+def test_centred_noise_gives_figure_9s_move_forward_finding(request, seeds, centred):
+  """A Move_Forward weight ends above 0.5 in at most 4 of 20 seeds (2 on seeds 0-19;
+  uncentred 10)."""
+  seeds.fails_from(request, SECOND, 'seeds 1000-1019: in 5 of 20')
+  assert centred['mf_above_0.5'] <= 4, centred
+
+
+def test_turn_only_exploration_keeps_move_forward_flat(seeds):
+  """'turns' (the earlier rule): Figure 8's order and a flat Move_Forward, built in, in
+  each of 3 seeds (Move_Forward never wins the credit)."""
+  for seed in seeds(3):
+    start, w, _ = learn(seed, exploration='turns')
+    assert figures89.angle_first(w[250]), seed
+    assert np.abs(w[1800][MOVE_FORWARD] - start[MOVE_FORWARD]).max() < 0.01, seed
+
+
+def test_without_exploration_learning_is_slow(seeds):
+  """'none': 1800 steps leave the distance weights low: their median over 3 seeds is
+  below 0.5 (20-seed median 0.15 and 0.26 on seeds 0-19)."""
+  late = np.array([learn(seed, exploration='none')[1][1800] for seed in seeds(3)])
   assert np.median(late[:, list(DISTANCE_TURN)]) < 0.5
 
 

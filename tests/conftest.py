@@ -54,6 +54,10 @@ class Seeds:
       request.applymarker(pytest.mark.xfail(reason=reason, strict=True))
 
 
+def pytest_configure(config):
+  _seed_base()                       # a bad value stops the session before any test
+
+
 def pytest_report_header(config):
   return f'statistical tests on seeds from {_seed_base()} ({SEED_BASE_VARIABLE})'
 

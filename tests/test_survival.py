@@ -255,17 +255,20 @@ def test_an_interrupted_learner_completes_its_networks_from_the_missed_part_out_
   assert run.world.drives[interrupted_experiment.LEARNER, drives.HUNGER] < 0.6   # it ate
 
 
-def test_the_seen_enough_rule_says_no_before_the_pass_is_whole_and_yes_after():
-  run = interrupted_experiment.Run('forager', 4, FED)
-  learner, null = run.learner, run.learner.nodes.detection_index('Null')
-  seen = []                       # (step, teacher's state, steps learned) after each step
-  said = _observe_until_enough(
-      run, lambda r: seen.append((r.step_count, learner.detection,
-                                  len(learner.learner.steps))))
-  drop = next(k for k, (_, _, n) in enumerate(seen) if n == 4)
-  assert run.watch.fields()['departures'] == 0
-  assert not any(said[:drop + 1])              # no, until the pass's last event ...
-  back = next(k for k in range(drop, len(seen)) if seen[k][1] == null)
-  assert back == len(seen) - 1                 # ... and yes once the teacher is in Null
-  assert run.protocol.demonstrations == 1 and experiment.matches_figure7(learner)
-  assert learner.mode == 'imitate'
+def test_the_seen_enough_rule_says_no_before_the_pass_is_whole_and_yes_after(seeds):
+  """In every one of 2 seeds (conftest's `seeds`) of a fed learner, which never leaves:
+  no until the pass's last event, yes once the teacher is back in Null."""
+  for seed in seeds(2):
+    run = interrupted_experiment.Run('forager', seed, FED)
+    learner, null = run.learner, run.learner.nodes.detection_index('Null')
+    seen = []                     # (step, teacher's state, steps learned) after each step
+    said = _observe_until_enough(
+        run, lambda r: seen.append((r.step_count, learner.detection,
+                                    len(learner.learner.steps))))
+    drop = next(k for k, (_, _, n) in enumerate(seen) if n == 4)
+    assert run.watch.fields()['departures'] == 0, seed
+    assert not any(said[:drop + 1]), seed      # no, until the pass's last event ...
+    back = next(k for k in range(drop, len(seen)) if seen[k][1] == null)
+    assert back == len(seen) - 1, seed         # ... and yes once the teacher is in Null
+    assert run.protocol.demonstrations == 1 and experiment.matches_figure7(learner), seed
+    assert learner.mode == 'imitate', seed

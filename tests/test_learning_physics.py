@@ -136,18 +136,19 @@ def test_seeing_two_discs_at_once_raises_the_crossed_distance_weights(seeds):
   carries it forward, so its crossed distance weight GDR->TL rises with GDL->TL; one
   that sees the one closest disc in the whole field keeps it near its random start.
 
-  Over 3 seeds: with the whole field GDR->TL stays below 0.3 in every seed (at most 0.15
-  / 0.09), and with each half its mean is more than 0.2 above the whole field's (0.42
-  against 0.00 / 0.29 against 0.04: GDR->TL 0.79, 0.03, 0.44 / 0.11, 0.07, 0.69 where
-  GDL->TL is 0.64, 0.05, 1.00 / 0.12, 0.11, 1.00).
+  Over 3 seeds, by the end of the run or step 4000: with the whole field GDR->TL stays
+  below 0.3 in every seed (at most 0.15 / 0.09), and with each half its mean is more
+  than 0.2 above the whole field's (0.41 against 0.00 / 0.29 against 0.04: GDR->TL 0.79,
+  0.03, 0.41 / 0.10, 0.07, 0.69 where GDL->TL is 0.64, 0.05, 0.91 / 0.11, 0.10, 1.00).
   """
   crossed = {}
   for closest in ('each-half', 'whole-field'):
     # Measured with the exploration of the releases before (turn-only, uncentred noise).
     before = dict(experiment.PREVIOUS_VISION_AND_NOISE, closest=closest)
+    settings = dataclasses.replace(SMALL, max_steps=4000, **before)
     crossed[closest] = []
     for seed in seeds(N_SEEDS):
-      run = experiment.Run('C', seed, dataclasses.replace(SMALL, **before))
+      run = experiment.Run('C', seed, settings)
       run.run()
       w = run.learner.figure8(experiment.goal_valuing(run.learner, 'green'), 'green')
       crossed[closest].append(w[3])                    # GDR->TL (GDL->TL is w[1])

@@ -29,8 +29,9 @@ N_SEEDS = 3
 SECOND = 1000
 #: Mirror image of each of Figure 8's 12 weights (left and right swapped, TL and TR).
 MIRROR = [10, 11, 8, 9, 6, 7, 4, 5, 2, 3, 0, 1]
-#: The tests of the runs below step the same runs: one worker under pytest-xdist.
-pytestmark = pytest.mark.xdist_group('learning-physics-observed')
+#: The tests of the shared runs (`observed`, `built`, `uncentred`) take one worker under
+#: pytest-xdist (the runs are made once); the others may run on any worker.
+SHARED = pytest.mark.xdist_group('learning-physics-observed')
 
 
 @pytest.fixture(scope='module')
@@ -61,6 +62,7 @@ def brown_weights(run):
   return run.learner.figure8(experiment.goal_valuing(run.learner, 'brown'), 'brown')
 
 
+@SHARED
 def test_one_observed_pass_gives_figure7(observed):
   """In every seed (3 of 3 / 3 of 3) the learner stops observing after one pass, with
   the networks of Figure 7."""
@@ -73,6 +75,7 @@ def test_one_observed_pass_gives_figure7(observed):
     assert int(run.learner.learner.consumed.sum()) == 4
 
 
+@SHARED
 def test_the_learner_alone_lays_discs_into_the_wall(built):
   """With the defaults (the whole field, centred noise on all three outputs), once the
   teacher is removed the learner lays at least 3 discs into the wall in every seed (laid
@@ -87,6 +90,7 @@ def test_the_learner_alone_lays_discs_into_the_wall(built):
   assert complete >= 2, f'{complete} of {N_SEEDS} complete the small wall'
 
 
+@SHARED
 def test_the_learner_learns_its_own_policy_bilaterally(built):
   """In every seed an angle weight of the brown goal (BAL->TL or BAR->TR) rises well
   above its start (< 0.1): above 0.3 (1.0 in all 6 measured). Bilateral learning (the
@@ -167,6 +171,7 @@ def uncentred(seeds):
   return out
 
 
+@SHARED
 def test_uncentred_noise_completes_fewer_walls(built, uncentred):
   """README "The paper's results, reproduced": noise drawn from U(0, 1) adds on average
   half of itself to every output, on Move_Forward 2 units a step. Over the same 3 seeds
@@ -177,6 +182,7 @@ def test_uncentred_noise_completes_fewer_walls(built, uncentred):
   assert pushed < centred and pushed <= 1, (pushed, centred)
 
 
+@SHARED
 def test_uncentred_noise_pushes_the_learner_past_the_green_end(request, seeds, uncentred):
   """The learners that misplace a disc with uncentred noise overshoot the green end:
   in at least 2 of 3 seeds the first misplaced drop lies beyond it (3 of 3 on seeds

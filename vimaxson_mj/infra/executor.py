@@ -106,8 +106,8 @@ def mapped(fn, jobs, workers=1, scheduler=None, on_error=None, key=None,
     with _dask(fn, jobs, scheduler, on_error, key, scheduler_timeout) as finished:
       yield finished
   elif workers > 1:
-    with _Pool(workers) as pool:
-      yield _local(pool, fn, jobs, on_error, retries, time_limit)
+    with Pool(workers) as pool:
+      yield run_in_pool(pool, fn, jobs, on_error, retries, time_limit)
   else:
     yield _here(fn, jobs, on_error, time_limit)
 
@@ -191,7 +191,7 @@ def _sigint_ignored():
     signal.signal(signal.SIGINT, previous)
 
 
-class _Pool:
+class Pool:
   """A process pool whose workers die with this process; rebuilt after a worker dies."""
 
   def __init__(self, workers):
@@ -224,7 +224,7 @@ class _Pool:
     self.close()
 
 
-def _local(pool, fn, jobs, on_error, retries, time_limit=None):
+def run_in_pool(pool, fn, jobs, on_error, retries, time_limit=None):
   """(job, result) of each job as it finishes in `pool`, a job whose worker died
   started again in a rebuilt pool up to `retries` times, a job past `time_limit`
   seconds failed and its pool rebuilt."""

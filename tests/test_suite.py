@@ -56,7 +56,13 @@ def _flat(task, observation):
                          for v in o.values()])
 
 
-@pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
+#: The tasks with a scene of their own: a dense task (``*_dense``) is its sparse task's scene,
+#: physics and observations with a shaped reward, so the scene's tests below run once per
+#: scene; every task, dense ones too, passes the dm_env contract above.
+SCENES = tuple((d, t) for d, t in suite.ALL_TASKS if not t.endswith('_dense'))
+
+
+@pytest.mark.parametrize('domain,task', SCENES)
 def test_observations_finite_and_match_spec_and_seeds_lay_out_differently(domain, task):
   """Also (the same reset environment of seed 1): seeds 1 and 2 lay out differently."""
   env = suite.load(domain, task, task_kwargs={'random': 1})
@@ -73,7 +79,7 @@ def test_observations_finite_and_match_spec_and_seeds_lay_out_differently(domain
     ts = env.step(_random_actions(env, rng))
 
 
-@pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
+@pytest.mark.parametrize('domain,task', SCENES)
 def test_every_element_named_and_two_cameras(domain, task):
   env = suite.load(domain, task, task_kwargs={'random': 0})
   model = env.physics.model.ptr
@@ -102,7 +108,7 @@ def _rollout(domain, task, seed, steps):
   return np.array(trace), env
 
 
-@pytest.mark.parametrize('domain,task', suite.ALL_TASKS)
+@pytest.mark.parametrize('domain,task', SCENES)
 def test_same_seed_bit_identical_over_hundreds_of_steps_and_after_a_restore(domain, task):
   """Also: restoring the state of the rolled-out environment replays bit for bit."""
   a, _ = _rollout(domain, task, 7, 300)

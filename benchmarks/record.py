@@ -1,6 +1,6 @@
 """Today's benchmark figures, one command: a fresh clone's install and first run, then the benches.
 
-Run: python benchmarks/record.py --out results/epyc/benchmarks.json [--skip-fresh]
+Run: python benchmarks/record.py --out results/current/benchmarks.json [--skip-fresh]
 
 Times, on this machine, what a new user does (a fresh clone, a fresh venv, the README's
 install, then its first command), then runs `bench_world.py --reps 3 --cpu`,

@@ -26,14 +26,14 @@ from vimaxson_mj.reporting import stats
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 #: The wall records of this release, pooled for every headline figure (seeds 0-29).
-WALL_RECORDS = ('results/epyc/results.json', 'results/epyc/seeds-10-19.json',
-                'results/epyc/seeds-20-29.json')
+WALL_RECORDS = ('results/current/results.json', 'results/current/seeds-10-19.json',
+                'results/current/seeds-20-29.json')
 
 BLOCK = re.compile(r'(?P<open><!-- generated: (?P<spec>[^\n]*?) -->\n)(?P<body>.*?)'
                    r'(?P<close><!-- end generated -->)', re.S)
 
-#: The study reports shown one page each (folder under results/epyc/studies/).
-STUDIES_DIR = 'results/epyc/studies'
+#: The study reports shown one page each (folder under results/current/studies/).
+STUDIES_DIR = 'results/current/studies'
 
 
 # ---------------------------------------------------------------------------- records
@@ -245,7 +245,7 @@ def block_replication(root):
                 'the interval holds the paper\'s ratio' if verdict == 'reproduced' else
                 'the interval holds 1')))
 
-  table_md = _read(root, 'results/epyc/table.md')
+  table_md = _read(root, 'results/current/table.md')
   m250 = re.search(r'step 250: .*? in (\d+) of (\d+) .*?medians BAL->TL ([\d.]+), '
                    r'BAR->TR ([\d.]+)', table_md)
   m1800 = re.search(r'step 1800: .*?both above 0.9 in (\d+) of (\d+)', table_md)
@@ -259,7 +259,7 @@ def block_replication(root):
                f'{m250.group(1)} of {m250.group(2)}; step 1800: both distance weights above '
                f'0.9 in {m1800.group(1)} of {m1800.group(2)} learners that reach it; '
                f'Move_Forward: largest rise {mfwd.group(1)}, above 0.5 in {mfwd.group(2)} of '
-               f'{mfwd.group(3)}; case C seeds 0-9, `results/epyc/table.md`',
+               f'{mfwd.group(3)}; case C seeds 0-9, `results/current/table.md`',
                'reproduced' if held else 'partly',
                'all three shapes hold; "both rise" is one finding under bilateral learning, '
                'and only 10 seeds carry the traces' if held else 'a shape does not hold'))
@@ -312,7 +312,7 @@ def block_replication(root):
                'for; walls beside the stray are still often not completed (measured, not '
                'forced)'))
 
-  vic = _survival(root, 'results/epyc/survival/vicarious-30.json')
+  vic = _survival(root, 'results/current/survival/vicarious-30.json')
   food = {k: vic[k]['vicarious_food']['1'] for k in ('vicarious', 'naive')}
   sharp = {k: vic[k]['vicarious_sharp']['-1'] for k in ('vicarious', 'naive')}
   sooner = vic['vicarious']['felt_to_meal']['ci95'][1] < vic['naive']['felt_to_meal']['ci95'][0]
@@ -328,7 +328,7 @@ def block_replication(root):
                'the paper gives no figure; the values are learned in every run and the '
                'watchers eat sooner once hungry' if sooner else 'values learned, meals not sooner'))
 
-  inter = _survival(root, 'results/epyc/survival/interrupted.json')
+  inter = _survival(root, 'results/current/survival/interrupted.json')
   parts = []
   for group, g in inter.items():
     parts.append(f'{group}: out of order in {g["out_of_order_count"]}/{g["runs"]}, '
@@ -347,7 +347,7 @@ def block_replication(root):
                f'with Figure 7\'s networks from later passes; of those that saw the sequence '
                f'out of order, {disorder_ok} of {len(disorder)}'))
 
-  build = _survival(root, 'results/epyc/survival/build.json')
+  build = _survival(root, 'results/current/survival/build.json')
   rows.append(('Future work built: survival while building', 'the agents are to build '
                '"while maintaining their survival" (section 1)',
                ', '.join(f'{c} {g["steps"]["n"]}/{g["runs"]} walls, starvations '
@@ -357,7 +357,7 @@ def block_replication(root):
 
   seq = []
   for name in ('fetch', 'paint', 'relay'):
-    doc = _load(root, f'results/epyc/imitate/{name}.json')
+    doc = _load(root, f'results/current/imitate/{name}.json')
     cases = doc['cases']
     done = ', '.join(f'{c} {v["finished"]}/{v["runs"]}' for c, v in cases.items())
     predicted = ', '.join(f'{c} {v["as_predicted"]}/{v["runs"]}' for c, v in cases.items()
@@ -373,7 +373,7 @@ def block_replication(root):
   out += [f'| {a} | {b} | {c} | **{d}** | {e} |' for a, b, c, d, e in rows]
   out.append('')
   out.append(f'Platform of the wall records: {platform}. The other records name no platform; '
-             'they were made on the same machine (their folder, `results/epyc/`).')
+             'they were made on the same machine (their folder, `results/current/`).')
   return '\n'.join(out)
 
 
@@ -421,7 +421,7 @@ def block_first_run(root, path):
           f'run {fresh["first_run"]["seconds"]:.0f} s (`{path}`).')
 
 
-def block_main_run(root, path='results/epyc/results.json'):
+def block_main_run(root, path='results/current/results.json'):
   """One sentence: when case B seed 0 completes its wall (the main command's run)."""
   detail = {r['seed']: r for r in _load(root, path)['cases']['B']['runs_detail']}[0]
   return (f'Case B seed 0 (the main command\'s run) completes its wall of '
@@ -493,20 +493,20 @@ def studies(root):
 #: What made each record that does not say so itself, as the docs document it. Keys are
 #: paths under results/ (a folder key covers the files under it).
 DOCUMENTED = {
-    'epyc/results.json': 'python -m tasks.wall --case all --runs 10 --out results/epyc/ --json results/epyc/results.json',
-    'epyc/seeds-10-19.json': 'python -m tasks.wall --case all --runs 10 --seed 10 --json results/epyc/seeds-10-19.json',
-    'epyc/seeds-20-29.json': 'python -m tasks.wall --case all --runs 10 --seed 20 --json results/epyc/seeds-20-29.json',
-    'epyc/figure': 'python -m tasks.wall --case all --runs 10 --out results/epyc/ (with results.json)',
-    'epyc/table.md': 'python -m tasks.wall --case all --runs 10 --out results/epyc/ (with results.json)',
-    'epyc/imitate/fetch-generations': 'python -m tasks.imitate tasks/sequences/fetch.toml --generations 5 --runs 10 --json results/epyc/imitate/fetch-generations.json',
-    'epyc/imitate/wall-generations': 'python -m tasks.imitate tasks/sequences/wall.toml --generations 5 --runs 10 --json results/epyc/imitate/wall-generations.json',
-    'epyc/imitate/paint-seeds10': 'python -m tasks.imitate tasks/sequences/paint.toml --case all --runs 10 --seed 10 --json results/epyc/imitate/paint-seeds10.json',
-    'epyc/imitate/': 'python -m tasks.imitate tasks/sequences/NAME.toml --case all --runs 10 --json results/epyc/imitate/NAME.json',
-    'epyc/survival/vicarious-30': 'python -m tasks.survival --experiment vicarious --runs 30 --json results/epyc/survival/vicarious-30.json',
-    'epyc/survival/vicarious-all-goals-30': 'python -m tasks.survival --experiment vicarious --runs 30 --reinforcement all-goals --json results/epyc/survival/vicarious-all-goals-30.json',
-    'epyc/survival/build': 'python -m tasks.survival --experiment build --runs 5 --json results/epyc/survival/build.json',
-    'epyc/survival/interrupted': 'python -m tasks.survival --experiment interrupted --runs 20 --json results/epyc/survival/interrupted.json',
-    'epyc/studies/': 'python -m tasks.fidelity tasks/studies/STUDY.toml --out results/epyc/studies/STUDY',
+    'current/results.json': 'python -m tasks.wall --case all --runs 10 --out results/current/ --json results/current/results.json',
+    'current/seeds-10-19.json': 'python -m tasks.wall --case all --runs 10 --seed 10 --json results/current/seeds-10-19.json',
+    'current/seeds-20-29.json': 'python -m tasks.wall --case all --runs 10 --seed 20 --json results/current/seeds-20-29.json',
+    'current/figure': 'python -m tasks.wall --case all --runs 10 --out results/current/ (with results.json)',
+    'current/table.md': 'python -m tasks.wall --case all --runs 10 --out results/current/ (with results.json)',
+    'current/imitate/fetch-generations': 'python -m tasks.imitate tasks/sequences/fetch.toml --generations 5 --runs 10 --json results/current/imitate/fetch-generations.json',
+    'current/imitate/wall-generations': 'python -m tasks.imitate tasks/sequences/wall.toml --generations 5 --runs 10 --json results/current/imitate/wall-generations.json',
+    'current/imitate/paint-seeds10': 'python -m tasks.imitate tasks/sequences/paint.toml --case all --runs 10 --seed 10 --json results/current/imitate/paint-seeds10.json',
+    'current/imitate/': 'python -m tasks.imitate tasks/sequences/NAME.toml --case all --runs 10 --json results/current/imitate/NAME.json',
+    'current/survival/vicarious-30': 'python -m tasks.survival --experiment vicarious --runs 30 --json results/current/survival/vicarious-30.json',
+    'current/survival/vicarious-all-goals-30': 'python -m tasks.survival --experiment vicarious --runs 30 --reinforcement all-goals --json results/current/survival/vicarious-all-goals-30.json',
+    'current/survival/build': 'python -m tasks.survival --experiment build --runs 5 --json results/current/survival/build.json',
+    'current/survival/interrupted': 'python -m tasks.survival --experiment interrupted --runs 20 --json results/current/survival/interrupted.json',
+    'current/studies/': 'python -m tasks.fidelity tasks/studies/STUDY.toml --out results/current/studies/STUDY',
     'stray-band/conjunctive-all': 'python -m tasks.stray_trace --case all --runs 5 --scenario stray-green-band --conjunctive all',
     'stray-band/conjunctive-none': 'python -m tasks.stray_trace --case all --runs 5 --scenario stray-green-band --conjunctive none',
     'stray-band/default-conjunctive-all': 'python -m tasks.stray_trace --case all --runs 5 --scenario default --conjunctive all',
@@ -561,7 +561,7 @@ def index_page(root):
   files = sorted(set(files) | {'INDEX.md'})       # the index lists itself, written or not
   out = ['<!-- Generated by python -m tasks.report from the files in results/; do not edit. -->',
          '', '# results/: every file, and what made it', '',
-         'The current record set is `results/epyc/` (this release\'s code on this release\'s '
+         'The current record set is `results/current/` (this release\'s code on this release\'s '
          'machine: an AMD EPYC without AVX-512, the versions of `constraints.txt`); '
          '`results/stray-band/` holds the stray-disc traces the replication report cites. '
          'Each row gives what the file itself records; where it records nothing, the cell '

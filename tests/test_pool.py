@@ -11,7 +11,7 @@ from vimaxson_mj.infra import provenance
 from vimaxson_mj.reporting import stats
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-RECORDS = [str(ROOT / 'results' / 'epyc' / f) for f in ('results.json', 'seeds-10-19.json')]
+RECORDS = [str(ROOT / 'results' / 'current' / f) for f in ('results.json', 'seeds-10-19.json')]
 
 
 def test_pooled_runs_are_the_records_runs_and_their_statistics():

@@ -23,7 +23,7 @@ from vimaxson_mj.world import physics_params
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FETCH = os.path.join(ROOT, 'tasks', 'sequences', 'fetch.toml')
-RECORD = os.path.join(ROOT, 'results', 'epyc', 'results.json')
+RECORD = os.path.join(ROOT, 'results', 'current', 'results.json')
 
 
 def _one_line(capsys, parse, argv):

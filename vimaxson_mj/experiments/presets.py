@@ -47,7 +47,7 @@ PRESETS = {p.name: p for p in (
     Preset(DEFAULT, 'the model: whole-field vision, centred exploration noise on all three '
            'motion outputs, bilateral Policy learning with scaled turns',
            used_by=('tasks.wall, tasks.imitate (tasks/sequences/wall.toml), every '
-                    'study in tasks/studies, results/epyc',)),
+                    'study in tasks/studies, results/current',)),
     Preset('earlier-learning', "one-sided Policy learning, each turn clipped to the cap on "
            "its own (the releases before bilateral learning)", _EARLIER_LEARNING,
            used_by=('the vicarious experiment (its own defaults: the learning it was '

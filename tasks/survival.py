@@ -4,12 +4,12 @@
     python -m tasks.survival --experiment build --runs 10          # cases A, B, C, drives on
     python -m tasks.survival --experiment interrupted --runs 20    # a hungry learner
 
-*vicarious* (`vimaxson_mj.experiments.vicarious`): a learner that watched a demonstrator
+*vicarious* (`vimaxson_mj.experiments.survival.vicarious`): a learner that watched a demonstrator
 eat and be hurt, against a naive one, alone in a fresh forage arena: steps until its
-first meal, pain taken, sharp contacts. *build* (`vimaxson_mj.experiments.survival`): cases A, B
+first meal, pain taken, sharp contacts. *build* (`vimaxson_mj.experiments.survival.building`): cases A, B
 and C of section 5 in the survival wall (food and water in the arena, the drives on):
 time to build, meals, steps with a drive above 0.8, starvations. *interrupted*
-(`vimaxson_mj.experiments.interrupted`): a learner that gets hungry while it watches the
+(`vimaxson_mj.experiments.survival.interrupted`): a learner that gets hungry while it watches the
 teacher's pass, leaves to eat and decides by itself when it has seen enough: Figure 7
 networks, passes watched, out-of-order observation (a learner that knows where food is,
 ``forager``, and one with only the innate search, ``searcher``). Runs go to worker
@@ -34,10 +34,10 @@ from vimaxson_mj.world import drives
 from vimaxson_mj.infra import executor
 from vimaxson_mj.experiments import presets
 from vimaxson_mj.experiments import wall as experiment
-from vimaxson_mj.experiments import interrupted as interrupted_experiment
+from vimaxson_mj.experiments.survival import interrupted as interrupted_experiment
 from vimaxson_mj.infra import outputs
-from vimaxson_mj.experiments import survival
-from vimaxson_mj.experiments import vicarious as vicarious_experiment
+from vimaxson_mj.experiments.survival import building as survival
+from vimaxson_mj.experiments.survival import vicarious as vicarious_experiment
 from vimaxson_mj.reporting import tables
 from tasks import wall as wall_cli
 

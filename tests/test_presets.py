@@ -18,11 +18,11 @@ from tasks import survival as survival_cli
 from tasks import wall
 from vimaxson_mj import brain
 from vimaxson_mj import study
-from vimaxson_mj.experiments import interrupted
+from vimaxson_mj.experiments.survival import interrupted
 from vimaxson_mj.experiments import presets
 from vimaxson_mj.experiments import sequence_file
-from vimaxson_mj.experiments import survival
-from vimaxson_mj.experiments import vicarious
+from vimaxson_mj.experiments.survival import building as survival
+from vimaxson_mj.experiments.survival import vicarious
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.world import drives
 from vimaxson_mj.world import layout as layout_lib

@@ -12,10 +12,10 @@ from vimaxson_mj import brain
 from vimaxson_mj.world import drives
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.environments import forage
-from vimaxson_mj.experiments import interrupted as interrupted_experiment
+from vimaxson_mj.experiments.survival import interrupted as interrupted_experiment
 from vimaxson_mj.world import layout as layout_lib
-from vimaxson_mj.experiments import survival
-from vimaxson_mj.experiments import vicarious as vicarious_experiment
+from vimaxson_mj.experiments.survival import building as survival
+from vimaxson_mj.experiments.survival import vicarious as vicarious_experiment
 from vimaxson_mj.brain import nodes as nodes_lib
 from vimaxson_mj.brain.networks import value as value_lib
 from vimaxson_mj.brain import vicarious as vicarious_lib

@@ -12,12 +12,12 @@ from tasks import survival as survival_cli
 from vimaxson_mj import brain
 from vimaxson_mj.world import drives
 from vimaxson_mj.experiments import wall as experiment
-from vimaxson_mj.experiments import interrupted as interrupted_experiment
+from vimaxson_mj.experiments.survival import interrupted as interrupted_experiment
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.experiments import protocol
 from vimaxson_mj.reporting import video as video_lib
 from vimaxson_mj import vocabulary
-from vimaxson_mj.experiments import vicarious as vicarious_experiment
+from vimaxson_mj.experiments.survival import vicarious as vicarious_experiment
 
 
 @pytest.mark.parametrize('argv,message', [

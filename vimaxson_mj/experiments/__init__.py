@@ -8,6 +8,8 @@
 * `exhaustion`: when a run can build no more;
 * `imitation`, `sequence_file`: cases A, B and C for any goal sequence read from a file;
 * `generations`: chains of learners, each teaching the next;
-* `survival`, `interrupted`, `vicarious`: the experiments with the drives on (building
-  while surviving, an interrupted demonstration, vicarious learning).
+* `learned_networks`: the paper's future work, Model Networks and a Detection Network
+  learned before the demonstration;
+* `survival/`: the experiments with the drives on (`building` while surviving, an
+  `interrupted` demonstration, `vicarious` learning).
 """

@@ -257,7 +257,8 @@ def _differences(settings, reference):
 def describe():
   """The registry as markdown (docs/presets.md is this, checked by a test)."""
   # Imported here: the experiments' own settings import this module.
-  from vimaxson_mj.experiments import interrupted, survival, vicarious, wall
+  from vimaxson_mj.experiments import wall
+  from vimaxson_mj.experiments.survival import building as survival, interrupted, vicarious
   from vimaxson_mj.world import drives
   lines = ['# Presets', '',
            'The model the project stands behind is the default of every settings field, '

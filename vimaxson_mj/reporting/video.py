@@ -420,7 +420,7 @@ def agent_lines(run):
 def interrupted_lines(run):
   """An interrupted run's (`experiments.interrupted.Run`) status text: the wall run's,
   plus the learner's departures and needs."""
-  from vimaxson_mj.experiments import interrupted
+  from vimaxson_mj.experiments.survival import interrupted
   lines = overlay_lines(run)
   hunger, thirst, _ = run.world.drives[interrupted.LEARNER]
   needs = f'hunger {hunger:.2f}, thirst {thirst:.2f}'
@@ -435,7 +435,7 @@ def interrupted_lines(run):
 def vicarious_lines(run):
   """A vicarious run's (`experiments.vicarious.Run`) status text: condition, phase, step
   and the learner's state."""
-  from vimaxson_mj.experiments import vicarious
+  from vimaxson_mj.experiments.survival import vicarious
   e, s = run.episode, run.learner.state_summary()
   lines = [f'{run.condition}  seed {run.seed}  {e.phase} step {e.step_count}']
   if e.phase == 'watch':

@@ -48,7 +48,7 @@ from vimaxson_mj.world import drives as drives_lib
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.world import layout as layout_lib
 from vimaxson_mj.experiments import protocol as protocol_lib
-from vimaxson_mj.experiments import survival
+from vimaxson_mj.experiments.survival import building as survival
 from vimaxson_mj.brain.innate import arbitration
 
 TEACHER, LEARNER = experiment.TEACHER, experiment.LEARNER

@@ -31,24 +31,12 @@ from vimaxson_mj.experiments import wall
 from vimaxson_mj.infra import executor
 from vimaxson_mj.infra import outputs
 from vimaxson_mj.infra import provenance
+from tasks import wall as wall_cli
 
 CASES = {'B': ('B',), 'C': ('C',), 'all': ('B', 'C')}
 #: The run fields a record keeps of each wall run.
 KEPT = ('case', 'seed', 'steps', 'steps_run', 'complete', 'wall_discs', 'straightness',
         'misplaced_drops', 'figure7', 'figure7_first_pass', 'observe_steps')
-
-
-def _positive(name):
-  """An argparse type for integers >= 1."""
-  def parse(text):
-    try:
-      value = int(text)
-    except ValueError:
-      raise argparse.ArgumentTypeError(f'{name} must be an integer, got {text!r}') from None
-    if value < 1:
-      raise argparse.ArgumentTypeError(f'{name} must be >= 1, got {value}')
-    return value
-  return parse
 
 
 def _lengths(text):
@@ -87,10 +75,10 @@ def add_phase_flags(p):
 
 def add_run_flags(p, runs=10):
   """Seeds, workers, --json, --quiet."""
-  p.add_argument('--runs', type=_positive('--runs'), default=runs,
+  p.add_argument('--runs', type=wall_cli._positive('--runs'), default=runs,
                  help=f'seeds per point (default {runs})')
   p.add_argument('--seed', type=int, default=0, help='first seed (default 0)')
-  p.add_argument('--workers', type=_positive('--workers'), default=os.cpu_count() or 1,
+  p.add_argument('--workers', type=wall_cli._positive('--workers'), default=os.cpu_count() or 1,
                  help='worker processes (default: the cores)')
   p.add_argument('--json', metavar='PATH', help="the record ('-': standard output)")
   p.add_argument('--quiet', action='store_true', help='no progress bar')
@@ -125,7 +113,7 @@ def build_parser():
   p = sub.add_parser('video', help='a video of the mirror phase (MUJOCO_GL=egl)')
   p.add_argument('--out', required=True, metavar='PATH.mp4')
   p.add_argument('--seed', type=int, default=0)
-  p.add_argument('--frame-every', type=_positive('--frame-every'), default=4)
+  p.add_argument('--frame-every', type=wall_cli._positive('--frame-every'), default=4)
   add_phase_flags(p)
   p = sub.add_parser('report', help='figures and tables of the page from the records')
   p.add_argument('--records', default='results/learned-networks',

@@ -21,23 +21,11 @@ import numpy as np
 
 from vimaxson_mj import brain
 from vimaxson_mj.environments import suite
+from tasks import wall as wall_cli
 
 POLICIES = ('teacher', 'learner', 'random')
 #: A random policy's chance of pulling each trigger at a step.
 TRIGGER_RATE = 0.05
-
-
-def _whole(name):
-  """An argparse type for integers >= 0."""
-  def parse(text):
-    try:
-      value = int(text)
-    except ValueError:
-      raise argparse.ArgumentTypeError(f'{name} must be an integer, got {text!r}') from None
-    if value < 0:
-      raise argparse.ArgumentTypeError(f'{name} must be >= 0, got {value}')
-    return value
-  return parse
 
 
 def build_parser():
@@ -47,9 +35,9 @@ def build_parser():
                  choices=[t for _, t in suite.ALL_TASKS], help='the task (default: wall)')
   p.add_argument('--policy', default='learner', choices=POLICIES,
                  help='what drives the agents (default: learner)')
-  p.add_argument('--seed', type=_whole('--seed'), default=0,
+  p.add_argument('--seed', type=wall_cli._positive('--seed', 0), default=0,
                  help='seed of the scene and the brains')
-  p.add_argument('--print-every', type=_whole('--print-every'), default=0, metavar='K',
+  p.add_argument('--print-every', type=wall_cli._positive('--print-every', 0), default=0, metavar='K',
                  help='print the step count and rewards every K control steps (0: never)')
   return p
 

@@ -9,10 +9,10 @@ a `Kind`: a Python type and whether the column may be empty (None).
 
 import collections
 import dataclasses
-import math
 import typing
 from typing import Optional
 
+from vimaxson_mj.experiments import presets
 from vimaxson_mj.experiments import wall as experiment
 from vimaxson_mj.world import physics_params
 
@@ -79,27 +79,12 @@ COLUMNS = tuple(COLUMN_KINDS)
 
 
 def coerce(name, value):
-  """`value` as parameter `name`'s type; ValueError naming the problem."""
+  """`value` as parameter `name`'s type (`presets.coerce`); ValueError naming the problem."""
   kind = PARAMETER_KINDS[name]
-  if kind.optional and value in (None, 'none', 'None'):
-    return None
-  if kind.type is bool:
-    if not isinstance(value, bool):
-      raise ValueError(f'parameter {name} must be true or false, got {value!r}')
-    return value
-  if kind.type is str:
-    if not isinstance(value, str):
-      raise ValueError(f'parameter {name} must be a string, got {value!r}')
-    return value
-  if isinstance(value, bool) or not isinstance(value, (int, float)):
-    raise ValueError(f'parameter {name} must be a number, got {value!r}')
-  if not math.isfinite(value):
-    raise ValueError(f'parameter {name} must be finite, got {value!r}')
-  if kind.type is int:
-    if value != int(value):
-      raise ValueError(f'parameter {name} must be an integer, got {value!r}')
-    return int(value)
-  return float(value)
+  try:
+    return presets.coerce(name, value, presets.Field((name,), kind.type, kind.optional))
+  except ValueError as e:
+    raise ValueError(f'parameter {e}') from None
 
 
 def to_text(value):

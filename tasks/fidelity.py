@@ -14,6 +14,7 @@ summarises the study.
 """
 
 import argparse
+import json
 import os
 import signal
 import sys
@@ -29,6 +30,8 @@ from vimaxson_mj import study as study_lib
 
 #: Parquet, plots and report.md of a study (vimaxson_mj/study/report.py).
 finish = study_lib.finish
+#: The file in a study folder that says what made its files (`write_provenance`).
+PROVENANCE = 'provenance.json'
 
 
 # ---- command line -------------------------------------------------------------------
@@ -106,10 +109,30 @@ def counter(progress, skipped=0):
   return add
 
 
+def write_provenance(study, added):
+  """Appends this command's stamp (`command.started`, and how many rows it added) to the
+  study folder's provenance.json, which names what made the folder's files: each start of
+  the study, resumed or not, is one entry."""
+  path = os.path.join(study.output, PROVENANCE)
+  entries = []
+  if os.path.exists(path):
+    try:
+      with open(path) as f:
+        entries = json.load(f).get('made_by', [])
+    except (OSError, ValueError, AttributeError):
+      entries = []
+  entries.append(dict(command.started(), rows_added=added,
+                      code_version=study_lib.code_version()))
+  files = sorted(n for n in os.listdir(study.output)
+                 if n != PROVENANCE and not n.startswith('.'))
+  outputs.write_text(path, json.dumps({'study': study.name, 'made_by': entries,
+                                       'outputs': files}, indent=1) + '\n')
+
+
 def main(argv=None):
   """Runs the study (what is not done yet) and writes its table, plots and report
   (`command.ending`: SIGINT and SIGTERM keep every finished row, output failures)."""
-  with command.ending():
+  with command.ending('python -m tasks.fidelity', argv):
     args = parse_args(argv)
     outputs.make_folder(args.loaded.output)
     try:
@@ -153,6 +176,7 @@ def _main(args):
     with command.saving():
       progress.close()
       done = len(ids & study_lib.Table(study.output).done_ids)
+      write_provenance(study, done - skipped)
       kept = (f'{done} of {len(study.jobs)} runs done, kept in {csv_path}; start the '
               'study again to resume')
       if isinstance(e, KeyboardInterrupt):
@@ -164,6 +188,7 @@ def _main(args):
   if not args.no_report:
     text = finish(study, rows, time.time() - start)
     print(text)
+  write_provenance(study, len(ids & {r['run_id'] for r in rows}) - skipped)
   failed = sum(bool(r['error']) for r in rows)
   print(f'{len(rows)} rows in {csv_path}; {failed} failed'
         f'{" (a rerun runs them again)" if failed else ""}; {time.time() - start:.1f} s')

@@ -279,7 +279,7 @@ def interrupted(args, results, start):
 def main(argv=None):
   """Checks the file, prints the predicted networks, runs the cases, reports
   (`command.ending`: signals, output failures)."""
-  with command.ending():
+  with command.ending('python -m tasks.imitate', argv):
     return _main(argv)
 
 

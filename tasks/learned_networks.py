@@ -16,11 +16,9 @@ checked before any simulation (one line, exit status 2).
 
 import argparse
 import dataclasses
-import datetime
 import json
 import os
 import shlex
-import subprocess
 import sys
 import time
 
@@ -158,19 +156,6 @@ def parse_args(argv=None):
   return args
 
 
-def commit():
-  """The code's git commit (with '+changes' when the tree differs), or None."""
-  here = os.path.dirname(os.path.abspath(__file__))
-  try:
-    rev = subprocess.run(['git', 'rev-parse', 'HEAD'], cwd=here, capture_output=True,
-                         text=True, check=True).stdout.strip()
-    dirty = subprocess.run(['git', 'status', '--porcelain', '--untracked-files=no'],
-                           cwd=here, capture_output=True, text=True).stdout.strip()
-  except (OSError, subprocess.CalledProcessError):
-    return None
-  return rev + ('+changes' if dirty else '')
-
-
 def record(argv, experiment, settings, runs, started):
   """A record: the command, platform, date, code commit (`started`: the commit and date
   taken when the command started), settings and runs."""
@@ -267,8 +252,7 @@ def main(argv=None):
   if args.command == 'video':
     return video_command(args)
   start = time.time()
-  started = (commit(), datetime.datetime.now(datetime.timezone.utc).isoformat(
-      timespec='seconds'))
+  started = (provenance.commit(), provenance.now())
   command = {'wall': wall_command, 'phases': phases_command,
              'robustness': robustness_command}[args.command]
   settings, runs = command(args)

@@ -18,12 +18,13 @@ misplaced drops, wall discs, red discs left, the step brown was shut in, the eye
 what each disc coloured green was before (held red: the red carrier's bump of section
 6.1; held brown: the wall's step), each agent's three commonest detection state and
 motion source) and the eyes' and colourings' counts of each case; ``--json`` also keeps
-the eyes' readings in order, the agent's bearing from brown at each brown bump (degrees
+the eyes' readings in order (a record headed by its command, commit, date and platform), the agent's bearing from brown at each brown bump (degrees
 off the wall's axis past brown) and where each misplaced drop lay. A diagnostic of the
 conjunctive study (docs/studies/conjunctive.md).
 """
 
 import collections
+import dataclasses
 import json
 
 import numpy as np
@@ -31,6 +32,9 @@ import numpy as np
 from tasks import diagnostics
 from tasks import wall as wall_cli
 from vimaxson_mj.experiments import wall as experiment
+from vimaxson_mj.infra import command
+from vimaxson_mj.infra import outputs
+from vimaxson_mj.infra import provenance
 from vimaxson_mj.reporting import stats
 
 #: How often (control steps) the brown end is checked for being shut in.
@@ -208,6 +212,7 @@ def main(argv=None):
       p, argv, lambda a: [f'scenario={a.scenario}', f'conjunctive={a.conjunctive}',
                           f'max_steps={a.max_steps}'])
   cases, seeds = diagnostics.cases_and_seeds(p, args)
+  started = provenance.stamp(command.line('python -m tasks.stray_trace', argv))
   runs = []
   for case in cases:
     traced = []
@@ -217,8 +222,9 @@ def main(argv=None):
     print(summary(traced), flush=True)
     runs += traced
   if args.json:
-    with open(args.json, 'w') as f:
-      json.dump(runs, f)
+    with outputs.atomic(args.json, what='--json') as f:
+      json.dump({**started, 'settings': dataclasses.asdict(settings), 'runs': runs}, f)
+      f.write('\n')
 
 
 if __name__ == '__main__':

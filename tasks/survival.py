@@ -232,7 +232,7 @@ def summarize(args, results):
 def main(argv=None):
   """Runs the experiment and writes what the flags ask for (`command.ending`: signals,
   output failures)."""
-  with command.ending():
+  with command.ending('python -m tasks.survival', argv):
     return _main(argv)
 
 

@@ -313,7 +313,9 @@ def finished_only(results):
 
 
 def write_json(path, doc):
-  """Writes `doc` as JSON to `path` (atomically; '-': standard output)."""
+  """Writes `doc` as JSON to `path` (atomically; '-': standard output), headed by what
+  made it (`command.started`: the command line, code commit, date and platform)."""
+  doc = {**command.started(), **doc}
   with outputs.atomic(path, what='--json') as f:
     json.dump(doc, f, indent=1)
     f.write('\n')
@@ -364,7 +366,7 @@ def say_done(args, start, say):
 def main(argv=None):
   """Runs the experiment and writes what the flags ask for (`command.ending`: signals,
   output failures)."""
-  with command.ending():
+  with command.ending('python -m tasks.wall', argv):
     return _main(argv)
 
 
@@ -400,6 +402,11 @@ def _main(argv):
       if summary:
         print(summary, file=say)
       print(f'figures and table written to {args.out}/', file=say)
+      if args.json and args.json != outputs.STDOUT:
+        # The record names the files made beside it, so results/INDEX.md can say what made
+        # each of them.
+        doc['outputs'] = outputs.relative(outputs.written(), args.json, drop=args.json)
+        write_json(args.json, doc)
     say_done(args, start, say)
   if failures:
     sys.exit(f'{len(failures)} of {len(args.cases) * len(args.seeds)} runs failed '

@@ -103,16 +103,19 @@ def _state(pid):
 
 
 def _children(pid):
-  """The pids whose parent is `pid` and that are alive (read from /proc)."""
+  """The Python processes whose parent is `pid` and that are alive (read from /proc): its
+  workers, not a short-lived helper such as the `git` that stamps a record."""
   kids = []
   for name in os.listdir('/proc'):
     if name.isdigit():
       try:
         with open(f'/proc/{name}/stat') as f:
           fields = f.read().rsplit(')', 1)[1].split()
+        with open(f'/proc/{name}/cmdline', 'rb') as f:
+          program = os.path.basename(f.read().split(b'\0', 1)[0])
       except OSError:
         continue
-      if int(fields[1]) == pid and fields[0] not in 'ZX':
+      if int(fields[1]) == pid and fields[0] not in 'ZX' and program.startswith(b'python'):
         kids.append(int(name))
   return kids
 

@@ -106,7 +106,11 @@ def test_a_study_stopped_by_ctrl_c_twice_keeps_its_rows_and_no_partial_file(tmp_
   assert status == 130 and 'Traceback' not in err, err
   assert 'interrupted:' in err and 'start the study again to resume' in err
   folder = tmp_path / 'tiny'
-  assert sorted(os.listdir(folder)) == ['results.csv']      # no partial file, no lock
+  # No partial file, no lock; what made the rows kept is recorded beside them.
+  assert sorted(os.listdir(folder)) == ['provenance.json', 'results.csv']
   with open(folder / 'results.csv') as f:
     rows = f.read().splitlines()[1:]
+  made_by = json.loads((folder / 'provenance.json').read_text())['made_by']
+  assert [m['rows_added'] for m in made_by] == [len(rows)], made_by
+  assert made_by[0]['command'].startswith('python -m tasks.fidelity ')
   assert 1 <= len(rows) < 6 and all(',A,' in r for r in rows)

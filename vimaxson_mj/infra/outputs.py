@@ -266,6 +266,27 @@ class Partial:
         os.remove(self.path)
 
 
+_written = []   # the paths written through atomic_path since forget_written()
+
+
+def written():
+  """The paths written (atomically) since the command began, in order, each once."""
+  return list(dict.fromkeys(_written))
+
+
+def relative(paths, record, drop=None):
+  """`paths` relative to the folder of the file `record` (without `drop`), as a record
+  lists the files made beside it."""
+  folder = os.path.dirname(os.path.abspath(record))
+  gone = os.path.realpath(drop) if drop else None
+  return [os.path.relpath(p, folder) for p in paths if os.path.realpath(p) != gone]
+
+
+def forget_written():
+  """Starts a new list of written paths (`written`)."""
+  _written.clear()
+
+
 @contextlib.contextmanager
 def atomic_path(path, what='output'):
   """Yields a temporary path beside `path` (same suffix); renamed to `path` on success,
@@ -283,6 +304,7 @@ def atomic_path(path, what='output'):
     partial.commit()
   except OSError as e:
     raise _failed(what, partial.target, e) from None
+  _written.append(partial.target)
 
 
 @contextlib.contextmanager

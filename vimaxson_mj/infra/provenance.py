@@ -6,8 +6,11 @@ so a record names them; records of different platforms are samples of the same m
 the same runs.
 """
 
+import datetime
 import importlib.metadata
+import os
 import platform as platform_lib
+import subprocess
 
 PACKAGES = ('numpy', 'mujoco', 'dm_control')
 
@@ -39,3 +42,33 @@ def platform():
   info.update({name: importlib.metadata.version(name) for name in PACKAGES})
   info.update(cpu=cpu_model(), simd=simd_found())
   return info
+
+
+_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def commit():
+  """The git commit of this checkout ('+changes' appended when a tracked file differs
+  from it), or None when the code is not a git checkout (an installed wheel, say)."""
+  if not os.path.exists(os.path.join(_ROOT, '.git')):
+    return None
+  try:
+    rev = subprocess.run(['git', 'rev-parse', 'HEAD'], cwd=_ROOT, capture_output=True,
+                         text=True, check=True).stdout.strip()
+    dirty = subprocess.run(['git', 'status', '--porcelain', '--untracked-files=no'],
+                           cwd=_ROOT, capture_output=True, text=True).stdout.strip()
+  except (OSError, subprocess.CalledProcessError):
+    return None
+  return rev + ('+changes' if dirty else '')
+
+
+def now():
+  """The current UTC time, ISO 8601 to the second."""
+  return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')
+
+
+def stamp(command_line):
+  """{command, commit, date, platform}: what a record says made it (taken when the command
+  starts, so a long run names the code it loaded)."""
+  return {'command': command_line, 'commit': commit(), 'date': now(),
+          'platform': platform()}

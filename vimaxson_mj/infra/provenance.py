@@ -48,14 +48,16 @@ _ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__
 
 
 def commit():
-  """The git commit of this checkout ('+changes' appended when a tracked file differs
-  from it), or None when the code is not a git checkout (an installed wheel, say)."""
+  """The git commit of this checkout ('+changes' appended when a tracked file outside
+  results/ differs from it: records being remade are not a change of code), or None when
+  the code is not a git checkout (an installed wheel, say)."""
   if not os.path.exists(os.path.join(_ROOT, '.git')):
     return None
   try:
     rev = subprocess.run(['git', 'rev-parse', 'HEAD'], cwd=_ROOT, capture_output=True,
                          text=True, check=True).stdout.strip()
-    dirty = subprocess.run(['git', 'status', '--porcelain', '--untracked-files=no'],
+    dirty = subprocess.run(['git', 'status', '--porcelain', '--untracked-files=no', '--', '.',
+                            ':(exclude)results'],
                            cwd=_ROOT, capture_output=True, text=True).stdout.strip()
   except (OSError, subprocess.CalledProcessError):
     return None

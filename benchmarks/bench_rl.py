@@ -27,7 +27,6 @@ the figure again) to ``--out``.
 
 import argparse
 import concurrent.futures
-import datetime
 import json
 import os
 import sys
@@ -307,6 +306,7 @@ def main(argv=None):
   import vimaxson_mj  # noqa: F401
   from vimaxson_mj.infra import provenance
   started = time.time()
+  commit, date = provenance.commit(), provenance.now()     # the code as it starts
   with concurrent.futures.ProcessPoolExecutor(args.workers) as pool:
     ppo = [pool.submit(ppo_run, t, s, args.timesteps, args.eval_episodes)
            for t in TASKS for s in args.seeds]
@@ -319,8 +319,8 @@ def main(argv=None):
   platform = dict(provenance.platform(), torch=torch.__version__,
                   stable_baselines3=stable_baselines3.__version__)
   record = {'command': ' '.join(['python', 'benchmarks/bench_rl.py'] + sys.argv[1:]),
-            'date': datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds'),
-            'platform': platform, 'timesteps': args.timesteps, 'seeds': args.seeds,
+            'commit': commit, 'date': date, 'platform': platform,
+            'outputs': ['learning-curves.png', 'report.md'], 'timesteps': args.timesteps, 'seeds': args.seeds,
             'eval_episodes': args.eval_episodes, 'episode_steps': 1000,
             'wall_clock_seconds': time.time() - started,
             'ppo_cpu_seconds': sum(r['cpu_seconds'] for r in ppo),

@@ -316,12 +316,7 @@ def _main(argv):
     if args.failures:
       doc['errors'] = wall_cli.error_rows(args.failures)
     doc['wall_clock_seconds'] = round(time.time() - start, 1)
-    print(tables.imitation_table(doc), file=say)
-    for case, e in doc['cases'].items():
-      if 'as_predicted' in e:
-        print(f"case {case}: the learner's networks equal the predicted ones after the "
-              f'first pass in {e["as_predicted"]} of {e["runs"]} runs', file=say)
-    for line in tables.unfinished_lines(doc, args.settings.max_steps):
+    for line in tables.imitation_results(doc):
       print(line, file=say)
     wall_cli.report_failures(args.failures, say)
     if args.json:
@@ -344,7 +339,8 @@ def chains_main(args, say, start):
     if stopped:
       doc['incomplete'] = {'chains_finished': len(doc['chains']),
                            'chains_planned': len(args.seeds)}
-    print(tables.chain_table(doc), file=say)
+    for line in tables.imitation_results(doc):
+      print(line, file=say)
     keep = not (stopped and not doc['chains'] and args.json != outputs.STDOUT
                 and args.json and os.path.exists(args.json))
     if args.json and keep:

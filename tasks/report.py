@@ -165,9 +165,20 @@ def block_commands(root, *paths):
   return '\n'.join(out)
 
 
-def block_text(root, path):
-  """A record's text file (a command's printed table), verbatim."""
-  return f'`{path}`:\n\n```\n{_read(root, path).rstrip()}\n```'
+def block_printed(root, path):
+  """What a `tasks.survival` or `tasks.imitate` record's command printed of its results,
+  made again from the record by the command's own table functions."""
+  from vimaxson_mj.reporting import tables
+  doc = _load(root, path)
+  if 'groups' in doc:
+    lines = [tables.survival_table(doc)]
+  elif 'pass' in doc:
+    lines = tables.imitation_header(doc) + [''] + tables.imitation_results(doc)
+  else:
+    raise ValueError(f'{path}: neither a tasks.survival nor a tasks.imitate record')
+  made = f'`{doc["command"]}`' if doc.get('command') else 'its command (not recorded)'
+  text = '\n'.join(lines).rstrip()
+  return f'`{path}`, as {made} printed it:\n\n```\n{text}\n```'
 
 
 def block_figure7_table_md(root, path):
@@ -178,21 +189,21 @@ def block_figure7_table_md(root, path):
   return f'{lines[0]} (`{path}`)\n\n' + '\n'.join(lines[1:])
 
 
-def _study_rows(root, study):
-  with open(os.path.join(root, STUDIES_DIR, study, 'results.csv'), newline='') as f:
+def _study_rows(root, name):
+  """The rows of a study's record, as CSV text cells."""
+  with open(os.path.join(root, STUDIES_DIR, name, 'results.csv'), newline='') as f:
     return list(csv.DictReader(f))
 
 
 def _trace_summary(root, path):
-  """{case: summary line} of a `tasks.stray_trace` text record."""
+  """{case: complete, runs, misplaced, red_greened} of a `tasks.stray_trace` record."""
   out = {}
-  for line in _read(root, path).splitlines():
-    m = re.match(r'([ABC]): complete (\d+)/(\d+), .*?misplaced drops ([\d.]+).*'
-                 r'coloured green holding (\{.*\})', line)
-    if m:
-      greened = eval(m.group(5), {'__builtins__': {}})   # a dict literal the trace printed
-      out[m.group(1)] = dict(complete=int(m.group(2)), runs=int(m.group(3)),
-                             misplaced=float(m.group(4)), red_greened=greened.get('red', 0))
+  for r in _load(root, path)['runs']:
+    case = out.setdefault(r['case'], dict(complete=0, runs=0, misplaced=0, red_greened=0))
+    case['runs'] += 1
+    case['complete'] += r['steps'] is not None
+    case['misplaced'] += r['misplaced']
+    case['red_greened'] += r['greened'].get('red', 0)
   return out
 
 
@@ -292,9 +303,9 @@ def block_replication(root):
                'reproduced' if stray[2] > 10 * max(default[2], 0.1) else 'partly',
                'the stray disc misplaces the drops as the paper says'))
 
-  band_none = _trace_summary(root, 'results/stray-band/conjunctive-none.txt')
-  band_all = _trace_summary(root, 'results/stray-band/conjunctive-all.txt')
-  near = _trace_summary(root, 'results/stray-band/old-stray-green-conjunctive-all.txt')
+  band_none = _trace_summary(root, 'results/stray-band/conjunctive-none.json')
+  band_all = _trace_summary(root, 'results/stray-band/conjunctive-all.json')
+  near = _trace_summary(root, 'results/stray-band/old-stray-green-conjunctive-all.json')
   greened_none = sum(v['red_greened'] for v in band_none.values())
   greened_all = sum(v['red_greened'] for v in band_all.values()) + \
       sum(v['red_greened'] for v in near.values())
@@ -377,16 +388,12 @@ def block_replication(root):
   return '\n'.join(out)
 
 
-def block_study_table(root, study):
-  """A study's first table (from its report.md), with the file named."""
-  text = _read(root, os.path.join(STUDIES_DIR, study, 'report.md'))
-  lines = []
-  for line in text.splitlines():
-    if line.startswith('|'):
-      lines.append(line)
-    elif lines:
-      break
-  return '\n'.join(lines) + f'\n\n(`{STUDIES_DIR}/{study}/report.md`)'
+def block_study_table(root, name):
+  """A study's summary table (`study.report.summary_table`), with its record named."""
+  from vimaxson_mj.study import report as study_report
+  study, rows = _study(root, name)
+  return (study_report.summary_table(study, rows).rstrip() +
+          f'\n\n(`{STUDIES_DIR}/{name}/results.csv`)')
 
 
 def block_benchmarks(root, path):
@@ -433,7 +440,7 @@ BLOCKS = {
     'wall-headline': block_wall_headline,
     'wall-seed-sets': block_wall_seed_sets,
     'wall-commands': block_commands,
-    'text': block_text,
+    'printed': block_printed,
     'figures-8-9': block_figure7_table_md,
     'replication': block_replication,
     'study-table': block_study_table,
@@ -457,98 +464,99 @@ def fill(text, root, name='<text>'):
 
 # ---------------------------------------------------------------------------- pages
 
-def study_page(root, study):
-  """docs/studies/<study>.md: the study's report.md, its images linked from results/."""
-  folder = f'{STUDIES_DIR}/{study}'
-  text = _read(root, os.path.join(folder, 'report.md'))
+def _study(root, name):
+  """(Study, its rows) of results/current/studies/`name`: the study file
+  tasks/studies/`name`.toml as it is now, the rows of its folder's results.csv."""
+  from vimaxson_mj import study as study_lib
+  spec = os.path.join(root, 'tasks', 'studies', f'{name}.toml')
+  if not os.path.exists(spec):
+    raise ValueError(f'{STUDIES_DIR}/{name}: no study file tasks/studies/{name}.toml')
+  study = study_lib.load(spec)
+  ids = {j.run_id for j in study.jobs}
+  rows = [r for r in study_lib.Table(os.path.join(root, STUDIES_DIR, name)).rows
+          if r['run_id'] in ids]
+  return study, rows
+
+
+def study_page(root, name):
+  """docs/studies/<name>.md: the study's report (`study.report.markdown`) made from the
+  study file as it is now and the rows of its record, its plots shown from results/."""
+  from vimaxson_mj.study import report as study_report
+  folder = f'{STUDIES_DIR}/{name}'
+  study, rows = _study(root, name)
+  plots = sorted(f for f in os.listdir(os.path.join(root, folder)) if f.endswith('.png'))
+  text = study_report.markdown(study, rows, plots)
   # Its plots are listed as links to files beside it: shown here as images from results/.
   text = re.sub(r'^- \[([^\]]*)\]\(([^)/]+\.png)\)$', rf'![\1](../{folder}/\2)', text,
                 flags=re.M)
-  text = re.sub(r'!\[([^\]]*)\]\(([^)/]+\.png)\)', rf'![\1](../{folder}/\2)', text)
-  plots = sorted(f for f in os.listdir(os.path.join(root, folder)) if f.endswith('.png'))
-  linked = set(re.findall(r'\(\.\./[^)]*/([^/)]+\.png)\)', text))
-  extra = [f'![{p[:-4]}](../{folder}/{p})' for p in plots if p not in linked]
-  head = (f'<!-- Generated by python -m tasks.report from {folder}/; edit the study, not '
-          'this page. -->\n\n')
-  title, _, text = text.partition('\n')
-  head += (title + '\n\n!!! note "A record"\n'
-           '    This page is the study\'s own report, written when it ran: its description is '
-           'the study file\'s as it was then (where it names a default or a README section, '
-           'read the [model page](../model.md) for today\'s).\n')
-  command = (f'\n\nMade by `python -m tasks.fidelity tasks/studies/{study}.toml --out '
+  head = (f'<!-- Generated by python -m tasks.report from tasks/studies/{name}.toml and '
+          f'{folder}/; edit the study, not this page. -->\n\n')
+  command = (f'\n\nMade by `python -m tasks.fidelity tasks/studies/{name}.toml --out '
              f'{folder}`; its rows are `{folder}/results.csv` (each row names its '
-             '`code_version`, a hash of the simulation code).\n')
-  body = text.rstrip() + command
-  if extra:
-    body += '\n## Plots\n\n' + '\n\n'.join(extra) + '\n'
-  return head + body
+             '`code_version`, a hash of the simulation code), and '
+             f'`{folder}/provenance.json` names each start of the study with its commit, '
+             'platform and date.\n')
+  return head + text.rstrip() + command
 
 
 def studies(root):
   folder = os.path.join(root, STUDIES_DIR)
   return sorted(d for d in os.listdir(folder)
-                if os.path.exists(os.path.join(folder, d, 'report.md')))
+                if os.path.exists(os.path.join(folder, d, 'results.csv')))
 
-
-#: What made each record that does not say so itself, as the docs document it. Keys are
-#: paths under results/ (a folder key covers the files under it).
-DOCUMENTED = {
-    'current/results.json': 'python -m tasks.wall --case all --runs 10 --out results/current/ --json results/current/results.json',
-    'current/seeds-10-19.json': 'python -m tasks.wall --case all --runs 10 --seed 10 --json results/current/seeds-10-19.json',
-    'current/seeds-20-29.json': 'python -m tasks.wall --case all --runs 10 --seed 20 --json results/current/seeds-20-29.json',
-    'current/figure': 'python -m tasks.wall --case all --runs 10 --out results/current/ (with results.json)',
-    'current/table.md': 'python -m tasks.wall --case all --runs 10 --out results/current/ (with results.json)',
-    'current/imitate/fetch-generations': 'python -m tasks.imitate tasks/sequences/fetch.toml --generations 5 --runs 10 --json results/current/imitate/fetch-generations.json',
-    'current/imitate/wall-generations': 'python -m tasks.imitate tasks/sequences/wall.toml --generations 5 --runs 10 --json results/current/imitate/wall-generations.json',
-    'current/imitate/paint-seeds10': 'python -m tasks.imitate tasks/sequences/paint.toml --case all --runs 10 --seed 10 --json results/current/imitate/paint-seeds10.json',
-    'current/imitate/': 'python -m tasks.imitate tasks/sequences/NAME.toml --case all --runs 10 --json results/current/imitate/NAME.json',
-    'current/survival/vicarious-30': 'python -m tasks.survival --experiment vicarious --runs 30 --json results/current/survival/vicarious-30.json',
-    'current/survival/vicarious-all-goals-30': 'python -m tasks.survival --experiment vicarious --runs 30 --reinforcement all-goals --json results/current/survival/vicarious-all-goals-30.json',
-    'current/survival/build': 'python -m tasks.survival --experiment build --runs 5 --json results/current/survival/build.json',
-    'current/survival/interrupted': 'python -m tasks.survival --experiment interrupted --runs 20 --json results/current/survival/interrupted.json',
-    'current/studies/': 'python -m tasks.fidelity tasks/studies/STUDY.toml --out results/current/studies/STUDY',
-    'stray-band/conjunctive-all': 'python -m tasks.stray_trace --case all --runs 5 --scenario stray-green-band --conjunctive all',
-    'stray-band/conjunctive-none': 'python -m tasks.stray_trace --case all --runs 5 --scenario stray-green-band --conjunctive none',
-    'stray-band/default-conjunctive-all': 'python -m tasks.stray_trace --case all --runs 5 --scenario default --conjunctive all',
-    'stray-band/old-stray-green-conjunctive-all': 'python -m tasks.stray_trace --case all --runs 5 --scenario stray-green --conjunctive all',
-}
 
 NOT_RECORDED = 'not recorded'
 
 
-def _documented(rel):
-  for key in sorted(DOCUMENTED, key=len, reverse=True):
-    if rel.startswith(key):
-      return DOCUMENTED[key]
-  return None
+def _records(root):
+  """{path under results/: the record (a JSON dict) that says what made it}: every JSON
+  record itself, each file a record lists in its `outputs` (paths relative to the
+  record's folder), and a study folder's files from its provenance.json."""
+  results = os.path.join(root, 'results')
+  found = {}
+  for folder, dirs, names in os.walk(results):
+    for name in names:
+      if not name.endswith('.json'):
+        continue
+      path = os.path.join(folder, name)
+      try:
+        with open(path) as f:
+          doc = json.load(f)
+      except (OSError, ValueError):
+        continue
+      if not isinstance(doc, dict):
+        continue
+      if 'made_by' in doc:                       # a study folder's provenance.json
+        doc = dict(doc['made_by'][-1], starts=doc['made_by']) if doc['made_by'] else {}
+      rel = os.path.relpath(path, results)
+      found[rel] = doc
+      for out in doc.get('outputs', ()) if isinstance(doc.get('outputs'), list) else ():
+        found.setdefault(os.path.normpath(os.path.relpath(os.path.join(folder, out),
+                                                          results)), doc)
+  for folder, dirs, names in os.walk(results):
+    if 'provenance.json' in names:
+      doc = found[os.path.relpath(os.path.join(folder, 'provenance.json'), results)]
+      for name in names:
+        found.setdefault(os.path.relpath(os.path.join(folder, name), results), doc)
+  return found
 
 
-def _provenance(root, rel):
-  """(command, code, platform, date) of results/`rel` as far as the file says."""
-  path = os.path.join(root, 'results', rel)
-  command = code = platform = date = None
-  if rel.endswith('.json'):
-    try:
-      doc = _load(root, os.path.join('results', rel))
-    except (OSError, ValueError):
-      doc = None
-    if isinstance(doc, dict):
-      command, date = doc.get('command'), doc.get('date')
-      code = doc.get('commit')
-      p = doc.get('platform')
-      if isinstance(p, dict):
-        platform = f'{p.get("cpu")}, numpy {p.get("numpy")}, MuJoCo {p.get("mujoco")}'
-  elif rel.endswith('results.csv'):
-    with open(path, newline='') as f:
-      versions = sorted({r.get('code_version', '') for r in csv.DictReader(f)} - {''})
-    if versions:
-      code = 'code_version ' + ', '.join(versions) + ' (a hash of the simulation code)'
-  if command is None:
-    documented = _documented(rel)
-    command = f'{NOT_RECORDED}; documented: `{documented}`' if documented else NOT_RECORDED
-  else:
-    command = f'`{command}`'
-  return command, code or NOT_RECORDED, platform or NOT_RECORDED, date or NOT_RECORDED
+def _platform_cell(p):
+  return (f'{p.get("cpu")}, numpy {p.get("numpy")}, MuJoCo {p.get("mujoco")}'
+          if isinstance(p, dict) else None)
+
+
+def _provenance(records, rel):
+  """(command, code, platform, date) of results/`rel` as its record says."""
+  doc = records.get(rel) or {}
+  starts = doc.get('starts') or [doc]
+  def cell(values):
+    values = list(dict.fromkeys(v for v in values if v))
+    return '; '.join(values) if values else None
+  commands = cell(f'`{s["command"]}`' for s in starts if s.get('command'))
+  return (commands or NOT_RECORDED, cell(s.get('commit') for s in starts) or NOT_RECORDED,
+          cell(_platform_cell(s.get('platform')) for s in starts) or NOT_RECORDED,
+          cell(s.get('date') for s in starts) or NOT_RECORDED)
 
 
 def index_page(root):
@@ -559,21 +567,24 @@ def index_page(root):
     for name in sorted(names):
       files.append(os.path.relpath(os.path.join(folder, name), os.path.join(root, 'results')))
   files = sorted(set(files) | {'INDEX.md'})       # the index lists itself, written or not
+  records = _records(root)
   out = ['<!-- Generated by python -m tasks.report from the files in results/; do not edit. -->',
          '', '# results/: every file, and what made it', '',
-         'The current record set is `results/current/` (this release\'s code on this release\'s '
-         'machine: an AMD EPYC without AVX-512, the versions of `constraints.txt`); '
-         '`results/stray-band/` holds the stray-disc traces the replication report cites. '
-         'Each row gives what the file itself records; where it records nothing, the cell '
-         f'says "{NOT_RECORDED}" (and, for the command, what the docs document), rather than '
-         'guess. Figures, tables and text files are made by the same command as the record '
-         'beside them.', '',
+         'The current record set is `results/current/`; `results/stray-band/` holds the '
+         'stray-disc traces, `results/learned-networks/` the learned Model and Detection '
+         'Networks and `results/rl-benchmark/` the RL baselines, all cited by the docs. Each '
+         'row gives what the file\'s record says made it: a JSON record names its command, '
+         'the git commit of the code (`+changes`: the tracked files differed from it) and '
+         'the platform and date it started; a figure or table names the record that lists '
+         'it among its `outputs`; a study folder\'s files take its `provenance.json`, which '
+         'lists every start of the study (a resumed study has several). Where a record says '
+         f'nothing, the cell says "{NOT_RECORDED}" rather than guess.', '',
          '| file | command | code | platform | date |', '|---|---|---|---|---|']
   for rel in files:
     if rel == 'INDEX.md':
       out.append('| `INDEX.md` | `python -m tasks.report` | - | - | - |')
       continue
-    command, code, platform, date = _provenance(root, rel)
+    command, code, platform, date = _provenance(records, rel)
     out.append(f'| `{rel}` | {command} | {code} | {platform} | {date} |')
   return '\n'.join(out) + '\n'
 

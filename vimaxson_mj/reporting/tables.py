@@ -175,6 +175,30 @@ def imitation_table(doc):
   return '\n'.join(lines)
 
 
+def imitation_header(doc):
+  """The lines a `tasks.imitate` record's report opens with: the sequence file, its
+  completion rule, the teacher's pass and the networks one pass should give."""
+  return ([f"{doc['spec']}: {doc['description'] or doc['name']}",
+           f"completion: {doc['rule']}",
+           f"one pass of {doc['name']}: "
+           + ' -> '.join(f'{state} [{interaction}]' for state, interaction in doc['pass']),
+           'predicted networks (Algorithm 1, one pass; goal names up to renaming):']
+          + [f'  {line}' for line in doc['predicted']])
+
+
+def imitation_results(doc):
+  """The lines `tasks.imitate` prints of its runs, from its record: the chains' table
+  (--generations), or the cases' table, how many learners had the predicted networks
+  after one pass, and the runs that did not complete."""
+  if 'chains' in doc:
+    return [chain_table(doc)]
+  lines = [imitation_table(doc)]
+  lines += [f"case {case}: the learner's networks equal the predicted ones after the "
+            f'first pass in {e["as_predicted"]} of {e["runs"]} runs'
+            for case, e in doc['cases'].items() if 'as_predicted' in e]
+  return lines + unfinished_lines(doc, doc['settings']['max_steps'])
+
+
 def unfinished_lines(doc, max_steps):
   """One line per imitation run that did not complete within `max_steps`."""
   return [f'case {case} seed {r["seed"]}: not complete in {max_steps} steps '

@@ -17,9 +17,10 @@ from vimaxson_mj.study import columns
 from vimaxson_mj.study import table as table_lib
 
 _PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-#: What is not simulation (running and tabulating studies): left out of code_version.
+#: What is not simulation (running, tabulating and drawing results): left out of
+#: code_version, so a change there does not make a study's rows stale.
 _PLUMBING = (os.path.dirname(os.path.abspath(__file__)),
-             os.path.join(_PACKAGE, 'infra'))
+             os.path.join(_PACKAGE, 'infra'), os.path.join(_PACKAGE, 'reporting'))
 _CODE_VERSION = None
 
 

@@ -7,9 +7,9 @@ Two kinds of generated text. A *block* sits between a marker line
 ``<!-- generated: NAME ARG... -->`` and ``<!-- end generated -->`` in README.md or any
 page under docs/; NAME is one of `BLOCKS`, its arguments name the records it reads, and
 the text between the markers is rewritten from them (the prose around it states no
-figure). A *page* is a whole file: docs/studies/<study>.md from each study's report.md,
-and results/INDEX.md, the list of every file in results/ with what its record says of its
-command, code, platform and date. `--check` rewrites nothing; it exits 1 when any of them
+figure). A *page* is a whole file: docs/studies/<study>.md from the study file and the
+rows of its record, and results/INDEX.md, the list of every file in results/ with what
+its record says of its command, code, platform and date. `--check` rewrites nothing; it exits 1 when any of them
 differs from what the records give.
 """
 
@@ -83,9 +83,11 @@ def _platform_line(root, paths):
   """Where the records were made, from their own "platform" entries."""
   seen = []
   for path in paths:
-    platform = _load(root, path).get('platform')
-    if platform not in seen:
-      seen.append(platform)
+    doc = _load(root, path)
+    for start in doc.get('made_by', [doc]):       # a study's provenance.json: each start
+      platform = start.get('platform')
+      if platform not in seen:
+        seen.append(platform)
   if None in seen:
     return 'platform: not recorded in every record'
   parts = [f"{p['cpu']} (numpy SIMD: {', '.join(s for s in p['simd'] if s.startswith('AVX')) or 'no AVX'}), "
@@ -219,7 +221,6 @@ def block_replication(root):
   """The replication report's claims table: paper, measured, verdict with its reason."""
   runs = pooled(root, WALL_RECORDS)
   paper = paper_means(root, WALL_RECORDS[0])
-  platform = _platform_line(root, WALL_RECORDS[:1]).replace('platform: ', '')
   n = {c: len(runs[c]) for c in 'ABC'}
   done = {c: stats.finished(_steps(runs[c])) for c in 'ABC'}
   wall_cmd = '`python -m tasks.wall --case all --runs 10 [--seed 10 / 20]`, pooled by `tasks.pool`'
@@ -383,15 +384,20 @@ def block_replication(root):
          '|---|---|---|---|---|']
   out += [f'| {a} | {b} | {c} | **{d}** | {e} |' for a, b, c, d, e in rows]
   out.append('')
-  out.append(f'Platform of the wall records: {platform}. The other records name no platform; '
-             'they were made on the same machine (their folder, `results/current/`).')
+  cited = list(WALL_RECORDS) + [f'{STUDIES_DIR}/conjunctive/provenance.json'] + [
+      f'results/stray-band/{n}.json' for n in ('conjunctive-none', 'conjunctive-all',
+                                               'old-stray-green-conjunctive-all')] + [
+      f'results/current/survival/{n}.json' for n in ('vicarious-30', 'interrupted', 'build')
+  ] + [f'results/current/imitate/{n}.json' for n in ('fetch', 'paint', 'relay')]
+  out.append(f'{_platform_line(root, cited).replace("platform: ", "Platform of every record cited: ", 1)}'
+             ' (`results/INDEX.md` gives each record\'s command, commit and date).')
   return '\n'.join(out)
 
 
 def block_study_table(root, name):
   """A study's summary table (`study.report.summary_table`), with its record named."""
   from vimaxson_mj.study import report as study_report
-  study, rows = _study(root, name)
+  study, rows = study_record(root, name)
   return (study_report.summary_table(study, rows).rstrip() +
           f'\n\n(`{STUDIES_DIR}/{name}/results.csv`)')
 
@@ -464,7 +470,7 @@ def fill(text, root, name='<text>'):
 
 # ---------------------------------------------------------------------------- pages
 
-def _study(root, name):
+def study_record(root, name):
   """(Study, its rows) of results/current/studies/`name`: the study file
   tasks/studies/`name`.toml as it is now, the rows of its folder's results.csv."""
   from vimaxson_mj import study as study_lib
@@ -483,7 +489,7 @@ def study_page(root, name):
   study file as it is now and the rows of its record, its plots shown from results/."""
   from vimaxson_mj.study import report as study_report
   folder = f'{STUDIES_DIR}/{name}'
-  study, rows = _study(root, name)
+  study, rows = study_record(root, name)
   plots = sorted(f for f in os.listdir(os.path.join(root, folder)) if f.endswith('.png'))
   text = study_report.markdown(study, rows, plots)
   # Its plots are listed as links to files beside it: shown here as images from results/.
@@ -508,7 +514,7 @@ def studies(root):
 NOT_RECORDED = 'not recorded'
 
 
-def _records(root):
+def made_by(root):
   """{path under results/: the record (a JSON dict) that says what made it}: every JSON
   record itself, each file a record lists in its `outputs` (paths relative to the
   record's folder), and a study folder's files from its provenance.json."""
@@ -567,7 +573,7 @@ def index_page(root):
     for name in sorted(names):
       files.append(os.path.relpath(os.path.join(folder, name), os.path.join(root, 'results')))
   files = sorted(set(files) | {'INDEX.md'})       # the index lists itself, written or not
-  records = _records(root)
+  records = made_by(root)
   out = ['<!-- Generated by python -m tasks.report from the files in results/; do not edit. -->',
          '', '# results/: every file, and what made it', '',
          'The current record set is `results/current/`; `results/stray-band/` holds the '

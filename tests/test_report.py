@@ -1,10 +1,11 @@
 """tasks.report: the committed pages are what the records give, a hand edit is caught, and
-results/INDEX.md lists every file in results/."""
+results/INDEX.md lists every file in results/ with what its record says made it."""
 
 import os
 import pathlib
 import re
 import shutil
+import subprocess
 
 import pytest
 
@@ -17,6 +18,8 @@ def _copy_pages(tmp_path):
   """README.md, docs/ and results/INDEX.md copied into tmp_path; the records linked."""
   shutil.copy(ROOT / 'README.md', tmp_path / 'README.md')
   shutil.copytree(ROOT / 'docs', tmp_path / 'docs')
+  (tmp_path / 'tasks').mkdir()
+  os.symlink(ROOT / 'tasks' / 'studies', tmp_path / 'tasks' / 'studies')   # study pages
   for path in (ROOT / 'results').rglob('*'):
     if path.is_file():
       copy = tmp_path / 'results' / path.relative_to(ROOT / 'results')
@@ -86,3 +89,32 @@ def test_every_committed_study_table_resumes_under_todays_columns():
   assert folders
   for folder in folders:
     table.check_columns(str(folder))        # raises ValueError on other columns
+
+
+def test_every_results_file_names_its_command_commit_platform_and_date():
+  """Each row of results/INDEX.md is filled from a record: none says 'not recorded', and
+  each commit is one of this repository's (when it is a git checkout) with no uncommitted
+  code in it."""
+  index = (ROOT / 'results' / 'INDEX.md').read_text()
+  rows = [line.split(' | ') for line in index.splitlines()
+          if line.startswith('| `') and not line.startswith('| `INDEX.md`')]
+  assert rows
+  missing = [row[0] for row in rows if report.NOT_RECORDED in ' | '.join(row)]
+  assert missing == [], f'{len(missing)} results/ files without a full record: {missing[:5]}'
+  commits = {c for row in rows for c in re.findall(r'\b[0-9a-f]{40}\S*', row[2])}
+  assert all(not c.endswith('+changes') for c in commits), commits
+  if (ROOT / '.git').exists():
+    for c in commits:
+      known = subprocess.run(['git', 'cat-file', '-e', f'{c}^{{commit}}'], cwd=ROOT)
+      assert known.returncode == 0, f'{c}: not a commit of this repository'
+
+
+def test_every_committed_study_resumes_under_todays_code():
+  """The committed study rows were made by today's simulation code: started again, a
+  study has nothing to run (no stale row, none missing)."""
+  from vimaxson_mj import study
+  for name in report.studies(str(ROOT)):
+    spec, rows = report.study_record(str(ROOT), name)
+    assert {r['run_id'] for r in rows} == {j.run_id for j in spec.jobs}, name
+    stale = {r['code_version'] for r in rows} - {study.code_version()}
+    assert stale == set(), f'{name}: rows of other simulation code {stale}'

@@ -193,8 +193,9 @@ registered arena. Beside it, VI-MAXSON's learner on the same wall: case C of the
 experiment, one observed pass of the teacher (which lays the first disc), then the
 learner alone; measured: control steps from the end of its observation to its first
 disc joining the wall. The record: `results/rl-benchmark/record.json`; this page is
-written from it by `python benchmarks/bench_rl.py --report
-results/rl-benchmark/record.json --docs docs/environments`.
+written from it by `python -m tasks.report` (and by `python benchmarks/bench_rl.py
+--report results/rl-benchmark/record.json --docs docs/environments`, which also draws the
+figure).
 
 {report}
 ![learning curves](learning-curves.png)
@@ -205,13 +206,11 @@ random and zero-action policies' means with their intervals (bands).
 
 ## What it shows
 
-On neither dense task does PPO end above the random policy with an interval that
-excludes it, at this budget: the paired differences' intervals contain 0, and the
-learning curves do not rise. Why, as far as the record says:
+{verdict} Why, as far as the record says:
 
-- The budget is small for these tasks: 40 episodes a seed. On the wall, every return
-  stays within the range the shaping alone can give (the record does not count laid
-  discs per episode, so whether one ever joined the wall is not known from it).
+- The budget is small for these tasks: {episodes} episodes a seed. On the wall, every
+  return stays within the range the shaping alone can give (the record does not count
+  laid discs per episode, so whether one ever joined the wall is not known from it).
 - Potential-based shaping telescopes: an episode's shaping sums to `phi(last) -
   phi(first)`, so the dense wall's return measures only where the episode ended
   (holding a disc, how near its target), within about +-0.5, whatever happened on the
@@ -220,9 +219,7 @@ learning curves do not rise. Why, as far as the record says:
 - On forage, returns swing with picking up sharp objects (-0.5 pain each): PPO's
   training episodes fall far below the random policy's when its pick-up trigger stays
   on near sharp discs, and meals are rare in 1000 steps.
-- VI-MAXSON's learner, after one observed pass, lays a disc in every seed within about
-  as many control steps as one RL episode: one demonstration does there what 40k steps
-  of PPO do not.
+- {vimaxson}
 
 A longer budget (and vectorised environments) is the next thing to try; this machine
 (2 cores shared with other work) could not afford it.
@@ -267,6 +264,29 @@ def report(record):
   return '\n'.join(lines) + '\n'
 
 
+def page(record):
+  """docs/environments/benchmark.md: the page around `report`, its verdicts from `record`."""
+  summary = record['summary']
+  beats = [f'`{TASKS[t]}`' for t, s in summary.items() if s['ppo_beats_random']]
+  others = [f'`{TASKS[t]}`' for t, s in summary.items() if not s['ppo_beats_random']]
+  if not beats:
+    verdict = ('On neither dense task does PPO end above the random policy with an interval '
+               "that excludes it, at this budget: the paired differences' intervals contain 0.")
+  else:
+    verdict = (f'PPO ends above the random policy on {", ".join(beats)}' +
+               (f'; not on {", ".join(others)}.' if others else '.'))
+  runs = record['vimaxson']['runs']
+  laid = [r['first_laid_after'] for r in runs if r['first_laid_after'] is not None]
+  vimaxson = (f"VI-MAXSON's learner, after one observed pass, laid a disc in {len(laid)} of "
+              f"{len(runs)} seeds" + (f', {np.mean(laid):.0f} control steps after observing '
+                                      'on average (an RL episode here is '
+                                      f"{record['episode_steps']} steps), against "
+                                      f"{record['timesteps']} steps of PPO training a seed."
+                                      if laid else '.'))
+  return DOCS_PAGE.format(report=report(record), verdict=verdict, vimaxson=vimaxson,
+                          episodes=record['timesteps'] // record['episode_steps'])
+
+
 def main(argv=None):
   p = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
   p.add_argument('--timesteps', type=int, default=40 * N_STEPS)
@@ -291,7 +311,7 @@ def main(argv=None):
       f.write(report(record))
     if args.docs:
       with open(os.path.join(args.docs, 'benchmark.md'), 'w') as f:
-        f.write(DOCS_PAGE.format(report=report(record)))
+        f.write(page(record))
     return
   for name in ('timesteps', 'eval_episodes', 'vimaxson_steps', 'workers'):
     if getattr(args, name) < 1:

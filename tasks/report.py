@@ -155,18 +155,6 @@ def block_wall_seed_sets(root, *paths):
   return '\n'.join(out)
 
 
-def block_commands(root, *paths):
-  """The commands that made the wall records (their seeds), one per line."""
-  out = ['```']
-  for path in paths or WALL_RECORDS:
-    doc = _load(root, path)
-    first = min(doc['seeds'])
-    seed = f' --seed {first}' if first else ''
-    out.append(f'python -m tasks.wall --case all --runs {len(doc["seeds"])}{seed} --json {path}')
-  out.append('```')
-  return '\n'.join(out)
-
-
 def block_printed(root, path):
   """What a `tasks.survival` or `tasks.imitate` record's command printed of its results,
   made again from the record by the command's own table functions."""
@@ -217,8 +205,8 @@ def _mean_ci_dict(entry, digits=0):
   return f'{_ci(entry["mean"], *entry["ci95"], digits=digits)} (n {entry["n"]})'
 
 
-def block_replication(root):
-  """The replication report's claims table: paper, measured, verdict with its reason."""
+def replication_rows(root):
+  """The replication report's claims: (claim, the paper, measured, verdict, why) each."""
   runs = pooled(root, WALL_RECORDS)
   paper = paper_means(root, WALL_RECORDS[0])
   n = {c: len(runs[c]) for c in 'ABC'}
@@ -380,9 +368,14 @@ def block_replication(root):
                '; seeds 0-9, `python -m tasks.imitate tasks/sequences/NAME.toml --case all --runs 10`',
                'built', 'an extension: each shipped sequence learned from one pass'))
 
+  return rows
+
+
+def block_replication(root):
+  """The replication report's claims table: paper, measured, verdict with its reason."""
   out = ['| claim | the paper | measured (95% CI; seeds pooled) | verdict | why |',
          '|---|---|---|---|---|']
-  out += [f'| {a} | {b} | {c} | **{d}** | {e} |' for a, b, c, d, e in rows]
+  out += [f'| {a} | {b} | {c} | **{d}** | {e} |' for a, b, c, d, e in replication_rows(root)]
   out.append('')
   cited = list(WALL_RECORDS) + [f'{STUDIES_DIR}/conjunctive/provenance.json'] + [
       f'results/stray-band/{n}.json' for n in ('conjunctive-none', 'conjunctive-all',
@@ -392,6 +385,12 @@ def block_replication(root):
   out.append(f'{_platform_line(root, cited).replace("platform: ", "Platform of every record cited: ", 1)}'
              ' (`results/INDEX.md` gives each record\'s command, commit and date).')
   return '\n'.join(out)
+
+
+def block_verdicts(root):
+  """The replication report's verdicts, a line a claim (the README's summary)."""
+  return '\n'.join(f'- **{claim}**: {verdict}; {why}.'
+                   for claim, _, _, verdict, why in replication_rows(root))
 
 
 def block_study_table(root, name):
@@ -442,13 +441,37 @@ def block_main_run(root, path='results/current/results.json'):
           f'this release\'s machine (`{path}`).')
 
 
+def block_record_commands(root, *paths):
+  """The command lines the records name (the wall records by default), one a line."""
+  out = ['```']
+  for path in paths or WALL_RECORDS:
+    command = _load(root, path).get('command')
+    if not command:
+      raise ValueError(f'{path}: the record names no command')
+    out.append(command)
+  return '\n'.join(out + ['```'])
+
+
+def block_learned_networks(root, name):
+  """A table of docs/learned-networks.md (`reporting.learned_networks.blocks`) from the
+  records in results/learned-networks/."""
+  from vimaxson_mj.reporting import learned_networks
+  tables = learned_networks.blocks(os.path.join(root, 'results', 'learned-networks'))
+  if name not in tables:
+    raise ValueError(f'learned-networks {name}: no such table (known: '
+                     f'{", ".join(sorted(tables))})')
+  return tables[name]
+
+
 BLOCKS = {
     'wall-headline': block_wall_headline,
     'wall-seed-sets': block_wall_seed_sets,
-    'wall-commands': block_commands,
     'printed': block_printed,
     'figures-8-9': block_figure7_table_md,
     'replication': block_replication,
+    'verdicts': block_verdicts,
+    'learned-networks': block_learned_networks,
+    'record-commands': block_record_commands,
     'study-table': block_study_table,
     'benchmarks': block_benchmarks,
     'first-run': block_first_run,
@@ -503,6 +526,20 @@ def study_page(root, name):
              f'`{folder}/provenance.json` names each start of the study with its commit, '
              'platform and date.\n')
   return head + text.rstrip() + command
+
+
+#: The RL benchmark's record, and the page made from it.
+RL_RECORD = 'results/rl-benchmark/record.json'
+
+
+def rl_benchmark_page(root):
+  """docs/environments/benchmark.md from the RL benchmark's record (`bench_rl.page`)."""
+  import importlib.util
+  spec = importlib.util.spec_from_file_location(
+      'bench_rl', os.path.join(ROOT, 'benchmarks', 'bench_rl.py'))
+  bench_rl = importlib.util.module_from_spec(spec)
+  spec.loader.exec_module(bench_rl)
+  return bench_rl.page(_load(root, RL_RECORD))
 
 
 def studies(root):
@@ -618,6 +655,7 @@ def generated(root):
       out[rel] = fill(text, root, rel)
   for study in studies(root):
     out[os.path.join('docs', 'studies', f'{study}.md')] = study_page(root, study)
+  out[os.path.join('docs', 'environments', 'benchmark.md')] = rl_benchmark_page(root)
   out[os.path.join('results', 'INDEX.md')] = index_page(root)
   return out
 

@@ -18,13 +18,13 @@ def test_blocks_are_filled_from_the_record_and_prose_kept(tmp_path):
   shutil.copy(os.path.join(RECORDS, 'phases.json'), folder / 'phases.json')
   page = tmp_path / 'docs' / 'page.md'
   page.parent.mkdir()
-  page.write_text('Prose before.\n<!-- begin phases-summary -->\nold\n'
-                  '<!-- end phases-summary -->\nmiddle\n<!-- begin wall -->\nkept\n'
-                  '<!-- end wall -->\nProse after.\n')
+  page.write_text('Prose before.\n<!-- generated: learned-networks phases-summary -->\nold\n'
+                  '<!-- end generated -->\nmiddle\n<!-- generated: learned-networks wall -->\n'
+                  'kept\n<!-- end generated -->\nProse after.\n')
   report.write(str(folder), str(page))
   text = page.read_text()
   assert text.startswith('Prose before.\n') and text.endswith('Prose after.\n')
-  assert 'old' not in text and '<!-- begin wall -->\nkept\n' in text
+  assert 'old' not in text and '<!-- generated: learned-networks wall -->\nkept\n' in text
   doc = json.loads((folder / 'phases.json').read_text())
   n = len(doc['runs'])
   for length in doc['settings']['lengths']:

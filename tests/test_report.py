@@ -93,8 +93,8 @@ def test_every_committed_study_table_resumes_under_todays_columns():
 
 def test_every_results_file_names_its_command_commit_platform_and_date():
   """Each row of results/INDEX.md is filled from a record: none says 'not recorded', and
-  each commit is one of this repository's (when it is a git checkout) with no uncommitted
-  code in it."""
+  each commit is in the history of HEAD (in a full git checkout) with no uncommitted code
+  in it."""
   index = (ROOT / 'results' / 'INDEX.md').read_text()
   rows = [line.split(' | ') for line in index.splitlines()
           if line.startswith('| `') and not line.startswith('| `INDEX.md`')]
@@ -103,10 +103,12 @@ def test_every_results_file_names_its_command_commit_platform_and_date():
   assert missing == [], f'{len(missing)} results/ files without a full record: {missing[:5]}'
   commits = {c for row in rows for c in re.findall(r'\b[0-9a-f]{40}\S*', row[2])}
   assert all(not c.endswith('+changes') for c in commits), commits
-  if (ROOT / '.git').exists():
-    for c in commits:
-      known = subprocess.run(['git', 'cat-file', '-e', f'{c}^{{commit}}'], cwd=ROOT)
-      assert known.returncode == 0, f'{c}: not a commit of this repository'
+  shallow = subprocess.run(['git', 'rev-parse', '--is-shallow-repository'], cwd=ROOT,
+                           capture_output=True, text=True).stdout.strip()
+  if (ROOT / '.git').exists() and shallow == 'false':
+    for c in commits:                # code this checkout's history holds
+      known = subprocess.run(['git', 'merge-base', '--is-ancestor', c, 'HEAD'], cwd=ROOT)
+      assert known.returncode == 0, f'{c}: not a commit in the history of HEAD'
 
 
 def test_every_committed_study_resumes_under_todays_code():

@@ -3,8 +3,10 @@
 `write(records, page)` reads ``wall.json``, ``phases.json`` and ``robustness.json``
 (``python -m tasks.learned_networks ...``) from the folder `records`, draws the figures
 into ``docs/learned-networks/`` beside the page, and rewrites every generated block of
-the page (between ``<!-- begin NAME -->`` and ``<!-- end NAME -->``); the prose around
-them is left as it is. No number on the page is typed by hand.
+the page (between ``<!-- generated: learned-networks NAME -->`` and ``<!-- end
+generated -->``, the markers of ``python -m tasks.report``, which fills the same blocks
+from `blocks` and checks them in CI); the prose around them is left as it is. No number
+on the page is typed by hand.
 """
 
 import json
@@ -17,8 +19,8 @@ from vimaxson_mj.experiments import learned_networks as ln
 from vimaxson_mj.infra import outputs
 from vimaxson_mj.reporting import stats
 
-BLOCK = re.compile(r'(<!-- begin (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end (?P=name) -->)',
-                   re.S)
+BLOCK = re.compile(r'(<!-- generated: learned-networks (?P<name>[\w-]+) -->\n)(?P<body>.*?)'
+                   r'(<!-- end generated -->)', re.S)
 WALL_ROWS = ([f'Seen_{a}' for a in ln.WALL_INTERACTIONS]
              + [f'Teacher_{d}' for d in ln.WALL_STATES])
 
@@ -210,31 +212,41 @@ def figure_phase_lengths(doc, path):
   plt.close(fig)
 
 
+def blocks(folder):
+  """{block name: markdown} of every record in `folder` (a block whose record is missing
+  is not in it)."""
+  out = {}
+  phases = load(folder, 'phases')
+  if phases:
+    out.update(phases_tables(phases))
+  wall_doc = load(folder, 'wall')
+  if wall_doc:
+    out.update(wall_tables(wall_doc))
+  docs = [d for d in (load(folder, 'robustness'), load(folder, 'robustness-teacher')) if d]
+  if docs:
+    out.update(robustness_tables(docs))
+  return out
+
+
 def write(folder, page):
   """Draws the figures and rewrites the page's generated blocks; returns what it did."""
-  blocks, done = {}, []
+  done = []
   figures = os.path.join(os.path.dirname(page), 'learned-networks')
   phases = load(folder, 'phases')
   if phases:
-    blocks.update(phases_tables(phases))
     os.makedirs(figures, exist_ok=True)
     figure_phase_lengths(phases, os.path.join(figures, 'phase-length.png'))
     done.append(f'figure {figures}/phase-length.png')
-  wall_doc = load(folder, 'wall')
-  if wall_doc:
-    blocks.update(wall_tables(wall_doc))
-  docs = [d for d in (load(folder, 'robustness'), load(folder, 'robustness-teacher')) if d]
-  if docs:
-    blocks.update(robustness_tables(docs))
+  tables = blocks(folder)
   with open(page) as f:
     text = f.read()
 
   def fill(m):
     name = m.group('name')
-    if name not in blocks:
+    if name not in tables:
       return m.group(0)
     done.append(f'table {name}')
-    return m.group(1) + blocks[name] + '\n' + m.group(4)
+    return m.group(1) + tables[name] + '\n' + m.group(4)
 
   outputs.write_text(page, BLOCK.sub(fill, text))
   return done + [f'page {page} rewritten']

@@ -44,7 +44,7 @@ def test_a_wall_record_names_its_command_and_lists_the_files_made_beside_it(tmp_
   folder = tmp_path / 'results' / 'run'
   folder.mkdir(parents=True)
   record = folder / 'r.json'
-  argv = ['--case', 'B', '--runs', '1', '--wall-length', '1', *SMALL, '--max-steps', '400',
+  argv = ['--case', 'B', '--runs', '1', '--wall-length', '1', *SMALL, '--set', 'max_steps=400',
           '--quiet', '--workers', '1', '--json', str(record), '--out', str(folder)]
   wall.main(argv)
   doc = json.loads(record.read_text())

@@ -2,15 +2,20 @@
 
 ``learn`` runs a fresh learner whose goal g1 values brown (on in Null) and returns its 12
 Figure 8 weights at marks of *learning time*: steps on which brown was in view (the goal
-is always active). ``measure`` summarises many seeds for one exploration rule; run
+is always active). ``measure`` summarises many seeds for one exploration rule, under the
+brain's earlier learning (`MEASURED_WITH`, what the tests assert) or today's defaults; run
 
-    python tests/brain/figures89.py [n_seeds [first_seed]]
+    python tests/brain/figures89.py [n_seeds [first_seed]] [--json PATH]
 
-to print the table quoted in vimaxson_mj/brain/README.md (seeds 0-19, about a minute).
+to print a row per learning and rule (seeds 0-19, a few minutes); --json writes the
+record the model page's table is made from (results/current/brain/figures89.json).
 """
 
+import argparse
+import json
 import pathlib
 import sys
+import time
 
 import numpy as np
 
@@ -36,17 +41,24 @@ EXPLORATIONS = ('all', 'all-centred', 'turns', 'none')
 MEASURED_WITH = dict(noise_centred=False, bilateral=False, turn_saturation='clip')
 
 
-def params_for(exploration):
-  """brain.Params of a rule of EXPLORATIONS ('all-centred': 'all', noise_centred), with
-  the learning of MEASURED_WITH."""
-  if exploration == 'all-centred':
-    return brain.Params(exploration='all', **dict(MEASURED_WITH, noise_centred=True))
-  return brain.Params(exploration=exploration, **MEASURED_WITH)
+#: The learnings measured: the brain's earlier defaults (MEASURED_WITH) and today's.
+LEARNINGS = {'earlier': MEASURED_WITH, 'default': {}}
 
 
-def brown_learner(seed, exploration='all'):
+def params_for(exploration, learning='earlier'):
+  """brain.Params of a rule of EXPLORATIONS ('all': uncentred noise on all three outputs;
+  'all-centred': centred), with the learning of LEARNINGS[learning] ('turns' and 'none'
+  keep that learning's noise centring)."""
+  base = dict(LEARNINGS[learning])
+  if exploration in ('all', 'all-centred'):
+    base['noise_centred'] = exploration == 'all-centred'
+    return brain.Params(exploration='all', **base)
+  return brain.Params(exploration=exploration, **base)
+
+
+def brown_learner(seed, exploration='all', learning='earlier'):
   """A fresh learner (random Policy < 0.1) whose goal g1 values brown and is on in Null."""
-  params = params_for(exploration)
+  params = params_for(exploration, learning)
   learner = brain.make_learner(V, np.random.default_rng(seed), index=0, teacher=None,
                                mode='imitate', params=params)
   learner.networks.sequence.table.set('Null', 'g1', 1.0)
@@ -54,9 +66,9 @@ def brown_learner(seed, exploration='all'):
   return learner
 
 
-def learn(seed, marks=MARKS, exploration='all'):
+def learn(seed, marks=MARKS, exploration='all', learning='earlier'):
   """(start weights, {mark: weights}, touches) of one learner's run of max(marks) steps."""
-  learner = brown_learner(seed, exploration)
+  learner = brown_learner(seed, exploration, learning)
   world = kinematic.KinematicWorld(V, np.random.default_rng(seed + 100), spawn=(50, 200))
   start = learner.figure8('g1')
   seen, out = 0, {}
@@ -77,9 +89,10 @@ def angle_first(early):
   return set(np.argsort(early)[-2:]) == {TL_ANGLE, TR_ANGLE}
 
 
-def measure(seeds, exploration):
+def measure(seeds, exploration, learning='earlier'):
   """Dict of the Figures 8-9 figures over `seeds` for one exploration rule (`summarise`)."""
-  return summarise([learn(s, exploration=exploration) for s in seeds], exploration)
+  return summarise([learn(s, exploration=exploration, learning=learning) for s in seeds],
+                   exploration)
 
 
 def summarise(runs, exploration='all'):
@@ -111,13 +124,37 @@ def summarise(runs, exploration='all'):
   }
 
 
-def main(n_seeds=20, first=0):
-  """Prints one row per exploration rule, over seeds `first`.. `first + n_seeds - 1`."""
-  for exploration in EXPLORATIONS:
-    m = measure(range(first, first + n_seeds), exploration)
-    print(' '.join(f'{k}={v:.3f}' if isinstance(v, float) else f'{k}={v}'
-                   for k, v in m.items()))
+def main(argv=None):
+  """Prints one row per learning and exploration rule over the seeds; --json: the record."""
+  p = argparse.ArgumentParser(prog='python tests/brain/figures89.py',
+                              description=__doc__.split('\n')[0])
+  p.add_argument('n_seeds', nargs='?', type=int, default=20)
+  p.add_argument('first', nargs='?', type=int, default=0)
+  p.add_argument('--json', metavar='PATH', help='write the record here')
+  args = p.parse_args(argv)
+  if args.n_seeds < 2:
+    p.error(f'n_seeds must be 2 or more, got {args.n_seeds}')
+  from vimaxson_mj.infra import command
+  from vimaxson_mj.infra import outputs
+  from vimaxson_mj.infra import provenance
+  if args.json:
+    outputs.check(args.json, '--json')
+  stamp = provenance.stamp(command.line('python tests/brain/figures89.py', argv))
+  start = time.time()
+  seeds = list(range(args.first, args.first + args.n_seeds))
+  learnings = {}
+  for learning in LEARNINGS:
+    for exploration in EXPLORATIONS:
+      m = measure(seeds, exploration, learning)
+      learnings.setdefault(learning, {})[exploration] = m
+      print(f'{learning}: ' + ' '.join(f'{k}={v:.3f}' if isinstance(v, float) else f'{k}={v}'
+                                       for k, v in m.items()), flush=True)
+  if args.json:
+    doc = dict(stamp, seeds=seeds, marks=list(MARKS), learnings=learnings,
+               learning_settings={k: dict(v) for k, v in LEARNINGS.items()},
+               wall_clock_seconds=round(time.time() - start, 1))
+    outputs.write_text(args.json, json.dumps(doc, indent=1) + '\n', what='--json')
 
 
 if __name__ == '__main__':
-  main(*(int(a) for a in sys.argv[1:3]))
+  main()

@@ -463,6 +463,50 @@ def block_learned_networks(root, name):
   return tables[name]
 
 
+#: The rows of the kinematic Figures 8-9 table: (label, how a rule's summary gives it).
+FIGURES89_ROWS = (
+    ('(a) BAL->TL, BAR->TR the two largest of 12 at 250', lambda m: m['angle_first_250']),
+    ('the largest of 12 at 250 is BAL->TL or BAR->TR', lambda m: m['largest_is_angle_250']),
+    ('both BAL->TL and BAR->TR above 0.5 at 250', lambda m: m['both_angle_above_0.5_250']),
+    ('distance weight below the same side\'s angle weight at 250 (of 2 x seeds)',
+     lambda m: m['dist_below_angle_250']),
+    ('(b) BDL->TL at 1800: median / min',
+     lambda m: f'{m["bdl_tl_median"]:.2f} / {m["bdl_tl_min"]:.2f}'),
+    ('(b) BDR->TR at 1800: median / min',
+     lambda m: f'{m["bdr_tr_median"]:.2f} / {m["bdr_tr_min"]:.2f}'),
+    ('both distance weights above 0.9 at 1800', lambda m: m['dist_both_above_0.9']),
+    ('(c) largest rise of a Move_Forward weight by 1800', lambda m: f'{m["mf_max_rise"]:.2f}'),
+    ('(c) seeds with a Move_Forward weight above 0.5 at 1800', lambda m: m['mf_above_0.5']),
+    ('discs reached in the run (median)', lambda m: f'{m["touches_median"]:g}'),
+)
+FIGURES89_RULES = {'all-centred': "'all', centred", 'all': "'all', uncentred",
+                   'turns': "'turns'", 'none': "'none'"}
+
+
+def block_figures89(root, path):
+  """The kinematic world's Figures 8-9 figures, a table per learning (today's defaults,
+  the earlier ones), a column per exploration rule, from `tests/brain/figures89.py`'s
+  record."""
+  doc = _load(root, path)
+  seeds = doc['seeds']
+  out = []
+  for learning, title in (('default', 'today\'s learning (the model: bilateral, scaled '
+                                      'turns, centred noise)'),
+                          ('earlier', 'the earlier learning (one-sided, clipped turns, '
+                                      'uncentred noise; what the tests assert)')):
+    rules = doc['learnings'][learning]
+    out += [f'Under {title}, seeds {seeds[0]}-{seeds[-1]}:', '',
+            '| figure | ' + ' | '.join(FIGURES89_RULES[r] for r in rules) + ' |',
+            '|---|' + '---|' * len(rules)]
+    out += [f'| {label} | ' + ' | '.join(str(get(rules[r])) for r in rules) + ' |'
+            for label, get in FIGURES89_ROWS]
+    out.append('')
+  p = doc['platform']
+  out.append(f'Record `{path}`: `{doc["command"]}` at commit `{str(doc["commit"])[:10]}`, '
+             f'{doc["date"]}, on {p["cpu"]} (numpy {p["numpy"]}).')
+  return '\n'.join(out)
+
+
 BLOCKS = {
     'wall-headline': block_wall_headline,
     'wall-seed-sets': block_wall_seed_sets,
@@ -470,6 +514,7 @@ BLOCKS = {
     'figures-8-9': block_figure7_table_md,
     'replication': block_replication,
     'verdicts': block_verdicts,
+    'figures89': block_figures89,
     'learned-networks': block_learned_networks,
     'record-commands': block_record_commands,
     'study-table': block_study_table,

@@ -4,6 +4,7 @@ A crashed run is a row with its error, never a stop. Rows record `code_version`,
 made by other simulation code are seen and, when asked, run again.
 """
 
+import ast
 import dataclasses
 import hashlib
 import os
@@ -29,9 +30,27 @@ def _plumbing(path):
   return any(path == p or path.startswith(p + os.sep) for p in _PLUMBING)
 
 
+def _code(path):
+  """What of a source file is code: a .py file's syntax tree without its docstrings (so
+  neither a comment nor a docstring changes it), an MJCF file's bytes."""
+  with open(path, 'rb') as f:
+    source = f.read()
+  if not path.endswith('.py'):
+    return source
+  tree = ast.parse(source, path)
+  for node in ast.walk(tree):
+    body = getattr(node, 'body', None)
+    if (isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
+        and body and isinstance(body[0], ast.Expr)
+        and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
+      node.body = body[1:] or [ast.Pass()]
+  return ast.dump(tree).encode()
+
+
 def code_version():
-  """A hash of the simulation's sources (the package's .py files but the study's, and
-  the MJCF). Rows record it, so rows made by other code are seen (`run(rerun_stale=True)`).
+  """A hash of the simulation's code (the package's .py files but the study's, the
+  infrastructure's and the reporting's, without comments or docstrings; and the MJCF).
+  Rows record it, so rows made by other code are seen (`run(rerun_stale=True)`).
   """
   global _CODE_VERSION
   if _CODE_VERSION is None:
@@ -44,8 +63,7 @@ def code_version():
           if not name.endswith(('.py', '.xml')) or _plumbing(path):
             continue
           digest.update(os.path.relpath(path, root).encode())
-          with open(path, 'rb') as f:
-            digest.update(f.read())
+          digest.update(_code(path))
     _CODE_VERSION = digest.hexdigest()[:12]
   return _CODE_VERSION
 

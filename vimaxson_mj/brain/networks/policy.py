@@ -11,20 +11,18 @@ Learning (section 3), one step:
   ``rate * r_i`` (raised for positive, lowered for negative reinforcement) and clipped to
   [-1, 1].
 
-Model choices (see brain/README.md):
+Model choices (brain/README.md; measured both ways: docs/model.md):
 
 * step size ``rate`` = ``POLICY_RATE`` = 1.5 per unit of activation change. A 4-degree
   turn changes an angle sensor by 4/90 = 0.044, so a turn onto a disc seen at bearing b
   adds about 1.5 x b / 90 to the angle weight. What this gives in the kinematic test
-  world with the default exploration (noise on all three outputs, see ``agent``) is
-  measured on 20 seeds by ``tests/brain/figures89.py`` and quoted in brain/README.md:
-  Figure 9's distance weights reach ~1 by 1800 steps in most seeds, but Figure 8's
-  "BAL->TL and BAR->TR the two largest by 250" holds in only 7 of 20 seeds and the
-  Move_Forward weights do rise (above 0.5 in 11 of 20), against Figure 9.
+  world, for each exploration rule under today's learning and the earlier one, is
+  measured by ``tests/brain/figures89.py`` (its record: the model page's table,
+  docs/model.md, "The Policy learning rule alone").
 * the change is proportional to the reinforcement (not a fixed step), so the small
   distance improvements made while turning make the distance weights rise slowly, as
   the paper describes.
-* ``bilateral`` learning (``Params.bilateral``, off unless chosen): the agent is
+* ``bilateral`` learning (``Params.bilateral``, on by default): the agent is
   bilateral (section 2: two sensors on each side), and a change learned for a
   connection is learned for its mirror image too (left and right sensors swapped,
   Turn_Left and Turn_Right swapped, Move_Forward its own mirror), as if each mirror pair

@@ -98,3 +98,18 @@ def test_a_resumed_study_names_each_start_and_the_rows_it_added(tmp_path, capsys
   _check_stamp(doc['made_by'][1], 'python -m tasks.fidelity', second)
   assert {'results.csv', 'report.md'} <= set(doc['outputs'])
   assert fidelity.PROVENANCE not in doc['outputs']
+
+
+def test_a_study_row_goes_stale_with_the_code_not_with_its_words(tmp_path):
+  """code_version hashes a source's code: a docstring or a comment changes nothing, a
+  changed value does."""
+  from vimaxson_mj.study import runner
+  source = 'def f(x):\n  """Doubles."""\n  return 2 * x  # twice\n'
+  files = {'same.py': source,
+           'words.py': source.replace('Doubles.', 'Twice x.').replace('# twice', '# 2x'),
+           'code.py': source.replace('2 * x', '3 * x')}
+  for name, text in files.items():
+    (tmp_path / name).write_text(text)
+  code = {name: runner.code_of(str(tmp_path / name)) for name in files}
+  assert code['same.py'] == code['words.py']
+  assert code['same.py'] != code['code.py']

@@ -30,7 +30,7 @@ def _plumbing(path):
   return any(path == p or path.startswith(p + os.sep) for p in _PLUMBING)
 
 
-def _code(path):
+def code_of(path):
   """What of a source file is code: a .py file's syntax tree without its docstrings (so
   neither a comment nor a docstring changes it), an MJCF file's bytes."""
   with open(path, 'rb') as f:
@@ -63,7 +63,7 @@ def code_version():
           if not name.endswith(('.py', '.xml')) or _plumbing(path):
             continue
           digest.update(os.path.relpath(path, root).encode())
-          digest.update(_code(path))
+          digest.update(code_of(path))
     _CODE_VERSION = digest.hexdigest()[:12]
   return _CODE_VERSION
 

@@ -547,7 +547,7 @@ def study_record(root, name):
     raise ValueError(f'{STUDIES_DIR}/{name}: no study file tasks/studies/{name}.toml')
   study = study_lib.load(spec)
   ids = {j.run_id for j in study.jobs}
-  rows = [r for r in study_lib.Table(os.path.join(root, STUDIES_DIR, name)).rows
+  rows = [r for r in study_lib.Table(os.path.join(root, STUDIES_DIR, name), read_only=True).rows
           if r['run_id'] in ids]
   return study, rows
 

@@ -31,8 +31,14 @@ def _copy_pages(tmp_path):
   return tmp_path
 
 
+def _snapshot(folder):
+  return {p: p.read_bytes() for p in sorted(folder.rglob('*')) if p.is_file()}
+
+
 def test_the_committed_pages_are_what_the_records_give(capsys):
+  before = _snapshot(ROOT / 'results')
   assert report.main(['--check']) == 0, capsys.readouterr().err
+  assert _snapshot(ROOT / 'results') == before         # reading a record changes nothing
 
 
 def test_a_number_edited_by_hand_fails_the_check_naming_the_file(tmp_path, capsys):

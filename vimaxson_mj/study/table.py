@@ -40,11 +40,15 @@ def check_columns(folder):
 class Table:
   """The study's results.csv: appended one row at a time, read back typed."""
 
-  def __init__(self, folder):
+  def __init__(self, folder, read_only=False):
     """Opens (creating) `folder`/results.csv, repairing a row cut short by a kill;
-    ValueError naming the file when it cannot be read."""
-    os.makedirs(folder, exist_ok=True)
+    ValueError naming the file when it cannot be read. `read_only`: only reads the rows
+    (a report of a committed record), changing nothing on disk."""
     self.path = os.path.join(folder, RESULTS_CSV)
+    if read_only:
+      self.rows = self._read() if os.path.exists(self.path) else []
+      return
+    os.makedirs(folder, exist_ok=True)
     self.rows = self._read() if os.path.exists(self.path) else []
     self._rewrite()
 

@@ -253,13 +253,20 @@ def replication_rows(root):
                    r'(\d+) of (\d+)', table_md)
   held = (float(m250.group(3)) > 0.9 and m1800.group(1) == m1800.group(2)
           and mfwd.group(2) == '0')
+  kinematic = _load(root, FIGURES89_RECORD)
+  k, k_seeds = kinematic['learnings']['default']['all-centred'], kinematic['seeds']
   rows.append(('Figures 8 and 9', 'the angle weights BAL->TL, BAR->TR rise quickly; the '
                'distance weights rise to 1 more slowly; Move_Forward does not rise',
                f'step 250: medians {m250.group(3)} and {m250.group(4)}, the two largest in '
                f'{m250.group(1)} of {m250.group(2)}; step 1800: both distance weights above '
                f'0.9 in {m1800.group(1)} of {m1800.group(2)} learners that reach it; '
                f'Move_Forward: largest rise {mfwd.group(1)}, above 0.5 in {mfwd.group(2)} of '
-               f'{mfwd.group(3)}; case C seeds 0-9, `results/current/table.md`',
+               f'{mfwd.group(3)}; case C seeds 0-9, `results/current/table.md`. The Policy '
+               f'rule alone in the kinematic world, today\'s learning, seeds '
+               f'{k_seeds[0]}-{k_seeds[-1]}: the two largest at 250 in {k["angle_first_250"]} '
+               f'of {len(k_seeds)}, both distance weights above 0.9 at 1800 in '
+               f'{k["dist_both_above_0.9"]}, a Move_Forward weight above 0.5 in '
+               f'{k["mf_above_0.5"]} (`{FIGURES89_RECORD}`)',
                'reproduced' if held else 'partly',
                'all three shapes hold; "both rise" is one finding under bilateral learning, '
                'and only 10 seeds carry the traces' if held else 'a shape does not hold'))
@@ -463,6 +470,8 @@ def block_learned_networks(root, name):
   return tables[name]
 
 
+#: The kinematic world's Figures 8-9 record (tests/brain/figures89.py --json).
+FIGURES89_RECORD = 'results/current/brain/figures89.json'
 #: The rows of the kinematic Figures 8-9 table: (label, how a rule's summary gives it).
 FIGURES89_ROWS = (
     ('(a) BAL->TL, BAR->TR the two largest of 12 at 250', lambda m: m['angle_first_250']),

@@ -208,12 +208,10 @@ random and zero-action policies' means with their intervals (bands).
 
 {verdict} Why, as far as the record says:
 
-- The budget is small for these tasks: {episodes} episodes a seed. On the wall, every
-  return stays within the range the shaping alone can give (the record does not count
-  laid discs per episode, so whether one ever joined the wall is not known from it).
+- The budget is small for these tasks: {episodes} episodes a seed. {wall_returns}
 - Potential-based shaping telescopes: an episode's shaping sums to `phi(last) -
   phi(first)`, so the dense wall's return measures only where the episode ended
-  (holding a disc, how near its target), within about +-0.5, whatever happened on the
+  (holding a disc, how near its target), within about +-1, whatever happened on the
   way; it guides each step, but a return near 0 is what every policy that lays nothing
   earns on average.
 - On forage, returns swing with picking up sharp objects (-0.5 pain each): PPO's
@@ -264,6 +262,13 @@ def report(record):
   return '\n'.join(lines) + '\n'
 
 
+#: The most an episode's potential-based shaping can sum to on the dense wall in the small
+#: arena: `phi(last) - phi(first)` with phi at most 0.4 (holding material of the wall's
+#: colour, no gap) and at least -0.5 x the arena's diagonal over its side (-0.71);
+#: docs/environments/wall-solo.md.
+SHAPING_RANGE = 1.11
+
+
 def page(record):
   """docs/environments/benchmark.md: the page around `report`, its verdicts from `record`."""
   summary = record['summary']
@@ -271,7 +276,7 @@ def page(record):
   others = [f'`{TASKS[t]}`' for t, s in summary.items() if not s['ppo_beats_random']]
   if not beats:
     verdict = ('On neither dense task does PPO end above the random policy with an interval '
-               "that excludes it, at this budget: the paired differences' intervals contain 0.")
+               "that excludes it, at this budget: no paired difference's interval lies above 0.")
   else:
     verdict = (f'PPO ends above the random policy on {", ".join(beats)}' +
                (f'; not on {", ".join(others)}.' if others else '.'))
@@ -283,8 +288,21 @@ def page(record):
                                       f"{record['episode_steps']} steps), against "
                                       f"{record['timesteps']} steps of PPO training a seed."
                                       if laid else '.'))
+  top = max(r for run in record['ppo'] if run['task'] == 'wall_solo_dense'
+            for _, r in run['curve'])
+  if top <= SHAPING_RANGE:
+    wall_returns = ('On the wall, every training return stays within the range the shaping '
+                    f'alone can give (the largest is {top:.2f}; the record does not count '
+                    'laid discs per episode, so whether one ever joined the wall is not known '
+                    'from it).')
+  else:
+    wall_returns = (f'On the wall, some training episodes return more than the shaping alone '
+                    f'can give (the largest {top:.2f}, against at most {SHAPING_RANGE}), so they '
+                    'earned the sparse reward of the wall at least in part, but the final '
+                    'deterministic policy does not keep it.')
   return DOCS_PAGE.format(report=report(record), verdict=verdict, vimaxson=vimaxson,
-                          episodes=record['timesteps'] // record['episode_steps'])
+                          episodes=record['timesteps'] // record['episode_steps'],
+                          wall_returns=wall_returns)
 
 
 def main(argv=None):

@@ -62,6 +62,26 @@ def time_steps(agent, frames, n_steps=N_STEPS):
   return (time.perf_counter() - t0) / n_steps * 1e6
 
 
+def time_imitate(learner, frames, n_steps=N_STEPS):
+  """(mean microseconds per ``act``, the fraction of steps the Policy moved the learner).
+
+  Policy learning on these frames, which do not follow from the learner's moves, drifts
+  its weights until the Policy idles and the learner wanders; so the weights are set back
+  to their start (untimed) before each pass over the frames, and every timed step runs
+  the Policy forward pass and its learning."""
+  start = learner.networks.policy.weights.copy()
+  seconds, by_policy, done = 0.0, 0, 0
+  while done < n_steps:
+    np.copyto(learner.networks.policy.weights, start)
+    t0 = time.perf_counter()
+    for obs in frames:
+      learner.act(obs)
+      by_policy += learner.motion_source == 'policy'
+    seconds += time.perf_counter() - t0
+    done += len(frames)
+  return seconds / done * 1e6, by_policy / done
+
+
 def main():
   """Builds the agents, times each mode, prints the figures."""
   v = vocabulary.Vocabulary()
@@ -73,13 +93,15 @@ def main():
   learner.networks.sequence.table.set('Null', 'g1', 1.0)
   learner.networks.value.set_type('g1', 'red', 1.0)
   imitate_frames = observations(v, 1, rng)
-  imitate = time_steps(learner, imitate_frames)
-  assert learner.state_summary()['motion'] == 'policy', learner.state_summary()
+  imitate, by_policy = time_imitate(learner, imitate_frames)
+  # The timing is of the hot path only if the Policy moved the learner (not wander).
+  assert by_policy >= 0.9, f'the Policy moved the learner on only {by_policy:.0%} of steps'
   teacher = brain.make_teacher(brain.WALL_SEQUENCE, v, np.random.default_rng(2))
   perform = time_steps(teacher, observations(v, 0, rng, teacher=1))
   print(f'brain step, one agent, palette {list(v.palette)} '
         f'({len(v.vision_sensors)} sensors, {len(learner.nodes.goals)} learner goals):')
-  print(f'  imitate (Policy forward + learning): {imitate:6.1f} us/step')
+  print(f'  imitate (Policy forward + learning): {imitate:6.1f} us/step '
+        f'(the Policy moved on {by_policy:.0%} of steps)')
   print(f'  observe (follow + Algorithm 1):      {observe:6.1f} us/step')
   print(f'  perform (teacher):                   {perform:6.1f} us/step')
   worst = max(imitate, observe, perform)

@@ -31,7 +31,10 @@ class KinematicWorld:
     self.heading = 0.0                       # degrees, counter-clockwise
     self.discs = np.zeros((len(self.types), 2))
     self.touches = 0
-    self._hidden = np.zeros(len(self.types), dtype=bool)
+    self.types.flags.writeable = False       # read as a list below (`_type_list`)
+    self._type_list = self.types.tolist()
+    self._type_index = {}                    # sense type name -> index, as asked
+    self._hidden = [False] * len(self.types)
     self._empty = adapter_lib.empty_observation(vocabulary, index)   # copied each step
     self._geometry_key = None
     for k in range(len(self.types)):
@@ -47,9 +50,16 @@ class KinematicWorld:
   def geometry(self):
     """Gaps (surface to surface) and bearings (degrees, wrapped) of every disc, worked out
     again only when the agent or a disc has moved since the last call."""
+    return self._measured()[0]
+
+  def _measured(self):
+    """(geometry(), the same gaps and bearings as lists of floats): the per-disc loops
+    below read floats, which compare and combine exactly as the arrays' elements do."""
     key = (self.pos.tobytes(), self.heading, self.discs.tobytes())
     if key != self._geometry_key:
-      self._geometry_key, self._geometry = key, self._measure()
+      gap, bearing = self._measure()
+      self._geometry_key = key
+      self._geometry = (gap, bearing), (gap.tolist(), bearing.tolist())
     return self._geometry
 
   def _measure(self):
@@ -64,36 +74,41 @@ class KinematicWorld:
     """The agent's observation dict (contract of brain/adapter.py)."""
     obs = {k: v.copy() for k, v in self._empty.items()}
     vision = obs['vision']
-    gap, bearing = self.geometry()
+    gap, bearing = self._measured()[1]
     best = {}
-    for k, t in enumerate(self.types):
+    for k, t in enumerate(self._type_list):
       if abs(bearing[k]) > 90.0 or self._hidden[k]:
         continue
       side = 0 if bearing[k] > 0 else 1
       if (t, side) not in best or gap[k] < gap[best[(t, side)]]:
         best[(t, side)] = k
     for (t, side), k in best.items():
-      vision[4 * t + 2 * side] = np.clip(1.0 - max(gap[k], 0.0) / self.range, 0.0, 1.0)
+      # min/max: np.clip's value for every number (and NaN) without its call.
+      vision[4 * t + 2 * side] = min(max(1.0 - max(gap[k], 0.0) / self.range, 0.0), 1.0)
       vision[4 * t + 2 * side + 1] = 1.0 - abs(bearing[k]) / 90.0
     return obs
 
   def sees(self, sense_type):
     """True when a disc of `sense_type` is in the agent's field of view."""
-    i = self.vocabulary.sense_type_index(sense_type)
-    _, bearing = self.geometry()
-    return bool(np.any((self.types == i) & (np.abs(bearing) <= 90.0)))
+    i = self._type_index.get(sense_type)
+    if i is None:
+      i = self._type_index[sense_type] = self.vocabulary.sense_type_index(sense_type)
+    _, bearing = self._measured()[1]
+    return any(t == i and abs(b) <= 90.0 for t, b in zip(self._type_list, bearing))
 
   def step(self, action):
     """Applies the action's motion; respawns touched discs. Returns how many were touched."""
-    self._hidden[:] = False
-    tl, tr, mf = np.clip(action[:3], 0.0, 4.0)
+    self._hidden = [False] * len(self._type_list)
+    # min/max: np.clip's value for every number (and NaN) without its call.
+    tl, tr, mf = (min(max(a, 0.0), 4.0) for a in action[:3].tolist())
     self.heading += tl - tr
     forward = mf + 0.1 * (tl + tr)
     h = np.radians(self.heading)
     self.pos = self.pos + forward * np.array([np.cos(h), np.sin(h)])
-    gap, _ = self.geometry()
-    touched = np.flatnonzero(gap <= 0.0)
-    for k in np.flatnonzero((gap <= 0.0) | (gap > self.spawn[1] + 60.0)):
+    gap, _ = self._measured()[1]
+    far = self.spawn[1] + 60.0
+    touched = sum(g <= 0.0 for g in gap)
+    for k in [k for k, g in enumerate(gap) if g <= 0.0 or g > far]:
       self.respawn(k)
-    self.touches += len(touched)
-    return len(touched)
+    self.touches += touched
+    return touched

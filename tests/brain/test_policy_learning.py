@@ -212,15 +212,28 @@ def teacher_steps(forward_drive, n=40):
   return np.array(steps)
 
 
-def test_hand_set_teacher_reaches_a_disc_in_view():
+#: The tests of the hand-set teacher's approaches share one worker under pytest-xdist
+#: (its 40 approaches are made once).
+TEACHER = pytest.mark.xdist_group('policy-learning-teacher')
+
+
+@pytest.fixture(scope='module')
+def plain_teacher_steps():
+  """teacher_steps of the hand-set teacher without the Move_Forward weights."""
+  return teacher_steps(forward_drive=False)
+
+
+@TEACHER
+def test_hand_set_teacher_reaches_a_disc_in_view(plain_teacher_steps):
   # No Move_Forward weights: it closes in by turning back and forth (0.1 unit per
   # degree turned), about a unit a step, so a disc 12-200 units away takes a few hundred.
-  assert np.median(teacher_steps(forward_drive=False)) < 400
+  assert np.median(plain_teacher_steps) < 400
 
 
-def test_forward_drive_teacher_is_faster():
+@TEACHER
+def test_forward_drive_teacher_is_faster(plain_teacher_steps):
   """With the Move_Forward weights the teacher drives straight at the disc."""
-  plain, forward = teacher_steps(False), teacher_steps(True)
+  plain, forward = plain_teacher_steps, teacher_steps(True)
   assert np.median(forward) < 0.5 * np.median(plain)
 
 

@@ -59,12 +59,13 @@ def _cpu_ticks(pid):
 def test_a_stopped_worker_times_out_and_is_replaced(tmp_path):
   """A worker stopped (SIGSTOP) mid-run: the run is recorded as timed out after
   --time-limit, the other run is kept, and the command ends (it used to wait for good).
-  The limit, 15 s, is some 10 times a run's time here, so that on a loaded machine only
-  the stopped run reaches it."""
+  The limit, 10 s, is some 10 times a run's time here (100 steps: most of a run's time
+  is building its scene), so that on a loaded machine only the stopped run reaches it; a
+  run's length is no part of what is checked."""
   record = tmp_path / 'r.json'
   proc = subprocess.Popen([sys.executable, '-m', 'tasks.wall', '--arena', 'small',
                            '--wall-length', '1', '--case', 'A', '--runs', '2', '--workers',
-                           '2', '--max-steps', '400', '--time-limit', '15', '--quiet',
+                           '2', '--max-steps', '100', '--time-limit', '10', '--quiet',
                            '--json', str(record)], cwd=ROOT, stdout=subprocess.PIPE,
                           stderr=subprocess.PIPE, text=True)
   stopped = None
@@ -83,9 +84,9 @@ def test_a_stopped_worker_times_out_and_is_replaced(tmp_path):
       os.kill(stopped, signal.SIGKILL)        # still ours and stopped: the test failed
     proc.kill()
   assert proc.returncode == 1 and 'Traceback' not in err, err
-  assert 'past the time limit of 15 s' in err
+  assert 'past the time limit of 10 s' in err
   doc = json.loads(record.read_text())
   [error] = doc['errors']
-  assert error['timed_out'] and error['error'] == 'timed out after 15 s'
+  assert error['timed_out'] and error['error'] == 'timed out after 10 s'
   kept = [r['seed'] for r in doc['cases']['A']['runs_detail']]
   assert sorted(kept + [error['seed']]) == [0, 1]

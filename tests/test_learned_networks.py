@@ -15,6 +15,9 @@ from tasks import learned_networks as cli
 SEEDS = (0, 1, 2)
 PHASE = ln.Settings(model_networks='learned', phase_steps=2000)
 SMALL = wall.Settings(arena='small', n_red=8, wall_length=1)
+#: The tests of the mirror phases take one worker under pytest-xdist (`babblers` is made
+#: once, not once on each worker).
+BABBLERS = pytest.mark.xdist_group('learned-networks-babblers')
 
 
 @pytest.fixture(scope='module')
@@ -23,6 +26,7 @@ def babblers():
   return {seed: ln.model_phase(PHASE, seed) for seed in SEEDS}
 
 
+@BABBLERS
 def test_learned_tables_reach_the_innate_mapping(babblers):
   """The wall's rows of both Model Networks equal the innate one-to-one tables in at
   least 2 of 3 seeds; no row anywhere holds a wrong connection."""
@@ -33,6 +37,7 @@ def test_learned_tables_reach_the_innate_mapping(babblers):
   assert all(s['seen_steps'] > 0.5 * s['steps'] for s in summaries)
 
 
+@BABBLERS
 def test_a_learner_with_learned_networks_learns_the_wall_in_one_pass(babblers):
   """Case B on the small arena: with its learned Model Networks the learner has the
   Figure 7 networks after one pass in at least 2 of 3 seeds, and wherever its learned
